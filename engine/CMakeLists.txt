@@ -1,0 +1,5 @@
+# Every .cpp below engine/ belongs to the one engine library.
+file(GLOB_RECURSE NNM_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(nnm_engine STATIC ${NNM_ENGINE_SOURCES})
+target_include_directories(nnm_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(nnm_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::URDFDOM Threads::Threads)

@@ -1,0 +1,27 @@
+#pragma once
+// Strict readers for the model file's JSON: each names the field (a JSON path) when the value is wrong.
+#include <Eigen/Core>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace nnm::json_fields {
+
+// Throws InputError(path.key) for any key of `object` not in `allowed`; and InputError(path) unless it is an object.
+void require_keys_within(const nlohmann::json& object, const std::string& path, std::initializer_list<const char*> allowed);
+
+// The member `key`, or InputError(path.key, "missing").
+const nlohmann::json& member(const nlohmann::json& object, const std::string& path, const std::string& key);
+
+// A finite number.
+double number(const nlohmann::json& value, const std::string& path);
+// A finite number > 0.
+double positive_number(const nlohmann::json& value, const std::string& path);
+// A string.
+std::string text(const nlohmann::json& value, const std::string& path);
+// An array of finite numbers (any length, or exactly `size` when size >= 0).
+Eigen::VectorXd number_array(const nlohmann::json& value, const std::string& path, int size = -1);
+// A number for all n entries or an array of n numbers.
+Eigen::VectorXd scalar_or_array(const nlohmann::json& value, const std::string& path, int n);
+
+}  // namespace nnm::json_fields

@@ -1,0 +1,47 @@
+#pragma once
+// An elastic-joint robot as its model file (JSON next to the URDF) describes it.
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/elastic/elastic.hpp"
+#include "engine/model/model.hpp"
+
+namespace nnm {
+
+// A named stiffness preset and link equilibrium from the study.
+struct Preset {
+  std::string name;
+  Eigen::VectorXd sigma_rad;
+  Eigen::VectorXd q_eq_rad;
+};
+
+// Everything a model file says: rigid model (with the TCP frame), elastic elements, drives, friction, presets.
+struct Robot {
+  std::string name;
+  std::filesystem::path model_path;
+  std::filesystem::path urdf_path;
+  Model rigid;
+  int tcp_frame = -1;                          // index into rigid.frames
+  std::string tcp_link;
+  std::vector<ElasticSpec> elastic;            // one per joint, in q order
+  Eigen::VectorXd sigma_default_rad;
+  Eigen::VectorXd motor_inertia_kgm2;          // B, diagonal
+  Eigen::VectorXd motor_friction_Nms_rad;      // D_m, diagonal
+  Eigen::VectorXd link_friction_Nms_rad;       // D_l, diagonal
+  Eigen::VectorXd motor_kp_Nm_rad;
+  Eigen::VectorXd motor_kd_Nms_rad;
+  std::vector<Preset> presets;
+  int dof() const { return rigid.dof(); }
+  // The preset of that name; throws InputError("preset") listing the known ones.
+  const Preset& preset(const std::string& preset_name) const;
+};
+
+// Reads a model file and its URDF; throws InputError naming the JSON key or URDF element at fault.
+Robot load_robot(const std::filesystem::path& model_path);
+
+// The elastic elements at a stiffness preset (one sigma per joint); throws InputError("sigma_deg") out of range.
+std::vector<ElasticElement> elastic_elements_at(const Robot& robot, const Eigen::VectorXd& sigma_rad);
+
+}  // namespace nnm

@@ -1,0 +1,57 @@
+// nnm: the command line of nnmlab. Each subcommand is a thin adapter over server/api and the engine.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "engine/common/errors.hpp"
+#include "server/cli/inspect_command.hpp"
+#include "server/cli/pendulum_command.hpp"
+
+namespace {
+
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+const Subcommand kSubcommands[] = {
+    {"inspect", "print a model's joints, masses, M(q), g(q), h(q, q'), TCP pose, energy and elastic elements (JSON)",
+     nnm::cli::run_inspect_command},
+    {"pendulum-inertia", "moment of inertia from a measured pendulum period (study eqs. 2.8-2.9)",
+     nnm::cli::run_pendulum_command},
+};
+
+void print_usage(std::ostream& out) {
+  out << "usage: nnm SUBCOMMAND [options]   (nnm SUBCOMMAND --help for its options)\n\nsubcommands:\n";
+  for (const Subcommand& sub : kSubcommands) {
+    std::string name = sub.name;
+    name.resize(18, ' ');
+    out << "  " << name << sub.summary << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_usage(args.empty() ? std::cerr : std::cout);
+    return args.empty() ? 2 : 0;
+  }
+  for (const Subcommand& sub : kSubcommands) {
+    if (args[0] != sub.name) continue;
+    try {
+      return sub.run(std::vector<std::string>(args.begin() + 1, args.end()));
+    } catch (const nnm::InputError& e) {
+      std::cerr << "nnm " << sub.name << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "nnm " << sub.name << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "nnm: error: unknown subcommand '" << args[0] << "' (see nnm --help)\n";
+  return 2;
+}

@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
+
+# Test data beside the project (../shared/fixtures); tests skip, saying so, when it is absent.
+set(NNM_SHARED_FIXTURES "${PROJECT_SOURCE_DIR}/../shared/fixtures")
+
+# Every tests/engine/test_*.cpp is one GoogleTest executable.
+file(GLOB NNM_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_*.cpp)
+foreach(test_source ${NNM_ENGINE_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
+  target_link_libraries(${test_name} PRIVATE nnm_engine GTest::gtest PkgConfig::OROCOS_KDL)
+  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${test_name} PRIVATE
+    NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NNM_SHARED_FIXTURES="${NNM_SHARED_FIXTURES}")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
+endforeach()
+
+add_subdirectory(bench)

@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+# Every tests/bench/bench_*.cpp is one Google Benchmark executable (run by ./nnmlab bench, not by ctest).
+file(GLOB NNM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(bench_source ${NNM_BENCHES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} PRIVATE nnm_engine benchmark::benchmark PkgConfig::OROCOS_KDL)
+  target_include_directories(${bench_name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${bench_name} PRIVATE NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NNM_SHARED_FIXTURES="${NNM_SHARED_FIXTURES}")
+endforeach()
