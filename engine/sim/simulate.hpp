@@ -1,0 +1,237 @@
+#pragma once
+// One simulation of the elastic-joint arm (physics.md 1, 3, 4, 5): the request, the streaming callbacks, the result.
+// Plain structs; JSON lives in server/api/simulation_json.
+#include <Eigen/Core>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/model/robot.hpp"
+
+namespace nnm {
+
+inline constexpr double kNoEnergyTarget = std::numeric_limits<double>::quiet_NaN();
+
+// A periodic orbit of the conservative arm: mode `generator` (1-based, ascending linear frequency) whose rest point
+// q+ (sub-generator k.1) has energy `energy_J` (physics.md 2).
+struct ModeTarget {
+  int generator = 1;
+  double energy_J = 0.0;
+};
+
+// Where the arm starts, always at rest with the motors at theta_0: at the equilibrium q_eq, or at q+ of a mode.
+struct InitialState {
+  enum class Kind { equilibrium, on_generator };
+  Kind kind = Kind::equilibrium;
+  ModeTarget mode;                                    // Kind::on_generator
+};
+
+// How the motors are held while a link-side damping law acts (controllers 1 and 2): locked exactly at theta_0
+// (the conservative system of the modes, theta' = 0) or by the motor PD (3) with theta_d = theta_0.
+enum class MotorHold { locked, pd };
+
+// Motor PD gains of controllers 3, 5, 7 and of the hold after a start-up; empty = the model file's motor_pd.
+struct MotorPdGains {
+  Eigen::VectorXd kp_Nm_rad;
+  Eigen::VectorXd kd_Nms_rad;
+};
+
+// 1. Free release with link-side damping D_l = d I (study 3.3): d > 0 dissipates, d < 0 injects energy.
+struct FreeReleaseParams {
+  double link_damping_Nms_rad = 0.0;
+  MotorHold motor_hold = MotorHold::locked;
+};
+
+// 2. Link-side damping energy regulation D_l = d I, d = K_E tanh(2 (E - E_d)) (study 4.1.1). A simulation-only
+// device: no real actuator can set the link damping.
+struct LinkDampingRegulationParams {
+  double gain_K_E_Nms_rad = 0.2;
+  MotorHold motor_hold = MotorHold::locked;
+};
+
+// 3. Motor PD hold u = Kp (theta_d - theta) - Kd theta' + psi(theta_d - q_s), q_s the static link position for theta_d.
+struct PdHoldParams {
+  Eigen::VectorXd theta_d_rad;                        // empty = theta_0
+  MotorPdGains gains;
+};
+
+// 5. Energy Pumping (study 4.1.2): theta_d = theta_0 - eps tanh(2 (E - E_d)) tanh(Dq^T q' / v_s) Dq, by the PD (3).
+struct EnergyPumpingParams {
+  double eps = 0.05;                                  // motor offset per unit Dq = (q+ - q-)/2 at full energy error
+  double velocity_scale_rad2_s = 0.05;                // v_s
+  MotorPdGains gains;
+};
+
+// Gains of Elastic Structure Preserving control (Keppler et al. 2018), diagonal, one value for every joint.
+struct EspGains {
+  double link_damping_Nms_rad = 5.0;                  // D: damping of the link error q~
+  double motor_stiffness_Nm_rad = 400.0;              // K_theta
+  double motor_damping_Nms_rad = 20.0;                // D_theta
+  bool compensate_friction = true;                    // known D_l, D_m are part of the model (physics.md 3.6 a)
+};
+
+// 6. ESP tracking of the target mode's periodic Fourier reference, starting at its rest point q+ at t = 0.
+struct EspTrackingParams {
+  EspGains gains;
+};
+
+// 7. Non-modal baseline: per joint a sinusoid between the mode's turning points with its period, rigid inverse dynamics
+// through psi^-1 as motor feed-forward, tracked by the motor PD.
+struct NonModalParams {
+  MotorPdGains gains;
+};
+
+using ControllerParams = std::variant<FreeReleaseParams, LinkDampingRegulationParams, PdHoldParams,
+                                      EnergyPumpingParams, EspTrackingParams, NonModalParams>;
+
+struct ControllerSpec {
+  ControllerParams params;
+  std::optional<ModeTarget> target;                   // required by 2, 5, 6, 7; for 1 and 3 it only feeds the metrics
+};
+
+// 4. Start-up on a mode (study 4.1.1, Fig. 4.2): from rest at the equilibrium, ESP regulation moves the link to q+ of
+// the target on a C^4 ramp, then at switch_time_s the motors return to theta_0 by the PD and the controller takes over.
+struct StartupParams {
+  double ramp_time_s = 1.0;
+  double switch_time_s = 2.0;
+  EspGains gains;
+  MotorPdGains hold_gains;                            // the PD that returns the motors to theta_0
+};
+
+// A horizontal plate at z = plate_height_m in the base frame (physics.md 4): F_z = max(0, -K (z - z*) - d z') below it.
+struct ImpactParams {
+  double plate_height_m = -0.375;
+  double stiffness_N_m = 6000.0;
+  double damping_Ns_m = 2000.0;
+};
+
+// Overrides of the model file's viscous friction; empty = the model's.
+struct FrictionOverride {
+  Eigen::VectorXd motor_Nms_rad;                      // D_m
+  Eigen::VectorXd link_Nms_rad;                       // D_l
+};
+
+// Where the steady state starts and the mechanical-power window (study 4.19: 5 .. 10 s).
+struct MetricWindows {
+  double settle_time_s = 5.0;
+  double power_start_s = 5.0;
+  double power_end_s = 10.0;
+};
+
+// CVODE BDF tolerances and step bound.
+struct IntegratorSettings {
+  double relative_tolerance = 1e-8;
+  double absolute_tolerance = 1e-10;
+  double max_step_s = 0.01;
+};
+
+struct SimulationRequest {
+  Eigen::VectorXd sigma_rad;                          // stiffness preset, one per joint
+  Eigen::VectorXd q_eq_rad;                           // link equilibrium; theta_0 = q_eq + psi^-1(g(q_eq))
+  InitialState initial;
+  ControllerSpec controller;
+  std::optional<StartupParams> startup;
+  FrictionOverride friction;
+  std::optional<ImpactParams> impacts;
+  double duration_s = 10.0;
+  double sample_rate_Hz = 1000.0;                     // frames in the result
+  MetricWindows metric_windows;
+  IntegratorSettings integrator;
+};
+
+// The state and signals at one instant.
+struct SimulationFrame {
+  double t_s = 0.0;
+  Eigen::VectorXd q_rad, qd_rad_s, theta_rad, thetad_rad_s;
+  Eigen::VectorXd u_Nm;                               // motor input (locked motors: the holding torque)
+  double energy_J = 0.0;                              // E of (3)
+  double energy_target_J = kNoEnergyTarget;           // E_d, NaN without a target
+  double supplied_energy_J = 0.0;                     // integral of psi^T theta' - q'^T D_l q' + q'^T tau_ext from 0
+  double link_damping_Nms_rad = 0.0;                  // d of controllers 1 and 2 (else D_l of joint 1)
+  Eigen::Vector3d p_WTcp_W = Eigen::Vector3d::Zero(); // TCP position in the base frame [m]
+  double contact_force_N = 0.0;                       // F_z >= 0
+};
+
+enum class SimulationEventKind {
+  contact_begin, contact_end, controller_switch, joint_limit_reached, joint_limit_left, deflection_bound
+};
+
+struct SimulationEvent {
+  double t_s = 0.0;
+  SimulationEventKind kind = SimulationEventKind::contact_begin;
+  int joint = -1;                                     // for limit and bound events
+  std::string message;
+};
+
+enum class StopReason {
+  completed,
+  cancelled,
+  deflection_bound,                                   // an elastic element reached its bound: a hard stop, not an overshoot
+  integrator_failure
+};
+
+// physics.md 5, computed by engine/metrics from the frames (and the rest points found by root finding).
+struct SimulationMetrics {
+  double settle_time_s = 0.0;
+  double energy_error_ss_mean_J = kNoEnergyTarget;    // E - E_d over t >= settle_time_s
+  double energy_error_ss_rms_J = kNoEnergyTarget;
+  double energy_error_ss_min_J = kNoEnergyTarget;
+  double energy_error_ss_max_J = kNoEnergyTarget;
+  double distance_to_mode_rad = kNoEnergyTarget;      // RMS of the phase-free distance to the target orbit
+  Eigen::Vector2d palm_var_xy_m2 = Eigen::Vector2d::Constant(kNoEnergyTarget);  // unbiased, study 4.15
+  int palm_samples = 0;                               // rest points (or downward z* crossings) after settling
+  double mechanical_power_W = kNoEnergyTarget;        // mean of sum |u_i theta_i'| over the power window
+  double energy_balance_error_J = 0.0;                // max |E(t) - E(0) - supplied(t)|: integration accuracy
+  double final_energy_J = 0.0;
+};
+
+// The resolved set-up: equilibrium, motors and the target orbit, for displays and checks.
+struct SimulationSetup {
+  Eigen::VectorXd q_eq_rad, theta_0_rad;
+  bool has_target = false;
+  ModeTarget target;
+  double target_period_s = 0.0;
+  Eigen::VectorXd q_plus_rad, q_minus_rad;            // target orbit's rest points
+};
+
+struct SolverStatistics {
+  long steps = 0;
+  long rhs_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long root_events = 0;
+};
+
+struct SimulationResult {
+  SimulationSetup setup;
+  std::vector<SimulationFrame> frames;                // at sample_rate_Hz, t = 0 .. end
+  std::vector<SimulationEvent> events;
+  std::vector<double> rest_point_times_s;             // modal rest points (zero crossings of Dq^T q')
+  SimulationMetrics metrics;
+  StopReason stop_reason = StopReason::completed;
+  std::string stop_message;
+  double end_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double realtime_factor = 0.0;                       // simulated seconds per wall-clock second
+  SolverStatistics solver;
+};
+
+// Streaming and cancellation. Every member may be empty.
+struct SimulationCallbacks {
+  std::function<void(const SimulationFrame&)> on_frame;          // at frame_rate_Hz of simulated time
+  double frame_rate_Hz = 60.0;
+  std::function<void(double fraction, const std::string& message)> on_progress;
+  std::function<bool()> cancelled;                                // polled between steps
+};
+
+// Runs one scenario. Throws InputError naming the request field (as the scenario JSON path, e.g. "initial.energy",
+// "controller.target") for a request the model cannot serve: sizes, sigma range, an energy beyond the generator's reach.
+SimulationResult simulate(const Robot& robot, const SimulationRequest& request, const SimulationCallbacks& callbacks);
+
+const char* stop_reason_name(StopReason reason);
+const char* event_kind_name(SimulationEventKind kind);
+const char* controller_type_name(const ControllerParams& params);   // the scenario's "type" names
+
+}  // namespace nnm
