@@ -1,0 +1,136 @@
+#pragma once
+// The one engine entry point for nonlinear normal modes (physics.md 2): equilibrium, linear modes, generators by
+// brake-orbit shooting and pseudo-arclength continuation, Floquet stability, eigenmanifold samples, Fourier references.
+#include <Eigen/Core>
+#include <atomic>
+#include <complex>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/model/robot.hpp"
+#include "engine/modes/fourier_reference.hpp"
+
+namespace nnm {
+
+// How the equilibrium is given: exactly one of q_eq_rad (the study's way) and theta_rad.
+struct EquilibriumRequest {
+  Eigen::VectorXd sigma_rad;                 // stiffness preset, one per joint
+  std::optional<Eigen::VectorXd> q_eq_rad;   // desired link equilibrium: theta_0 = q_eq + psi^-1(g(q_eq))
+  std::optional<Eigen::VectorXd> theta_rad;  // locked motor positions theta_0: q_eq solves dV/dq = 0 from theta_0
+};
+
+// Numerical settings of shooting and continuation; the defaults meet physics.md's tolerances on the David-like arm.
+struct ContinuationOptions {
+  double seed_energy_J = 1e-4;           // energy of the first orbit (physics.md 2: about 1e-4 J)
+  double residual_tol_rad_s = 1e-9;      // Newton stops when |q'(T/2)| is below this
+  int max_newton_iterations = 8;         // more: the step is halved
+  int target_newton_iterations = 3;      // fewer: the step grows, more: it shrinks
+  double max_step_rad = 0.03;            // arclength step cap in (q, omega_k tau) [rad]
+  double max_relative_step = 0.25;       // step cap relative to the amplitude |q+ - q_eq| (log-spaced at low energy)
+  double min_step_rad = 1e-7;            // below this: stop with StopReason::min_step
+  double max_turn_deg = 30.0;            // branch-jump guard: largest tangent turn per step
+  double max_period_jump = 0.1;          // branch-jump guard: largest relative corrector change of tau per step
+  bool stop_at_branch_point = true;      // false: flag branch points and continue through them
+  double rtol = 1e-11;                   // CVODES relative tolerance; absolute ones scale with the amplitude
+};
+
+// A modes computation: equilibrium, which generators, and the budget of each.
+struct ModesRequest {
+  EquilibriumRequest equilibrium;
+  std::vector<int> generators;           // 1-based mode numbers; empty = all
+  double max_energy_J = 10.0;            // stop a generator above this orbit energy
+  int max_points = 50;                   // points per generator
+  int orbit_samples = 33;                // samples (t, q, q') per half period kept in each point (>= 3, odd)
+  int threads = 0;                       // worker threads for the generators; 0 = hardware concurrency
+  ContinuationOptions continuation;
+};
+
+// The rest configuration with motors locked.
+struct Equilibrium {
+  Eigen::VectorXd q_rad;                 // q_eq
+  Eigen::VectorXd theta_rad;             // theta_0
+  double potential_J = 0.0;              // V(q_eq) = V_g(q_eq) + sum U_i(theta_0,i - q_eq,i), the V_eq of eq. (3)
+};
+
+// A linear normal mode: K v = omega^2 M0 v.
+struct LinearMode {
+  int index = 0;                         // 1-based, ascending frequency
+  double omega_rad_s = 0.0;
+  double frequency_hz = 0.0;
+  Eigen::VectorXd shape;                 // M0-normalized, largest component positive
+  int dominant_joint = 0;                // 0-based joint with the largest |shape| component
+};
+
+// One half period of a brake orbit, from rest at q+ (t = 0) to rest at q- (t = T/2), uniform in t.
+struct OrbitSamples {
+  Eigen::VectorXd t_s;                   // N samples
+  Eigen::MatrixXd q_rad;                 // n x N
+  Eigen::MatrixXd qd_rad_s;              // n x N
+  Eigen::MatrixXd p_WTcp_m;              // 3 x N palm (TCP) path in the base frame; 0 x N without a TCP
+};
+
+// One periodic orbit of the eigenmanifold (a point of the generator).
+struct GeneratorPoint {
+  double energy_J = 0.0;                 // V(q+) - V(q_eq)
+  Eigen::VectorXd q_plus_rad;            // rest point on sub-generator k.1
+  Eigen::VectorXd q_minus_rad;           // rest point on sub-generator k.2
+  double period_s = 0.0;
+  double frequency_hz = 0.0;
+  std::vector<std::complex<double>> floquet;  // all 2n multipliers of the monodromy over one period
+  bool stable = false;                   // every |mu| <= 1 + 1e-6 apart from the trivial pair at +1
+  bool branch_point = false;             // a multiplier pair crossed +1 between the previous point and this one
+  Eigen::VectorXd max_deflection_rad;    // max |theta_0 - q(t)| per joint along the orbit
+  bool within_limits = true;             // q(t) inside the joint limits along the orbit
+  bool within_deflection_bounds = true;  // theta_0 - q(t) inside every elastic deflection bound along the orbit
+  double residual_rad_s = 0.0;           // |q'(T/2)|, max norm
+  double energy_drift = 0.0;             // max |E(t) - E(0)| / E(0) along the orbit
+  OrbitSamples orbit;
+  FourierReference fourier;              // exactly periodic reference of q(t) (t = 0 at q+)
+  double fourier_fit_error_rad = 0.0;    // max |q_fourier(t) - q(t)| at samples not used by the fit
+};
+
+enum class StopReason { energy_limit, joint_limit, deflection_bound, point_budget, min_step, branch_point, cancelled };
+
+// "energy_limit", "joint_limit", "deflection_bound", "point_budget", "min_step", "branch_point", "cancelled".
+const char* stop_reason_name(StopReason reason);
+
+// The generator of one mode: its points by increasing arclength from the equilibrium.
+struct GeneratorResult {
+  int index = 0;                         // 1-based mode number
+  StopReason stop_reason = StopReason::point_budget;
+  std::string stop_detail;               // what stopped it, in words (which joint, which energy)
+  std::vector<GeneratorPoint> points;
+};
+
+struct ModesResult {
+  Equilibrium equilibrium;
+  std::vector<LinearMode> linear_modes;
+  std::vector<GeneratorResult> generators;  // in the order requested
+  double seconds = 0.0;                  // wall time of compute_modes
+  int points = 0;                        // generator points in total
+  bool cancelled = false;
+};
+
+// Progress of a running computation (called from worker threads, one call at a time).
+struct ModesProgress {
+  int generator = 0;                     // 1-based mode number of the point just found
+  int points_done = 0;                   // points of all generators so far
+  int points_budget = 0;                 // max_points times the number of generators
+  double energy_J = 0.0;                 // energy of the point just found
+};
+
+// Callbacks are optional and called one at a time (a mutex serializes them), from worker threads.
+struct ModesCallbacks {
+  std::function<void(const ModesProgress&)> on_progress;
+  std::function<void(int generator, const GeneratorPoint& point)> on_point;
+  const std::atomic<bool>* cancel = nullptr;  // set to true to stop: the result then holds what was found
+};
+
+// Computes equilibrium, linear modes and the requested generators of the robot with motors locked (physics.md 2).
+// Throws InputError naming the request field at fault: "sigma_deg", "q_eq_deg" / "theta_deg" (equilibrium not a strict
+// minimum, outside the joint limits or beyond a deflection bound), "generators", "max_energy", "max_points".
+ModesResult compute_modes(const Robot& robot, const ModesRequest& request, const ModesCallbacks& callbacks = {});
+
+}  // namespace nnm

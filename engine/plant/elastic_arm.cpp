@@ -1,0 +1,81 @@
+#include "engine/plant/elastic_arm.hpp"
+
+#include "engine/dynamics/aba.hpp"
+#include "engine/dynamics/autodiff.hpp"
+#include "engine/dynamics/energy.hpp"
+
+namespace nnm {
+
+ElasticArm make_elastic_arm(const Robot& robot, const Eigen::VectorXd& sigma_rad) {
+  ElasticArm arm;
+  arm.robot = robot;
+  arm.sigma_rad = sigma_rad;
+  arm.elements = elastic_elements_at(robot, sigma_rad);
+  for (const ElasticElement& element : arm.elements) arm.deflection_bounds.push_back(elastic_deflection_bound(element));
+  return arm;
+}
+
+template <class S>
+ElasticArmDataTpl<S>::ElasticArmDataTpl(const ElasticArm& arm)
+    : dynamics(arm.model()),
+      phi(Eigen::VectorX<S>::Zero(arm.dof())),
+      psi(Eigen::VectorX<S>::Zero(arm.dof())),
+      tau(Eigen::VectorX<S>::Zero(arm.dof())) {}
+
+template <class S>
+const Eigen::VectorX<S>& elastic_torques(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
+                                         const ConstVectorRef<S>& theta) {
+  data.phi = theta - q;
+  for (int i = 0; i < arm.dof(); ++i) data.psi(i) = elastic_torque<S>(arm.elements[i], data.phi(i));
+  return data.psi;
+}
+
+template <class S>
+const Eigen::VectorX<S>& link_acceleration(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
+                                           const ConstVectorRef<S>& v, const ConstVectorRef<S>& theta,
+                                           const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad,
+                                           const ConstVectorRef<S>& tau_ext_Nm) {
+  data.tau = elastic_torques<S>(arm, data, q, theta);
+  if (link_friction_Nms_rad.size() > 0)
+    for (int i = 0; i < arm.dof(); ++i) data.tau(i) -= link_friction_Nms_rad(i) * v(i);
+  if (tau_ext_Nm.size() > 0) data.tau += tau_ext_Nm;
+  return aba<S>(arm.model(), data.dynamics, q, v, data.tau);
+}
+
+template <class S>
+S link_potential_energy(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
+                        const ConstVectorRef<S>& theta) {
+  S V = gravity_potential_energy<S>(arm.model(), data.dynamics, q);
+  for (int i = 0; i < arm.dof(); ++i) V += elastic_energy<S>(arm.elements[i], S(theta(i) - q(i)));
+  return V;
+}
+
+template <class S>
+S link_energy(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
+              const ConstVectorRef<S>& theta) {
+  return kinetic_energy<S>(arm.model(), data.dynamics, q, v) + link_potential_energy<S>(arm, data, q, theta);
+}
+
+Eigen::VectorXd elastic_stiffnesses(const ElasticArm& arm, const Eigen::Ref<const Eigen::VectorXd>& phi_rad) {
+  Eigen::VectorXd k(arm.dof());
+  for (int i = 0; i < arm.dof(); ++i) k(i) = elastic_stiffness(arm.elements[i], phi_rad(i));
+  return k;
+}
+
+#define NNM_INSTANTIATE_ELASTIC_ARM(S)                                                                                \
+  template struct ElasticArmDataTpl<S>;                                                                               \
+  template const Eigen::VectorX<S>& elastic_torques<S>(const ElasticArm&, ElasticArmDataTpl<S>&,                      \
+                                                       const ConstVectorRef<S>&, const ConstVectorRef<S>&);           \
+  template const Eigen::VectorX<S>& link_acceleration<S>(                                                             \
+      const ElasticArm&, ElasticArmDataTpl<S>&, const ConstVectorRef<S>&, const ConstVectorRef<S>&,                  \
+      const ConstVectorRef<S>&, const Eigen::Ref<const Eigen::VectorXd>&, const ConstVectorRef<S>&);                  \
+  template S link_potential_energy<S>(const ElasticArm&, ElasticArmDataTpl<S>&, const ConstVectorRef<S>&,             \
+                                      const ConstVectorRef<S>&);                                                      \
+  template S link_energy<S>(const ElasticArm&, ElasticArmDataTpl<S>&, const ConstVectorRef<S>&,                       \
+                            const ConstVectorRef<S>&, const ConstVectorRef<S>&);
+
+NNM_INSTANTIATE_ELASTIC_ARM(double)
+NNM_INSTANTIATE_ELASTIC_ARM(AdScalar)
+#undef NNM_INSTANTIATE_ELASTIC_ARM
+
+}  // namespace nnm

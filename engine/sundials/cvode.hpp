@@ -1,0 +1,96 @@
+#pragma once
+// A CVODES integrator over Eigen: y' = f(t, y), optional dense Jacobian, forward sensitivities with a user sensitivity
+// right-hand side, and root finding. One instance per thread; reset() reuses its memory for the next initial value.
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <sundials/sundials_context.h>
+
+namespace nnm {
+
+// A CVODES failure (too much work, error test or convergence failures, a failing callback), with CVODES' message.
+class CvodeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class CvodeMethod { adams, bdf };
+
+struct CvodeOptions {
+  CvodeMethod method = CvodeMethod::bdf;  // adams: non-stiff, smooth, tight tolerances; bdf: stiff
+  double rtol = 1e-8;
+  double atol = 1e-10;                    // absolute tolerance of every component, unless atol_vector is given
+  Eigen::VectorXd atol_vector;            // per component (size n) or empty
+  long max_steps = 100000;                // per advance_to call
+  double max_step = 0.0;                  // 0: no limit
+  double initial_step = 0.0;              // 0: CVODES' estimate
+};
+
+// Forward sensitivities S = dy/dp (n x count) with S' = J S + df/dp, given as a whole by the user.
+struct CvodeSensitivityOptions {
+  bool error_control = true;              // include S in the local error test
+  double rtol = 1e-8;
+  Eigen::VectorXd atol;                   // one per sensitivity (size count)
+};
+
+class Cvode {
+ public:
+  using VectorRef = Eigen::Ref<Eigen::VectorXd>;
+  using ConstVectorRef = const Eigen::Ref<const Eigen::VectorXd>&;
+  using Rhs = std::function<void(double t, ConstVectorRef y, VectorRef ydot)>;
+  using Jacobian = std::function<void(double t, ConstVectorRef y, Eigen::Ref<Eigen::MatrixXd> dfdy)>;
+  using SensitivityRhs = std::function<void(double t, ConstVectorRef y, ConstVectorRef ydot,
+                                            const Eigen::Ref<const Eigen::MatrixXd>& S, Eigen::Ref<Eigen::MatrixXd> Sdot)>;
+  using RootFunctions = std::function<void(double t, ConstVectorRef y, VectorRef g)>;
+
+  // Without a Jacobian CVODES approximates it by differences for its Newton iteration (never for sensitivities).
+  Cvode(SUNContext context, int size, Rhs rhs, const CvodeOptions& options, Jacobian jacobian = {});
+  ~Cvode();
+  Cvode(const Cvode&) = delete;
+  Cvode& operator=(const Cvode&) = delete;
+
+  // Restarts at (t0, y0); sensitivities, when enabled, restart at S0 (reset_sensitivities) or keep their last S0.
+  void reset(double t0, ConstVectorRef y0);
+  // New tolerances for the next reset (e.g. absolute ones scaled to an amplitude).
+  void set_tolerances(double rtol, ConstVectorRef atol);
+  // Turns sensitivities on, starting at S0 (n x count) at the last reset time.
+  void enable_sensitivities(SensitivityRhs rhs, const Eigen::Ref<const Eigen::MatrixXd>& S0,
+                            const CvodeSensitivityOptions& options);
+  void reset_sensitivities(const Eigen::Ref<const Eigen::MatrixXd>& S0, const CvodeSensitivityOptions& options);
+  // count root functions g(t, y); direction per function: +1 rising only, -1 falling only, 0 both (empty: all 0).
+  void set_roots(int count, RootFunctions g, const std::vector<int>& directions = {});
+
+  enum class Stop { reached, root };
+  // Integrates towards t_out; exact_stop forbids stepping past t_out (CVODES tstop). Stops early at a root.
+  Stop advance_to(double t_out, bool exact_stop = true);
+
+  double time() const { return t_; }
+  const Eigen::VectorXd& state() const { return y_; }
+  // S at time().
+  void sensitivities(Eigen::Ref<Eigen::MatrixXd> S) const;
+  // d^k y / dt^k at t within the last step (dense output).
+  void interpolate(double t, int k, VectorRef out) const;
+  // Per root function: +1 / -1 when it crossed rising / falling at the last Stop::root, else 0.
+  std::vector<int> roots_found() const;
+  // Steps taken since the last reset.
+  long steps() const;
+  int size() const { return size_; }
+
+ private:
+  struct Callbacks;
+  void check(int flag, const char* call) const;
+
+  int size_;
+  void* memory_ = nullptr;
+  SUNContext context_;
+  std::unique_ptr<Callbacks> callbacks_;
+  double t_ = 0.0;
+  Eigen::VectorXd y_;
+  std::string last_message_;
+};
+
+}  // namespace nnm

@@ -1,0 +1,46 @@
+#pragma once
+// Serial N_Vectors seen as Eigen vectors: an owning RAII vector and a view of any serial N_Vector SUNDIALS passes in.
+#include <Eigen/Core>
+#include <nvector/nvector_serial.h>
+
+namespace nnm {
+
+// The data of a serial N_Vector as an Eigen vector (no copy).
+inline Eigen::Map<Eigen::VectorXd> as_eigen(N_Vector v) {
+  return {N_VGetArrayPointer_Serial(v), static_cast<Eigen::Index>(N_VGetLength_Serial(v))};
+}
+
+// An owning serial N_Vector.
+class NVector {
+ public:
+  NVector(SUNContext context, Eigen::Index size);
+  NVector(SUNContext context, const Eigen::Ref<const Eigen::VectorXd>& values);
+  ~NVector();
+  NVector(const NVector&) = delete;
+  NVector& operator=(const NVector&) = delete;
+  N_Vector get() const { return vector_; }
+  Eigen::Map<Eigen::VectorXd> values() const { return as_eigen(vector_); }
+
+ private:
+  N_Vector vector_ = nullptr;
+};
+
+// n owning serial N_Vectors of one size in SUNDIALS' array form (CVODES sensitivities).
+class NVectorArray {
+ public:
+  NVectorArray(SUNContext context, int count, Eigen::Index size);
+  ~NVectorArray();
+  NVectorArray(const NVectorArray&) = delete;
+  NVectorArray& operator=(const NVectorArray&) = delete;
+  N_Vector* get() const { return vectors_; }
+  int count() const { return count_; }
+  // Column j of values is vector j.
+  void assign(const Eigen::Ref<const Eigen::MatrixXd>& values);
+  void copy_to(Eigen::Ref<Eigen::MatrixXd> values) const;
+
+ private:
+  N_Vector* vectors_ = nullptr;
+  int count_ = 0;
+};
+
+}  // namespace nnm
