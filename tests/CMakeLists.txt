@@ -5,12 +5,17 @@ pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 # Test data beside the project (../shared/fixtures); tests skip, saying so, when it is absent.
 set(NNM_SHARED_FIXTURES "${PROJECT_SOURCE_DIR}/../shared/fixtures")
 
+# Helpers shared by tests and benchmarks (the KDL reference built from urdfdom).
+add_library(nnm_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/kdl_from_urdf.cpp)
+target_link_libraries(nnm_test_support PUBLIC nnm_engine PkgConfig::OROCOS_KDL)
+target_include_directories(nnm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # Every tests/engine/test_*.cpp is one GoogleTest executable.
 file(GLOB NNM_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_*.cpp)
 foreach(test_source ${NNM_ENGINE_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
-  target_link_libraries(${test_name} PRIVATE nnm_engine GTest::gtest PkgConfig::OROCOS_KDL)
+  target_link_libraries(${test_name} PRIVATE nnm_engine nnm_test_support GTest::gtest PkgConfig::OROCOS_KDL)
   target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${test_name} PRIVATE
     NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NNM_SHARED_FIXTURES="${NNM_SHARED_FIXTURES}")

@@ -1,0 +1,13 @@
+#pragma once
+// Forward dynamics by the articulated-body algorithm (chains and trees).
+#include "engine/dynamics/data.hpp"
+#include "engine/model/model.hpp"
+
+namespace nnm {
+
+// qdd = M(q)^-1 (tau - C(q, v) v - g(q)), in data.qdd.
+template <class S>
+const Eigen::VectorX<S>& aba(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,
+                             const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau);
+
+}  // namespace nnm

@@ -1,0 +1,35 @@
+#include "engine/dynamics/data.hpp"
+
+#include "engine/dynamics/autodiff.hpp"
+
+namespace nnm {
+
+template <class S>
+DataTpl<S>::DataTpl(const Model& model) {
+  const auto n = static_cast<std::size_t>(model.dof());
+  const SpatialVector<S> zero6 = SpatialVector<S>::Zero();
+  X_WB.assign(n, RigidTransform<S>{});
+  S_W.assign(n, zero6);
+  v_W.assign(n, zero6);
+  a_W.assign(n, zero6);
+  f_W.assign(n, zero6);
+  bias_a_W.assign(n, zero6);
+  bias_f_W.assign(n, zero6);
+  U_W.assign(n, zero6);
+  composite_W.assign(n, SpatialMatrix<S>::Zero());
+  coriolis_W.assign(n, SpatialMatrix<S>::Zero());
+  D.assign(n, S(0));
+  u.assign(n, S(0));
+  const Eigen::Index dof = model.dof();
+  zero_n = Eigen::VectorX<S>::Zero(dof);
+  tau = Eigen::VectorX<S>::Zero(dof);
+  qdd = Eigen::VectorX<S>::Zero(dof);
+  M = Eigen::MatrixX<S>::Zero(dof, dof);
+  C = Eigen::MatrixX<S>::Zero(dof, dof);
+  J = Eigen::Matrix<S, 6, Eigen::Dynamic>::Zero(6, dof);
+}
+
+template struct DataTpl<double>;
+template struct DataTpl<AdScalar>;
+
+}  // namespace nnm

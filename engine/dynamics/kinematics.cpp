@@ -1,0 +1,79 @@
+#include "engine/dynamics/kinematics.hpp"
+
+#include "engine/dynamics/autodiff.hpp"
+
+namespace nnm {
+
+template <class S>
+const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, DataTpl<S>& data,
+                                                         const ConstVectorRef<S>& q) {
+  for (int i = 0; i < model.dof(); ++i) {
+    const Body& body = model.bodies[i];
+    const Eigen::Vector3<S> axis_J = body.axis_J.cast<S>();
+    Eigen::Matrix3<S> R_PB;
+    Eigen::Vector3<S> p_PB = body.X_PJ.translation().cast<S>();
+    if (body.kind == JointKind::revolute) {
+      R_PB.noalias() = body.X_PJ.linear().cast<S>() * axis_angle_rotation<S>(axis_J, q(i));
+    } else {
+      R_PB = body.X_PJ.linear().cast<S>();
+      p_PB.noalias() += R_PB * (axis_J * q(i));
+    }
+    RigidTransform<S>& X_WB = data.X_WB[i];
+    if (body.parent < 0) {
+      X_WB.rotation = R_PB;
+      X_WB.translation = p_PB;
+    } else {
+      const RigidTransform<S>& X_WP = data.X_WB[body.parent];
+      X_WB.rotation.noalias() = X_WP.rotation * R_PB;
+      X_WB.translation = X_WP.translation;
+      X_WB.translation.noalias() += X_WP.rotation * p_PB;
+    }
+    // The joint axis is fixed in B (= J up to the joint rotation about that very axis).
+    const Eigen::Vector3<S> axis_W = X_WB.rotation * axis_J;
+    SpatialVector<S>& S_W = data.S_W[i];
+    if (body.kind == JointKind::revolute) {
+      S_W.template head<3>() = X_WB.translation.cross(axis_W);
+      S_W.template tail<3>() = axis_W;
+    } else {
+      S_W.template head<3>() = axis_W;
+      S_W.template tail<3>().setZero();
+    }
+  }
+  return data.X_WB;
+}
+
+template <class S>
+const RigidTransform<S>& frame_placement(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,
+                                         int frame) {
+  const Frame& f = model.frames.at(static_cast<std::size_t>(frame));
+  forward_kinematics<S>(model, data, q);
+  const RigidTransform<S> X_BF = RigidTransform<S>::from_isometry(f.X_BF);
+  data.X_WF = f.body < 0 ? X_BF : data.X_WB[f.body] * X_BF;
+  return data.X_WF;
+}
+
+template <class S>
+const Eigen::Matrix<S, 6, Eigen::Dynamic>& frame_jacobian(const Model& model, DataTpl<S>& data,
+                                                          const ConstVectorRef<S>& q, int frame) {
+  const Eigen::Vector3<S> p_WF = frame_placement<S>(model, data, q, frame).translation;
+  data.J.setZero();
+  for (int j = model.frames[frame].body; j >= 0; j = model.bodies[j].parent) {
+    // S_W is the motion of the point at the world origin; shift it to the frame origin.
+    const SpatialVector<S>& S_W = data.S_W[j];
+    data.J.col(j).template head<3>() = S_W.template head<3>() + S_W.template tail<3>().cross(p_WF);
+    data.J.col(j).template tail<3>() = S_W.template tail<3>();
+  }
+  return data.J;
+}
+
+#define NNM_INSTANTIATE_KINEMATICS(S)                                                                          \
+  template const std::vector<RigidTransform<S>>& forward_kinematics<S>(const Model&, DataTpl<S>&,              \
+                                                                       const ConstVectorRef<S>&);              \
+  template const RigidTransform<S>& frame_placement<S>(const Model&, DataTpl<S>&, const ConstVectorRef<S>&, int); \
+  template const Eigen::Matrix<S, 6, Eigen::Dynamic>& frame_jacobian<S>(const Model&, DataTpl<S>&,             \
+                                                                        const ConstVectorRef<S>&, int);
+NNM_INSTANTIATE_KINEMATICS(double)
+NNM_INSTANTIATE_KINEMATICS(AdScalar)
+#undef NNM_INSTANTIATE_KINEMATICS
+
+}  // namespace nnm

@@ -1,0 +1,26 @@
+#pragma once
+// Forward kinematics, frame placements and frame Jacobians.
+#include <vector>
+
+#include "engine/dynamics/data.hpp"
+#include "engine/model/model.hpp"
+
+namespace nnm {
+
+// Body placements data.X_WB and joint motion subspaces data.S_W at q.
+template <class S>
+const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, DataTpl<S>& data,
+                                                         const ConstVectorRef<S>& q);
+
+// X_WF of model.frames[frame] at q (throws std::out_of_range for a bad index).
+template <class S>
+const RigidTransform<S>& frame_placement(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,
+                                         int frame);
+
+// 6 x n Jacobian of model.frames[frame] at q: rows 0-2 velocity of the frame origin, rows 3-5 angular velocity,
+// both in world axes.
+template <class S>
+const Eigen::Matrix<S, 6, Eigen::Dynamic>& frame_jacobian(const Model& model, DataTpl<S>& data,
+                                                          const ConstVectorRef<S>& q, int frame);
+
+}  // namespace nnm
