@@ -1,0 +1,46 @@
+// REST client for docs/api.md: every failure becomes an ApiError carrying the server's code, message and field.
+
+export class ApiError extends Error {
+  constructor({ code = 'network', message = 'request failed', field = null } = {}, status = 0) {
+    super(message);
+    this.code = code;
+    this.field = field;
+    this.status = status;
+  }
+}
+
+async function request(method, path, body) {
+  let response;
+  try {
+    response = await fetch(path, {
+      method,
+      headers: body === undefined ? {} : { 'content-type': 'application/json' },
+      body: body === undefined ? undefined : JSON.stringify(body),
+    });
+  } catch (error) {
+    throw new ApiError({ code: 'network', message: `cannot reach the server (${error.message})` });
+  }
+  const text = await response.text();
+  let json = null;
+  try { json = text ? JSON.parse(text) : null; } catch { /* reported below */ }
+  if (!response.ok) {
+    const retry = response.headers.get('retry-after');
+    const error = json?.error ?? { code: `http_${response.status}`, message: text.slice(0, 200) || response.statusText };
+    if (retry) error.message += ` (retry in ${retry} s)`;
+    throw new ApiError(error, response.status);
+  }
+  if (json === null) throw new ApiError({ code: 'bad_answer', message: `${path} did not answer JSON` }, response.status);
+  return json;
+}
+
+export const api = {
+  health: () => request('GET', '/api/health'),
+  models: () => request('GET', '/api/models'),
+  model: (id) => request('GET', `/api/models/${encodeURIComponent(id)}`),
+  // kind: 'modes' | 'simulations' | 'comparisons'; answers {job, state, result?}
+  submit: (kind, body) => request('POST', `/api/${kind}`, body),
+  job: (id) => request('GET', `/api/jobs/${id}`),
+  cancel: (id) => request('DELETE', `/api/jobs/${id}`),
+  result: (id) => request('GET', `/api/results/${id}`),
+  resultUrl: (id, csv = false) => `/api/results/${id}${csv ? '.csv' : ''}`,
+};

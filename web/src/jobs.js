@@ -1,0 +1,32 @@
+// Runs one job: POST, then progress, points and frames from the WebSocket, then the result from REST.
+import { api, ApiError } from './api.js';
+
+// kind: 'modes' | 'simulations' | 'comparisons'. Callbacks: onProgress(fraction, message), onPoint(generator, point),
+// onFrame(frame). Resolves {job, result}; rejects with an ApiError (the job's error, a cancel, or the request's).
+export async function runJob(live, kind, body, { onProgress = () => {}, onPoint, onFrame, onStarted = () => {} } = {}) {
+  const answer = await api.submit(kind, body);
+  onStarted(answer.job);
+  if (answer.state === 'done' && answer.result) {
+    onProgress(1, 'from the result store');
+    return { job: answer.job, result: answer.result, cached: true };
+  }
+  const end = await new Promise((resolve) => {
+    const unsubscribe = live.subscribe(answer.job, {
+      rate_hz: 60,
+      onFrame,
+      onMessage(message) {
+        if (message.type === 'progress' || message.type === 'state') onProgress(message.progress ?? 0, message.message ?? message.state);
+        if (message.type === 'generator_point') onPoint?.(message.generator, message.point);
+        const finished = message.type === 'end'
+          || (message.type === 'state' && ['done', 'failed', 'cancelled', 'interrupted'].includes(message.state));
+        if (finished) { unsubscribe(); resolve(message); }
+      },
+    });
+  });
+  if (end.state !== 'done') {
+    const status = end.error ? end : await api.job(answer.job);
+    throw new ApiError(status.error ?? { code: end.state, message: `job ${answer.job} ${end.state}` });
+  }
+  onProgress(1, 'done');
+  return { job: answer.job, result: await api.result(answer.job), cached: false };
+}

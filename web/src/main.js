@@ -1,0 +1,154 @@
+// The dashboard: wires the model box, the three tabs, the 3D view, the players and the plots together.
+import { api } from './api.js';
+import { Live } from './live.js';
+import { tablist } from './tabs.js';
+import { SetupForm } from './setup_form.js';
+import { ArmView } from './arm_view.js';
+import { ModesPanel } from './modes_panel.js';
+import { ModePlots } from './mode_plots.js';
+import { ModePlayer } from './mode_player.js';
+import { SimPanel } from './sim_panel.js';
+import { ComparePanel } from './compare_panel.js';
+import { generatorColor } from './colors.js';
+
+const $ = (id) => document.getElementById(id);
+const DEG = Math.PI / 180;
+
+function status(id, text, ok) {
+  const el = $(id);
+  el.textContent = text;
+  el.classList.toggle('ok', ok === true);
+  el.classList.toggle('bad', ok === false);
+}
+
+const live = new Live((state) => status('ws-status', `live: ${state}`, state === 'connected' ? true : state.startsWith('server') ? null : false));
+const setup = new SetupForm(() => showSetupPose());
+const view = new ArmView($('arm-view'));
+const caption = $('view-caption');
+let model = null;
+let modesResult = null;
+let selection = null;
+let userChose = false; // a user's pick survives the end of the computation; an automatic one moves up the generator
+let showing = 'mode';
+
+const plots = new ModePlots((generator, point) => player.select({ generator, point }));
+const player = new ModePlayer({ view, caption, onSelect: (s) => { userChose = true; selectMode(s); } });
+const modes = new ModesPanel({ live, setup, onStart: () => { userChose = false; }, onResult: (result, { final }) => showModes(result, final) });
+const sim = new SimPanel({ live, setup, view, caption, onShowing: () => show('sim') });
+const compare = new ComparePanel({ live, setup });
+
+// What the arm shows: the chosen mode or the simulation.
+function show(what) {
+  showing = what;
+  $('mode-player').hidden = what !== 'mode';
+  $('sim-player').hidden = what !== 'sim';
+  if (what === 'mode' && selection) player.select(selection, { fromUser: false });
+  view.setPlate(what === 'sim' ? sim.plateZ() : null, view.palmPosition().toArray());
+}
+
+function showSetupPose() {
+  const preset = model?.presets.find((p) => p.name === setup.presetName());
+  if (preset && !modesResult) view.setPose(preset.q_eq_deg.map((d) => d * DEG));
+}
+
+function selectMode(s) {
+  selection = s;
+  plots.update(modesResult, selection);
+  modes.summarize(modesResult, model, selection, generatorColor);
+  const point = modesResult.generators.find((g) => g.index === s.generator)?.points[s.point];
+  if (point) {
+    sim.setTarget(s.generator, point.energy);
+    compare.setTarget(s.generator, point.energy);
+  }
+}
+
+function showModes(result, final) {
+  const first = modesResult !== result;
+  modesResult = result;
+  player.setResult(result, model);
+  const valid = selection && result.generators.some((g) => g.index === selection.generator && g.points.length > selection.point)
+    && (userChose || !final);
+  if (final || !valid) {
+    // a fresh result starts on its first generator, part way up, where the motion is clearly visible
+    const g = valid ? result.generators.find((x) => x.index === selection.generator) : result.generators.find((x) => x.points.length);
+    if (!g) return;
+    const point = valid ? selection.point : Math.floor(g.points.length / 2);
+    selection = { generator: g.index, point };
+    if (showing === 'mode') player.select(selection, { fromUser: false });
+  }
+  plots.update(result, selection, { choosePair: final || first });
+  modes.summarize(result, model, selection, generatorColor);
+  if (final) {
+    sim.fillGenerators(result.generators.map((g) => {
+      const linear = result.linear_modes?.find((m) => m.index === g.index);
+      const joint = linear ? model.joints[linear.dominant_joint]?.name : '';
+      return { index: g.index, label: linear ? `${g.index}: ${linear.frequency_hz.toFixed(2)} Hz, ${joint}` : `generator ${g.index}` };
+    }));
+    if (showing === 'mode') player.select(selection, { fromUser: false });
+    selectMode(selection);
+  }
+}
+
+async function loadModel(id) {
+  model = await api.model(id);
+  modesResult = null;
+  selection = null;
+  userChose = false;
+  setup.setModel(model);
+  plots.setModel(model);
+  modes.setModel(model);
+  sim.setModel(model);
+  const failures = await view.setModel(model);
+  $('model-error').textContent = failures.length ? `meshes not loaded: ${failures.join('; ')}` : '';
+  showSetupPose();
+  caption.textContent = `${model.name}: choose a setup and press Compute`;
+}
+
+tablist(document.querySelector('.tabs'), (name) => {
+  for (const tab of ['modes', 'simulate', 'compare']) $(`plots-${tab}`).hidden = tab !== name;
+  if (name === 'simulate' && sim.frames.t.length) show('sim');
+  if (name === 'modes') show('mode');
+});
+$('show-mode').addEventListener('click', () => show('mode'));
+$('model').addEventListener('change', () => loadModel($('model').value).catch(reportError));
+
+// Space plays or pauses whatever the arm shows, unless a control has the focus.
+document.addEventListener('keydown', (event) => {
+  if (event.key !== ' ' || event.target.closest('input, select, button, textarea, a')) return;
+  event.preventDefault();
+  if (showing === 'mode') player.setPlaying(!player.playing);
+  else sim.setPlaying(!sim.playing);
+});
+
+function reportError(error) {
+  status('server-status', `error: ${error.message ?? error}`, false);
+}
+window.addEventListener('unhandledrejection', (event) => reportError(event.reason));
+
+let last = performance.now();
+function frame(now) {
+  const dt_s = Math.min((now - last) / 1000, 0.1);
+  last = now;
+  if (showing === 'mode') player.tick(dt_s);
+  sim.tick(dt_s);
+  view.render();
+  plots.render();
+  requestAnimationFrame(frame);
+}
+requestAnimationFrame(frame);
+
+(async () => {
+  try {
+    const health = await api.health();
+    status('server-status', `server ${health.version}, ${health.workers} workers`, true);
+    const { models } = await api.models();
+    setup.setModels(models);
+    const first = models.find((m) => m.id === 'david_arm') ?? models[0];
+    if (!first) throw new Error('the server offers no model');
+    $('model').value = first.id;
+    await loadModel(first.id);
+    document.body.dataset.ready = 'true';
+  } catch (error) {
+    reportError(error);
+  }
+})();

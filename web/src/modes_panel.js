@@ -1,0 +1,115 @@
+// The Modes tab: which generators, energy limit and point budget; Compute runs a modes job, fills the result
+// as points stream in, and keeps the chosen mode (generator index, point index).
+import { api } from './api.js';
+import { runJob } from './jobs.js';
+import { clearErrors, showError } from './field_errors.js';
+
+export class ModesPanel {
+  constructor({ live, setup, onStart, onResult }) {
+    this.live = live;
+    this.setup = setup;
+    this.onResult = onResult; // (result, {final}) on every new point and at the end
+    this.onStart = onStart; // a new computation begins
+    this.el = Object.fromEntries(['modes-form', 'generator-checks', 'max-energy', 'max-points', 'compute', 'compute-cancel',
+      'modes-progress', 'modes-percent', 'modes-message', 'modes-error', 'modes-summary'].map((id) => [id, document.getElementById(id)]));
+    this.scope = document.querySelector('.sidebar');
+    this.job = null;
+    this.el['modes-form'].addEventListener('submit', (event) => { event.preventDefault(); this.compute(); });
+    this.el['compute-cancel'].addEventListener('click', () => this.cancel());
+  }
+
+  setModel(model) {
+    this.el['generator-checks'].replaceChildren(...model.joints.map((_, i) => {
+      const label = document.createElement('label');
+      const box = document.createElement('input');
+      box.type = 'checkbox';
+      box.checked = true;
+      box.value = String(i + 1);
+      box.id = `generator-${i + 1}`;
+      label.append(box, `${i + 1}`);
+      return label;
+    }));
+  }
+
+  request() {
+    const boxes = [...this.el['generator-checks'].querySelectorAll('input')];
+    const chosen = boxes.filter((b) => b.checked).map((b) => Number(b.value));
+    return {
+      ...this.setup.fields(),
+      generators: chosen.length === boxes.length ? 'all' : chosen,
+      max_energy: Number(this.el['max-energy'].value),
+      max_points: Number(this.el['max-points'].value),
+    };
+  }
+
+  progress(fraction, message) {
+    this.el['modes-progress'].value = fraction;
+    this.el['modes-percent'].textContent = `${Math.round(fraction * 100)} %`;
+    if (message) this.el['modes-message'].textContent = message;
+  }
+
+  async compute() {
+    clearErrors(this.scope, this.el['modes-error']);
+    document.getElementById('model-error').textContent = '';
+    const body = this.request();
+    const live = { equilibrium: null, linear_modes: [], generators: [] };
+    this.onStart();
+    this.progress(0, 'submitting…');
+    this.el.compute.disabled = true;
+    this.el['compute-cancel'].disabled = false;
+    try {
+      const { result, cached } = await runJob(this.live, 'modes', body, {
+        onStarted: (job) => { this.job = job; },
+        onProgress: (f, m) => this.progress(f, m),
+        onPoint: (index, point) => {
+          let g = live.generators.find((x) => x.index === index);
+          if (!g) { g = { index, points: [] }; live.generators.push(g); live.generators.sort((a, b) => a.index - b.index); }
+          g.points.push(point);
+          this.onResult(live, { final: false });
+        },
+      });
+      const points = result.generators.reduce((n, g) => n + g.points.length, 0);
+      this.progress(1, `${points} points in ${result.timing?.seconds?.toFixed(2) ?? '?'} s${cached ? ' (cached)' : ''}`);
+      this.onResult(result, { final: true });
+    } catch (error) {
+      this.progress(0, 'failed');
+      showError(this.scope, error, this.el['modes-error']);
+    } finally {
+      this.job = null;
+      this.el.compute.disabled = false;
+      this.el['compute-cancel'].disabled = true;
+    }
+  }
+
+  async cancel() {
+    if (this.job === null) return;
+    try { await api.cancel(this.job); } catch (error) { showError(this.scope, error, this.el['modes-error']); }
+  }
+
+  // The summary table: one row per generator with its linear frequency, dominant joint and stop reason.
+  summarize(result, model, selection, colorOf) {
+    const rows = result.generators.map((g) => {
+      const linear = result.linear_modes?.find((m) => m.index === g.index);
+      const last = g.points.at(-1);
+      const tr = document.createElement('tr');
+      if (g.index === selection?.generator) tr.className = 'chosen';
+      const cells = [
+        `<span class="swatch" style="background:${colorOf(g.index)}"></span>${g.index}`,
+        linear ? linear.frequency_hz.toFixed(2) : '–',
+        linear ? model.joints[linear.dominant_joint]?.name ?? linear.dominant_joint : '–',
+        String(g.points.length),
+        last ? last.energy.toFixed(2) : '–',
+        (g.stop_reason ?? '…').replaceAll('_', ' '),
+      ];
+      tr.innerHTML = cells.map((c) => `<td>${c}</td>`).join('');
+      return tr;
+    });
+    const table = document.createElement('table');
+    table.innerHTML = '<caption class="visually-hidden">generators</caption><thead><tr><th>gen</th><th>f0 [Hz]</th><th>dominant</th>'
+      + '<th>pts</th><th>E max [J]</th><th>stop</th></tr></thead>';
+    const body = document.createElement('tbody');
+    body.append(...rows);
+    table.append(body);
+    this.el['modes-summary'].replaceChildren(table);
+  }
+}

@@ -1,0 +1,72 @@
+// The model box: model, preset or custom stiffness (one sigma or one per joint) and equilibrium (q_eq or theta,
+// degrees). Gives the request fields shared by modes, simulations and comparisons.
+const CUSTOM = '__custom__';
+
+function jointInputs(container, joints, field, values, step) {
+  container.replaceChildren(...joints.map((joint, i) => {
+    const label = document.createElement('label');
+    const input = document.createElement('input');
+    input.type = 'number';
+    input.step = step;
+    input.value = String(values[i] ?? 0);
+    input.id = `${field}-${i}`;
+    input.dataset.field = `${field}[${i}]`;
+    label.append(joint.name, input);
+    return label;
+  }));
+}
+
+export class SetupForm {
+  constructor(onChange) {
+    this.el = Object.fromEntries(['model', 'setup', 'custom-setup', 'sigma-mode', 'sigma-one-row', 'sigma', 'sigma-each',
+      'eq-mode', 'eq-values'].map((id) => [id, document.getElementById(id)]));
+    this.model = null;
+    this.el.setup.addEventListener('change', () => { this.sync(); onChange(); });
+    this.el['sigma-mode'].addEventListener('change', () => this.sync());
+    this.el['eq-mode'].addEventListener('change', () => this.fillEquilibrium());
+  }
+
+  setModels(models) {
+    this.el.model.replaceChildren(...models.map((m) => new Option(`${m.name} (${m.dof} joints)`, m.id)));
+  }
+
+  setModel(model) {
+    this.model = model;
+    const presets = model.presets.map((p) => new Option(p.name, p.name));
+    this.el.setup.replaceChildren(...presets, new Option('custom sigma and equilibrium…', CUSTOM));
+    const sigma = model.sigma_default_deg;
+    const [lo, hi] = model.joints[0].sigma_range_deg;
+    this.el.sigma.value = String(sigma[0]);
+    this.el.sigma.title = `allowed ${lo} .. ${hi} deg`;
+    jointInputs(this.el['sigma-each'], model.joints, 'sigma_deg', sigma, '0.1');
+    this.fillEquilibrium();
+    this.sync();
+  }
+
+  fillEquilibrium() {
+    const preset = this.model.presets[0];
+    jointInputs(this.el['eq-values'], this.model.joints, this.el['eq-mode'].value,
+      preset ? preset.q_eq_deg : this.model.joints.map(() => 0), '0.5');
+  }
+
+  sync() {
+    const custom = this.el.setup.value === CUSTOM;
+    this.el['custom-setup'].hidden = !custom;
+    const each = this.el['sigma-mode'].value === 'each';
+    this.el['sigma-one-row'].hidden = each;
+    this.el['sigma-each'].hidden = !each;
+  }
+
+  presetName() {
+    return this.el.setup.value === CUSTOM ? null : this.el.setup.value;
+  }
+
+  // {model, preset} or {model, sigma_deg, q_eq_deg | theta_deg}; numbers as typed (the server validates).
+  fields() {
+    const model = this.el.model.value;
+    if (this.el.setup.value !== CUSTOM) return { model, preset: this.el.setup.value };
+    const numbers = (container) => [...container.querySelectorAll('input')].map((input) => Number(input.value));
+    const sigma = this.el['sigma-mode'].value === 'each' ? numbers(this.el['sigma-each']) : Number(this.el.sigma.value);
+    return { model, sigma_deg: sigma, [this.el['eq-mode'].value]: numbers(this.el['eq-values']) };
+  }
+}

@@ -1,0 +1,248 @@
+// The Simulate tab: controller and its parameters, target mode and energy, friction, impacts, duration; Run streams
+// pose frames into the arm and the live plots; a finished run can be replayed with play, pause and a time slider.
+import { api } from './api.js';
+import { runJob } from './jobs.js';
+import { clearErrors, showError } from './field_errors.js';
+import { SimPlots } from './sim_plots.js';
+
+// Parameters per controller (physics.md 3); an empty value leaves the server's default.
+const PARAMETERS = {
+  free: [['d', 'link damping d [N m s/rad]', 0.1]],
+  link_damping_regulation: [['K_E', 'gain K_E', 0.2]],
+  pd_hold: [['kp', 'Kp [N m/rad]', 8000], ['kd', 'Kd [N m s/rad]', 100]],
+  energy_pumping: [['eps', 'eps', ''], ['v_s', 'v_s [rad/s]', '']],
+  esp_tracking: [['K_theta', 'K_theta [N m/rad]', ''], ['D_theta', 'D_theta [N m s/rad]', ''], ['D', 'link D [N m s/rad]', '']],
+  non_modal: [],
+};
+const TARGETED = new Set(['link_damping_regulation', 'energy_pumping', 'esp_tracking', 'non_modal']);
+
+function emptyFrames() {
+  return { t: [], E: [], E_d: [], q: [], tcp: [] };
+}
+
+// The result's frames as columns, whether stored as an array of frame objects or as columns already.
+function framesOf(result) {
+  const f = result.frames;
+  if (!Array.isArray(f)) return { t: f.t, E: f.E, E_d: f.E_d ?? f.t.map(() => null), q: f.q, tcp: f.tcp };
+  return { t: f.map((x) => x.t), E: f.map((x) => x.E), E_d: f.map((x) => x.E_d ?? null), q: f.map((x) => x.q), tcp: f.map((x) => x.tcp) };
+}
+
+export class SimPanel {
+  constructor({ live, setup, view, caption, onShowing }) {
+    this.live = live;
+    this.setup = setup;
+    this.view = view;
+    this.caption = caption;
+    this.onShowing = onShowing; // called when the arm should show the simulation instead of the mode
+    this.plots = new SimPlots();
+    this.scope = document.querySelector('.sidebar');
+    this.el = Object.fromEntries(['sim-form', 'controller', 'controller-params', 'sim-generator', 'sim-energy', 'sim-initial',
+      'friction', 'impacts', 'impact-params', 'impact-z', 'impact-k', 'impact-d', 'duration', 'sample-rate', 'run', 'run-cancel',
+      'sim-progress', 'sim-percent', 'sim-message', 'sim-error', 'sim-metrics', 'sim-play', 'sim-time', 'sim-time-value',
+      'download-json', 'download-csv'].map((id) => [id, document.getElementById(id)]));
+    this.names = [];
+    this.frames = emptyFrames();
+    this.job = null;
+    this.running = false;
+    this.playing = false;
+    this.cursor = 0;
+    this.playTime = 0;
+    this.dirty = false;
+    this.el.controller.addEventListener('change', () => this.fillParameters());
+    this.el.impacts.addEventListener('change', () => { this.el['impact-params'].hidden = !this.el.impacts.checked; });
+    this.el['sim-form'].addEventListener('submit', (event) => { event.preventDefault(); this.run(); });
+    this.el['run-cancel'].addEventListener('click', () => this.job !== null && api.cancel(this.job)
+      .catch((error) => showError(this.scope, error, this.el['sim-error'])));
+    this.el['sim-play'].addEventListener('click', () => this.setPlaying(!this.playing));
+    this.el['sim-time'].addEventListener('input', () => { this.setPlaying(false); this.showFrame(Number(this.el['sim-time'].value)); });
+    this.fillParameters();
+  }
+
+  setModel(model) {
+    this.names = model.joints.map((j) => j.name);
+    this.fillGenerators(model.joints.map((_, i) => ({ index: i + 1, label: `generator ${i + 1}` })));
+  }
+
+  // Generator choices, labelled with frequency and dominant joint once modes are computed.
+  fillGenerators(choices) {
+    for (const id of ['sim-generator', 'cmp-generator']) {
+      const select = document.getElementById(id), keep = select.value;
+      select.replaceChildren(...choices.map((c) => new Option(c.label, String(c.index))));
+      if (keep && choices.some((c) => String(c.index) === keep)) select.value = keep;
+    }
+  }
+
+  // The target follows the mode chosen in the player.
+  setTarget(generator, energy_J) {
+    this.el['sim-generator'].value = String(generator);
+    this.el['sim-energy'].value = energy_J.toPrecision(3);
+  }
+
+  fillParameters() {
+    const grid = this.el['controller-params'];
+    grid.replaceChildren(...PARAMETERS[this.el.controller.value].flatMap(([key, text, value]) => {
+      const label = document.createElement('label');
+      const input = document.createElement('input');
+      input.type = 'number';
+      input.step = 'any';
+      input.id = `param-${key}`;
+      input.dataset.field = `controller.${key}`;
+      input.dataset.key = key;
+      input.value = String(value);
+      input.placeholder = 'default';
+      label.htmlFor = input.id;
+      label.textContent = text;
+      return [label, input];
+    }));
+  }
+
+  request() {
+    const type = this.el.controller.value;
+    const controller = { type };
+    for (const input of this.el['controller-params'].querySelectorAll('input')) {
+      if (input.value !== '') controller[input.dataset.key] = Number(input.value);
+    }
+    const target = { generator: Number(this.el['sim-generator'].value), energy: Number(this.el['sim-energy'].value) };
+    if (TARGETED.has(type)) controller.target = target;
+    const start = this.el['sim-initial'].value;
+    const body = {
+      ...this.setup.fields(),
+      initial: start === 'on_generator' ? { on_generator: target.generator, energy: target.energy } : { at: 'equilibrium' },
+      controller,
+      friction: this.el.friction.value,
+      duration: Number(this.el.duration.value),
+      sample_rate: Number(this.el['sample-rate'].value),
+    };
+    if (start === 'startup') body.startup = { target };
+    if (this.el.impacts.checked) {
+      body.impacts = { z: Number(this.el['impact-z'].value), K: Number(this.el['impact-k'].value), d: Number(this.el['impact-d'].value) };
+    }
+    return body;
+  }
+
+  progress(fraction, message) {
+    this.el['sim-progress'].value = fraction;
+    this.el['sim-percent'].textContent = `${Math.round(fraction * 100)} %`;
+    if (message) this.el['sim-message'].textContent = message;
+  }
+
+  plateZ() {
+    return this.el.impacts.checked ? Number(this.el['impact-z'].value) : null;
+  }
+
+  async run() {
+    clearErrors(this.scope, this.el['sim-error']);
+    const body = this.request();
+    this.setPlaying(false);
+    this.frames = emptyFrames();
+    this.result = null;
+    this.setDownloads(null);
+    this.el['sim-metrics'].replaceChildren();
+    this.el['sim-time'].disabled = true;
+    this.el['sim-play'].disabled = true;
+    this.view.clearTrail();
+    this.view.setPlate(this.plateZ(), this.view.palmPosition().toArray());
+    this.onShowing();
+    this.running = true;
+    this.el.run.disabled = true;
+    this.el['run-cancel'].disabled = false;
+    this.progress(0, 'submitting…');
+    try {
+      const { job, result } = await runJob(this.live, 'simulations', body, {
+        onStarted: (id) => { this.job = id; },
+        onProgress: (f, m) => this.progress(f, m),
+        onFrame: (frame) => this.addFrame(frame),
+      });
+      this.finish(job, result);
+    } catch (error) {
+      this.progress(0, 'failed');
+      showError(this.scope, error, this.el['sim-error']);
+    } finally {
+      this.running = false;
+      this.job = null;
+      this.el.run.disabled = false;
+      this.el['run-cancel'].disabled = true;
+    }
+  }
+
+  addFrame(frame) {
+    const f = this.frames;
+    if (f.t.length && frame.t <= f.t.at(-1)) return;
+    f.t.push(frame.t); f.E.push(frame.E); f.E_d.push(frame.E_d); f.q.push(frame.q); f.tcp.push(frame.tcp);
+    this.view.setPose(frame.q);
+    this.view.pushTrail(frame.tcp);
+    this.caption.textContent = `simulation, t = ${frame.t.toFixed(2)} s\nE = ${frame.E.toFixed(3)} J`
+      + `${frame.E_d === null ? '' : `   E_d = ${frame.E_d.toFixed(3)} J`}${frame.F_z > 0 ? `   F_z = ${frame.F_z.toFixed(1)} N` : ''}`;
+    this.dirty = true;
+  }
+
+  finish(job, result) {
+    this.result = result;
+    this.frames = framesOf(result);
+    this.setDownloads(job);
+    const metrics = result.metrics ?? {};
+    this.el['sim-metrics'].replaceChildren(...Object.entries(metrics).flatMap(([key, value]) => {
+      const dt = document.createElement('dt'), dd = document.createElement('dd');
+      dt.textContent = key.replaceAll('_', ' ');
+      dd.textContent = Array.isArray(value) ? value.map((v) => Number(v).toExponential(2)).join(', ')
+        : typeof value === 'number' ? (Math.abs(value) < 1e-2 && value !== 0 ? value.toExponential(2) : value.toFixed(3)) : String(value);
+      return [dt, dd];
+    }));
+    const last = this.frames.t.length - 1;
+    this.el['sim-time'].max = String(last);
+    this.el['sim-time'].disabled = last < 1;
+    this.el['sim-play'].disabled = last < 1;
+    this.showFrame(last);
+    this.progress(1, `${this.frames.t.length} frames, ${result.timing?.realtime_factor ? `${result.timing.realtime_factor.toFixed(0)}x real time` : 'done'}`);
+  }
+
+  setDownloads(job) {
+    for (const [id, csv] of [['download-json', false], ['download-csv', true]]) {
+      const a = this.el[id];
+      a.classList.toggle('disabled', job === null);
+      a.setAttribute('aria-disabled', String(job === null));
+      if (job === null) { a.removeAttribute('href'); continue; }
+      a.href = api.resultUrl(job, csv);
+      a.download = `nnm-simulation-${job}.${csv ? 'csv' : 'json'}`;
+    }
+  }
+
+  setPlaying(playing) {
+    this.playing = playing;
+    this.el['sim-play'].textContent = playing ? 'Pause' : 'Play';
+    if (playing) {
+      if (this.cursor >= this.frames.t.length - 1) this.cursor = 0;
+      this.playTime = this.frames.t[this.cursor] ?? 0;
+    }
+  }
+
+  // Poses the arm at frame `index` of a finished run; the trail shows the palm's path up to it.
+  showFrame(index) {
+    const f = this.frames;
+    if (!f.t.length) return;
+    this.cursor = Math.max(0, Math.min(index, f.t.length - 1));
+    this.el['sim-time'].value = String(this.cursor);
+    this.el['sim-time-value'].textContent = `${f.t[this.cursor].toFixed(2)} s`;
+    this.view.setPose(f.q[this.cursor]);
+    this.view.clearTrail();
+    const from = Math.max(0, this.cursor - 1500);
+    for (let s = from; s <= this.cursor; ++s) this.view.pushTrail(f.tcp[s]);
+    this.caption.textContent = `simulation replay, t = ${f.t[this.cursor].toFixed(2)} s\nE = ${f.E[this.cursor].toFixed(3)} J`;
+    this.dirty = true;
+  }
+
+  // Called every animation frame: plays a finished run back in real time, redraws the plots when new data came.
+  tick(dt_s) {
+    if (this.playing && !this.running) {
+      this.playTime += dt_s;
+      let s = this.cursor;
+      while (s + 1 < this.frames.t.length && this.frames.t[s + 1] <= this.playTime) ++s;
+      if (s !== this.cursor) this.showFrame(s);
+      if (s >= this.frames.t.length - 1) this.setPlaying(false);
+    }
+    if (!this.dirty) return;
+    this.dirty = false;
+    this.plots.update(this.frames, this.names, {
+      plateZ_m: this.plateZ(), cursor: this.running ? null : this.cursor, duration_s: Number(this.el.duration.value) || null });
+  }
+}
