@@ -3,6 +3,9 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { Line2 } from 'three/addons/lines/Line2.js';
+import { LineGeometry } from 'three/addons/lines/LineGeometry.js';
+import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 
 const TRAIL_POINTS = 4000;
 const FLOOR_Z_M = -0.8;
@@ -64,12 +67,15 @@ export class ArmView {
     this.plate.visible = false;
     this.scene.add(this.plate);
 
-    const trailGeometry = new THREE.BufferGeometry();
-    trailGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(TRAIL_POINTS * 3), 3));
-    trailGeometry.setDrawRange(0, 0);
-    this.trail = new THREE.Line(trailGeometry, new THREE.LineBasicMaterial({ color: 0xffb347 }));
-    this.trail.frustumCulled = false;
+    // the palm's trail: a screen-space wide line, rebuilt at most once per rendered frame
+    this.trailPoints = new Float32Array(TRAIL_POINTS * 3);
     this.trailCount = 0;
+    this.trailDirty = false;
+    // drawn over the arm: the palm sits inside the hand, and the path is what the eye should follow
+    this.trail = new Line2(new LineGeometry(), new LineMaterial({ color: 0xffb347, linewidth: 2.5, depthTest: false, transparent: true, opacity: 0.9 }));
+    this.trail.frustumCulled = false;
+    this.trail.renderOrder = 1;
+    this.trail.visible = false;
     this.scene.add(this.trail);
 
     this.palmMarker = new THREE.Mesh(new THREE.SphereGeometry(0.012, 16, 12), new THREE.MeshBasicMaterial({ color: 0xffb347 }));
@@ -166,20 +172,29 @@ export class ArmView {
   }
 
   pushTrail(p_W) {
-    const positions = this.trail.geometry.attributes.position;
     if (this.trailCount === TRAIL_POINTS) {
-      positions.array.copyWithin(0, 3);
+      this.trailPoints.copyWithin(0, 3);
       --this.trailCount;
     }
-    positions.array.set(p_W, this.trailCount * 3);
+    this.trailPoints.set(p_W, this.trailCount * 3);
     ++this.trailCount;
-    positions.needsUpdate = true;
-    this.trail.geometry.setDrawRange(0, this.trailCount);
+    this.trailDirty = true;
   }
 
   clearTrail() {
     this.trailCount = 0;
-    this.trail.geometry.setDrawRange(0, 0);
+    this.trailDirty = true;
+  }
+
+  updateTrail() {
+    if (!this.trailDirty) return;
+    this.trailDirty = false;
+    this.trail.visible = this.trailCount >= 2;
+    if (!this.trail.visible) return;
+    const geometry = new LineGeometry();
+    geometry.setPositions(this.trailPoints.subarray(0, this.trailCount * 3));
+    this.trail.geometry.dispose();
+    this.trail.geometry = geometry;
   }
 
   // The impact plate at height z_m below the palm's rest position, or hidden with null.
@@ -189,6 +204,7 @@ export class ArmView {
   }
 
   render() {
+    this.updateTrail();
     this.controls.update();
     this.renderer.render(this.scene, this.camera);
   }

@@ -67,7 +67,7 @@ export class Plot {
     const plotW = width - PAD.left - PAD.right, plotH = height - PAD.top - PAD.bottom;
     // room above the data for the legend, unless the range is fixed
     const legendH = this.legendLines(plotW).length * 15 + 6;
-    if (!this.yRange && !this.options.equalAspect && this.series.some((s) => s.label)) y1 += (y1 - y0) * legendH / Math.max(plotH - legendH, 1);
+    if (!this.yRange && this.series.some((s) => s.label)) y1 += (y1 - y0) * legendH / Math.max(plotH - legendH, 1);
     if (this.options.equalAspect) {
       // same data units per pixel on both axes, so angles and boxes look as they are
       const scale = Math.max((x1 - x0) / plotW, (y1 - y0) / plotH);
