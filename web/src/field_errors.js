@@ -1,13 +1,18 @@
 // Shows a server error beside the control its `field` names (a JSON path such as sigma_deg, q_eq_deg[2],
 // controller.eps), or in the form's own error line when no control matches; nothing is dropped.
 
-// The control for a JSON path: exact match, then the array's first control (q_eq_deg[2] -> q_eq_deg[0] ...),
-// then the scalar behind an indexed path (sigma_deg[1] -> sigma_deg).
+// The visible control for a JSON path: exact match, then the scalar behind an indexed path (sigma_deg[1] ->
+// sigma_deg), then the first control inside the path (controller.target -> controller.target.generator, q_eq_deg ->
+// q_eq_deg[0]), then the path's first key (initial.energy -> initial).
 function controlFor(scope, field) {
-  const exact = (name) => scope.querySelector(`[data-field="${CSS.escape(name)}"]:not([hidden])`);
   if (!field) return null;
+  const visible = (el) => el.offsetParent !== null;
+  const controls = [...scope.querySelectorAll('[data-field]')].filter(visible);
+  const named = (name) => controls.find((el) => el.dataset.field === name);
   const base = field.replace(/\[\d+\]$/, '');
-  return exact(field) ?? exact(base) ?? exact(`${base}[0]`) ?? exact(field.split('.')[0]);
+  return named(field) ?? named(base)
+    ?? controls.find((el) => el.dataset.field.startsWith(`${field}.`) || el.dataset.field.startsWith(`${field}[`))
+    ?? named(field.split(/[.[]/)[0]);
 }
 
 export function clearErrors(scope, formError) {
@@ -18,8 +23,7 @@ export function clearErrors(scope, formError) {
 
 export function showError(scope, error, formError) {
   const control = controlFor(scope, error.field);
-  const visible = control && control.offsetParent !== null;
-  if (!visible) {
+  if (!control) {
     formError.textContent = `${error.message}${error.field ? ` (${error.field})` : ''}`;
     return;
   }

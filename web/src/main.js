@@ -6,7 +6,7 @@ import { SetupForm } from './setup_form.js';
 import { ArmView } from './arm_view.js';
 import { ModesPanel } from './modes_panel.js';
 import { ModePlots } from './mode_plots.js';
-import { ModePlayer } from './mode_player.js';
+import { ModePlayer, generatorLabel } from './mode_player.js';
 import { SimPanel } from './sim_panel.js';
 import { ComparePanel } from './compare_panel.js';
 import { generatorColor } from './colors.js';
@@ -51,6 +51,16 @@ function showSetupPose() {
   if (preset && !modesResult) view.setPose(preset.q_eq_deg.map((d) => d * DEG));
 }
 
+// The target-generator choices of the Simulate and Compare tabs, labelled with frequency and dominant joint once known.
+function fillGeneratorChoices(result) {
+  const choices = model.joints.map((_, i) => ({ index: i + 1, label: generatorLabel(result, model, i + 1) }));
+  for (const id of ['sim-generator', 'cmp-generator']) {
+    const select = $(id), keep = select.value;
+    select.replaceChildren(...choices.map((c) => new Option(c.label, String(c.index))));
+    if (keep) select.value = keep;
+  }
+}
+
 function selectMode(s) {
   selection = s;
   plots.update(modesResult, selection);
@@ -79,11 +89,7 @@ function showModes(result, final) {
   plots.update(result, selection, { choosePair: final || first });
   modes.summarize(result, model, selection, generatorColor);
   if (final) {
-    sim.fillGenerators(result.generators.map((g) => {
-      const linear = result.linear_modes?.find((m) => m.index === g.index);
-      const joint = linear ? model.joints[linear.dominant_joint]?.name : '';
-      return { index: g.index, label: linear ? `${g.index}: ${linear.frequency_hz.toFixed(2)} Hz, ${joint}` : `generator ${g.index}` };
-    }));
+    fillGeneratorChoices(result);
     if (showing === 'mode') player.select(selection, { fromUser: false });
     selectMode(selection);
   }
@@ -98,6 +104,7 @@ async function loadModel(id) {
   plots.setModel(model);
   modes.setModel(model);
   sim.setModel(model);
+  fillGeneratorChoices(null);
   const failures = await view.setModel(model);
   $('model-error').textContent = failures.length ? `meshes not loaded: ${failures.join('; ')}` : '';
   showSetupPose();

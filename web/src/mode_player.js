@@ -2,6 +2,12 @@
 // speed or slowed; the palm trail shows the whole orbit.
 import { orbitOf, poseAt } from './orbits.js';
 
+// "3: 2.05 Hz, elbow": a generator by its linear frequency and dominant joint (mode numbers alone mean little).
+export function generatorLabel(result, model, index) {
+  const linear = result?.linear_modes?.find((m) => m.index === index);
+  return linear ? `${index}: ${linear.frequency_hz.toFixed(2)} Hz, ${model.joints[linear.dominant_joint]?.name ?? ''}` : `generator ${index}`;
+}
+
 export class ModePlayer {
   constructor({ view, caption, onSelect }) {
     this.view = view;
@@ -39,11 +45,8 @@ export class ModePlayer {
     this.result = result;
     this.model = model;
     const select = this.el['play-generator'];
-    select.replaceChildren(...result.generators.filter((g) => g.points.length).map((g) => {
-      const linear = result.linear_modes?.find((m) => m.index === g.index);
-      const joint = linear ? model.joints[linear.dominant_joint]?.name : null;
-      return new Option(linear ? `${g.index}: ${linear.frequency_hz.toFixed(2)} Hz, ${joint}` : `generator ${g.index}`, String(g.index));
-    }));
+    select.replaceChildren(...result.generators.filter((g) => g.points.length)
+      .map((g) => new Option(generatorLabel(result, model, g.index), String(g.index))));
     select.disabled = select.options.length === 0;
     this.el['play-energy'].disabled = select.disabled;
   }

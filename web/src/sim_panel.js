@@ -60,16 +60,6 @@ export class SimPanel {
 
   setModel(model) {
     this.names = model.joints.map((j) => j.name);
-    this.fillGenerators(model.joints.map((_, i) => ({ index: i + 1, label: `generator ${i + 1}` })));
-  }
-
-  // Generator choices, labelled with frequency and dominant joint once modes are computed.
-  fillGenerators(choices) {
-    for (const id of ['sim-generator', 'cmp-generator']) {
-      const select = document.getElementById(id), keep = select.value;
-      select.replaceChildren(...choices.map((c) => new Option(c.label, String(c.index))));
-      if (keep && choices.some((c) => String(c.index) === keep)) select.value = keep;
-    }
   }
 
   // The target follows the mode chosen in the player.
