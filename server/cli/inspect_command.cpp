@@ -1,0 +1,56 @@
+#include "server/cli/inspect_command.hpp"
+
+#include <iostream>
+#include <numbers>
+
+#include "engine/common/errors.hpp"
+#include "engine/inspect/robot_summary.hpp"
+#include "server/api/inspect_json.hpp"
+#include "server/cli/options.hpp"
+
+namespace nnm::cli {
+namespace {
+
+const CommandSpec kInspect{
+    "inspect",
+    "Prints one JSON object: joints with limits, link masses (after merging fixed links), M(q), g(q), h = C(q,q')q' + "
+    "g(q), the TCP pose, the gravity potential V_g(q) and each elastic element. Radians and SI in the output.",
+    {{"model", "FILE", "model file (JSON next to its URDF)", true},
+     {"q-deg", "a,b,..", "link configuration [deg] (default: all zero)"},
+     {"q", "a,b,..", "link configuration [rad]"},
+     {"qd", "a,b,..", "link velocities [rad/s] (default: zero)"},
+     {"sigma-deg", "s|s1,s2,..", "stiffness preset [deg], one for all joints or one per joint (default: the model's)"}}};
+
+// n values from a list option: one value is repeated for every joint only where `broadcast` is true.
+Eigen::VectorXd joint_vector(const Options& options, const std::string& name, int n, double scale, bool broadcast) {
+  const std::vector<double> values = options.numbers(name);
+  if (broadcast && values.size() == 1) return Eigen::VectorXd::Constant(n, values[0] * scale);
+  if (static_cast<int>(values.size()) != n)
+    throw InputError("--" + name, "needs " + std::to_string(n) + " comma-separated values, got " + std::to_string(values.size()));
+  return scale * Eigen::Map<const Eigen::VectorXd>(values.data(), n);
+}
+
+}  // namespace
+
+int run_inspect_command(const std::vector<std::string>& args) {
+  std::string help;
+  const std::optional<Options> options = parse_options(kInspect, args, help);
+  if (!options) {
+    std::cout << help;
+    return 0;
+  }
+  if (options->has("q-deg") && options->has("q")) throw InputError("--q", "give --q or --q-deg, not both");
+  const Robot robot = load_robot(options->value("model"));
+  const int n = robot.dof();
+  constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n), qd = Eigen::VectorXd::Zero(n);
+  if (options->has("q-deg")) q = joint_vector(*options, "q-deg", n, kRadPerDeg, false);
+  if (options->has("q")) q = joint_vector(*options, "q", n, 1.0, false);
+  if (options->has("qd")) qd = joint_vector(*options, "qd", n, 1.0, false);
+  const Eigen::VectorXd sigma =
+      options->has("sigma-deg") ? joint_vector(*options, "sigma-deg", n, kRadPerDeg, true) : robot.sigma_default_rad;
+  std::cout << api::robot_summary_to_json(robot, summarize_robot(robot, q, qd, sigma)).dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace nnm::cli
