@@ -41,7 +41,7 @@ Eigen::VectorXd FourierReference::derivative(double t_s, int order) const {
 }
 
 FourierReference fit_brake_orbit_reference(double period_s, const Eigen::MatrixXd& q_samples, int max_harmonics,
-                                           double truncation_rad) {
+                                           double relative_truncation) {
   const int n = static_cast<int>(q_samples.rows());
   const int N = static_cast<int>(q_samples.cols()) - 1;
   if (N < 2 || max_harmonics < 0 || !(period_s > 0.0))
@@ -54,8 +54,9 @@ FourierReference fit_brake_orbit_reference(double period_s, const Eigen::MatrixX
     for (int j = 1; j < N; ++j) sum += std::cos(std::numbers::pi * k * j / N) * q_samples.col(j);
     a.col(k) = (2.0 / N) * sum;
   }
+  const double largest = K > 0 ? a.rightCols(K).cwiseAbs().maxCoeff() : 0.0;
   int kept = K;
-  while (kept > 0 && a.col(kept).cwiseAbs().maxCoeff() < truncation_rad) --kept;
+  while (kept > 0 && a.col(kept).cwiseAbs().maxCoeff() <= relative_truncation * largest) --kept;
   FourierReference reference;
   reference.period_s = period_s;
   reference.mean_rad = 0.5 * a.col(0);

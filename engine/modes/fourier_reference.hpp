@@ -22,9 +22,10 @@ struct FourierReference {
 
 // Fits one half period of a brake orbit, q_samples (n x (N + 1)) at t = j T/(2N), j = 0..N, from rest to rest. The orbit
 // is even in t (time reversibility), so the series is a cosine series, whose coefficients come from the discrete cosine
-// transform (spectrally accurate for smooth periodic q). Harmonics whose coefficients all stay below truncation_rad are
-// dropped from the top; at most max_harmonics (< N) are kept.
+// transform (spectrally accurate for smooth periodic q). At most max_harmonics (< N) are kept, and of those the top ones
+// whose coefficients all stay below relative_truncation times the largest harmonic coefficient are dropped (they are
+// at the level of the integration error).
 FourierReference fit_brake_orbit_reference(double period_s, const Eigen::MatrixXd& q_samples, int max_harmonics,
-                                           double truncation_rad = 1e-13);
+                                           double relative_truncation = 1e-10);
 
 }  // namespace nnm

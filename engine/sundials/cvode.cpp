@@ -128,8 +128,8 @@ void Cvode::reset(double t0, ConstVectorRef y0) {
   callbacks_->y->values() = y0;
   last_message_.clear();
   check(CVodeReInit(memory_, t0, callbacks_->y->get()), "CVodeReInit");
-  if (callbacks_->sensitivities)
-    check(CVodeSensReInit(memory_, CV_STAGGERED, callbacks_->sensitivities->get()), "CVodeSensReInit");
+  if (sensitivities_on_) check(CVodeSensToggleOff(memory_), "CVodeSensToggleOff");
+  sensitivities_on_ = false;
 }
 
 void Cvode::set_tolerances(double rtol, ConstVectorRef atol) {
@@ -159,6 +159,7 @@ void Cvode::reset_sensitivities(const Eigen::Ref<const Eigen::MatrixXd>& S0, con
   check(CVodeSensSStolerances(memory_, options.rtol, atol.data()), "CVodeSensSStolerances");
   check(CVodeSetSensErrCon(memory_, options.error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon");
   check(CVodeSensReInit(memory_, CV_STAGGERED, c.sensitivities->get()), "CVodeSensReInit");
+  sensitivities_on_ = true;
 }
 
 void Cvode::set_roots(int count, RootFunctions g, const std::vector<int>& directions) {
@@ -171,8 +172,9 @@ void Cvode::set_roots(int count, RootFunctions g, const std::vector<int>& direct
   }
 }
 
-Cvode::Stop Cvode::advance_to(double t_out, bool exact_stop) {
-  if (exact_stop) check(CVodeSetStopTime(memory_, t_out), "CVodeSetStopTime");
+void Cvode::set_stop_time(double t_stop) { check(CVodeSetStopTime(memory_, t_stop), "CVodeSetStopTime"); }
+
+Cvode::Stop Cvode::advance_to(double t_out) {
   realtype t_reached = t_;
   const int flag = CVode(memory_, t_out, callbacks_->y->get(), &t_reached, CV_NORMAL);
   check(flag, "CVode");
@@ -182,6 +184,7 @@ Cvode::Stop Cvode::advance_to(double t_out, bool exact_stop) {
 }
 
 void Cvode::sensitivities(Eigen::Ref<Eigen::MatrixXd> S) const {
+  if (!sensitivities_on_) throw CvodeError("Cvode::sensitivities: sensitivities are off");
   realtype t = t_;
   check(CVodeGetSens(memory_, &t, callbacks_->sensitivities->get()), "CVodeGetSens");
   callbacks_->sensitivities->copy_to(S);

@@ -53,25 +53,30 @@ class Cvode {
   Cvode(const Cvode&) = delete;
   Cvode& operator=(const Cvode&) = delete;
 
-  // Restarts at (t0, y0); sensitivities, when enabled, restart at S0 (reset_sensitivities) or keep their last S0.
+  // Restarts at (t0, y0) with sensitivities off; reset_sensitivities() then turns them on for this run.
   void reset(double t0, ConstVectorRef y0);
   // New tolerances for the next reset (e.g. absolute ones scaled to an amplitude).
   void set_tolerances(double rtol, ConstVectorRef atol);
-  // Turns sensitivities on, starting at S0 (n x count) at the last reset time.
+  // Sets up count = S0.cols() sensitivities and turns them on, starting at S0 (n x count) at the last reset time.
   void enable_sensitivities(SensitivityRhs rhs, const Eigen::Ref<const Eigen::MatrixXd>& S0,
                             const CvodeSensitivityOptions& options);
+  // Turns the sensitivities set up by enable_sensitivities on again, starting at S0 at the last reset time.
   void reset_sensitivities(const Eigen::Ref<const Eigen::MatrixXd>& S0, const CvodeSensitivityOptions& options);
   // count root functions g(t, y); direction per function: +1 rising only, -1 falling only, 0 both (empty: all 0).
   void set_roots(int count, RootFunctions g, const std::vector<int>& directions = {});
 
+  // Forbids stepping past t_stop (CVODES tstop) until the next reset or call; without it CVODES may step beyond an
+  // output time and interpolate back.
+  void set_stop_time(double t_stop);
   enum class Stop { reached, root };
-  // Integrates towards t_out; exact_stop forbids stepping past t_out (CVODES tstop). Stops early at a root.
-  Stop advance_to(double t_out, bool exact_stop = true);
+  // Integrates to t_out (interpolated when a step passed it), or to the first root before it.
+  Stop advance_to(double t_out);
 
   double time() const { return t_; }
   const Eigen::VectorXd& state() const { return y_; }
-  // S at time().
+  // S at time() (sensitivities must be on).
   void sensitivities(Eigen::Ref<Eigen::MatrixXd> S) const;
+  bool sensitivities_on() const { return sensitivities_on_; }
   // d^k y / dt^k at t within the last step (dense output).
   void interpolate(double t, int k, VectorRef out) const;
   // Per root function: +1 / -1 when it crossed rising / falling at the last Stop::root, else 0.
@@ -89,6 +94,7 @@ class Cvode {
   SUNContext context_;
   std::unique_ptr<Callbacks> callbacks_;
   double t_ = 0.0;
+  bool sensitivities_on_ = false;
   Eigen::VectorXd y_;
   std::string last_message_;
 };

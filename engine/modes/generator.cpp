@@ -1,0 +1,441 @@
+#include "engine/modes/generator.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "engine/modes/brake_orbit_shooter.hpp"
+
+namespace nnm {
+
+std::vector<std::complex<double>> brake_orbit_floquet_multipliers(const Eigen::MatrixXd& half_period_flow_jacobian) {
+  const Eigen::MatrixXd& A = half_period_flow_jacobian;
+  const Eigen::Index n = A.rows() / 2;
+  Eigen::VectorXd r = Eigen::VectorXd::Ones(2 * n);
+  r.tail(n).setConstant(-1.0);
+  const Eigen::MatrixXd monodromy = r.asDiagonal() * A.partialPivLu().inverse() * r.asDiagonal() * A;
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(monodromy, false);
+  std::vector<std::complex<double>> mu(eig.eigenvalues().begin(), eig.eigenvalues().end());
+  std::sort(mu.begin(), mu.end(), [](const std::complex<double>& a, const std::complex<double>& b) {
+    if (std::abs(std::abs(a) - std::abs(b)) > 1e-12) return std::abs(a) > std::abs(b);
+    return std::arg(a) > std::arg(b);
+  });
+  return mu;
+}
+
+bool floquet_stable(const std::vector<std::complex<double>>& multipliers) {
+  std::vector<std::complex<double>> mu = multipliers;
+  for (int trivial = 0; trivial < 2 && !mu.empty(); ++trivial)
+    mu.erase(std::min_element(mu.begin(), mu.end(), [](const auto& a, const auto& b) {
+      return std::abs(a - 1.0) < std::abs(b - 1.0);
+    }));
+  return std::all_of(mu.begin(), mu.end(), [](const auto& m) { return std::abs(m) <= 1.0 + 1e-6; });
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+// A converged brake orbit in the continuation unknowns zeta = (q0 - q_eq, omega_k tau).
+struct Corrected {
+  Eigen::VectorXd zeta;
+  BrakeOrbitShot shot;
+  Eigen::MatrixXd jacobian;   // dr/dzeta, n x (n + 1)
+  int shots = 0;
+};
+
+// How far an orbit is past each event (<= 0: not past it).
+struct EventValues {
+  double energy = -kInf;      // (E - E_max) / E_max
+  double joint = -kInf;       // worst joint-limit excess [rad]
+  double deflection = -kInf;  // worst deflection-bound excess [rad]
+  int joint_index = -1, deflection_index = -1;
+};
+
+enum class Event { energy, joint, deflection };
+
+// A converged orbit as a generator point, with its event values.
+struct Candidate {
+  GeneratorPoint point;
+  EventValues events;
+};
+
+class GeneratorTracer {
+ public:
+  GeneratorTracer(ConservativeSystem& system, const GeneratorSetup& setup,
+                  const std::function<void(const GeneratorPoint&)>& on_point, const std::atomic<bool>* cancel)
+      : system_(system),
+        setup_(setup),
+        options_(setup.options),
+        on_point_(on_point),
+        cancel_(cancel),
+        n_(system.dof()),
+        omega_(setup.mode.omega_rad_s),
+        shooter_(system, setup.q_eq_rad, setup.options.rtol) {}
+
+  GeneratorResult run();
+
+ private:
+  bool cancelled() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
+  std::optional<Corrected> correct(const Eigen::VectorXd& zeta_predicted, const Eigen::VectorXd& tangent,
+                                   const Eigen::MatrixXd& jacobian_guess);
+  Eigen::VectorXd tangent(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& previous) const;
+  double branch_test(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& t) const;
+  Candidate make_candidate(const Corrected& c);
+  std::string joint_name(int i) const;
+  void accept(GeneratorPoint point);
+  // Lands on the first event crossed between the current point (step 0) and step h: returns the final candidate.
+  std::optional<Candidate> land_on_event(Event event, const Eigen::VectorXd& zeta, const Eigen::VectorXd& t, double h,
+                                         const EventValues& at_start, const Eigen::MatrixXd& jacobian,
+                                         Candidate beyond);
+  static double value_of(Event event, const EventValues& v) {
+    return event == Event::energy ? v.energy : event == Event::joint ? v.joint : v.deflection;
+  }
+  void stop_for(Event event, const GeneratorPoint& p, const EventValues& v);
+
+  ConservativeSystem& system_;
+  const GeneratorSetup& setup_;
+  const ContinuationOptions& options_;
+  const std::function<void(const GeneratorPoint&)>& on_point_;
+  const std::atomic<bool>* cancel_;
+  int n_;
+  double omega_;
+  BrakeOrbitShooter shooter_;
+  GeneratorResult result_;
+};
+
+std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_predicted, const Eigen::VectorXd& t,
+                                                  const Eigen::MatrixXd& jacobian_guess) {
+  // Newton on [r(zeta); t^T (zeta - zeta_predicted)] = 0. With a guess (the last point's Jacobian) the first iterations
+  // are chord steps on plain integrations; sensitivities are integrated once convergence is near, so the point returned
+  // always carries its exact Jacobian and flow Jacobian.
+  const int n = n_;
+  const int intervals = 2 * (setup_.orbit_samples - 1);
+  Corrected c;
+  c.zeta = zeta_predicted;
+  c.jacobian = jacobian_guess.size() > 0 ? jacobian_guess : Eigen::MatrixXd::Zero(n, n + 1);
+  bool exact_next = jacobian_guess.size() == 0;
+  double previous_residual = kInf;
+  for (int iteration = 0; iteration < options_.max_newton_iterations + 2; ++iteration) {
+    if (cancelled()) return std::nullopt;
+    const double tau = c.zeta(n) / omega_;
+    if (!(tau > 0.0) || !c.zeta.allFinite()) return std::nullopt;
+    const bool exact = exact_next;
+    try {
+      c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, intervals, exact);
+    } catch (const CvodeError&) {
+      return std::nullopt;  // the caller halves the step
+    }
+    ++c.shots;
+    if (exact) c.jacobian.leftCols(n) = c.shot.flow_jacobian.bottomLeftCorner(n, n);
+    c.jacobian.col(n) = c.shot.a_end_rad_s2 / omega_;  // dr/dtau is exact on every shot
+    const double residual = c.shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
+    if (residual < options_.residual_tol_rad_s) {
+      if (exact) return c;
+      exact_next = true;  // same zeta again, now with sensitivities
+      continue;
+    }
+    const double rate = residual / previous_residual;
+    if (rate > 2.0 || (exact && iteration >= options_.max_newton_iterations)) return std::nullopt;  // diverging
+    // Chord steps converge linearly: switch to exact Newton when they are slow or about to converge.
+    exact_next = exact || rate > 0.5 || std::min(rate, 0.1) * residual < options_.residual_tol_rad_s;
+    previous_residual = residual;
+    Eigen::MatrixXd augmented(n + 1, n + 1);
+    augmented.topRows(n) = c.jacobian;
+    augmented.row(n) = t.transpose();
+    Eigen::VectorXd rhs(n + 1);
+    rhs.head(n) = -c.shot.v_end_rad_s;
+    rhs(n) = -t.dot(c.zeta - zeta_predicted);
+    c.zeta += augmented.partialPivLu().solve(rhs);
+  }
+  return std::nullopt;
+}
+
+Eigen::VectorXd GeneratorTracer::tangent(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& previous) const {
+  // Null vector of J with t_prev^T t = 1, so the sign follows the branch.
+  const int n = n_;
+  Eigen::MatrixXd augmented(n + 1, n + 1);
+  augmented.topRows(n) = jacobian;
+  augmented.row(n) = previous.transpose();
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
+  e(n) = 1.0;
+  return augmented.partialPivLu().solve(e).normalized();
+}
+
+double GeneratorTracer::branch_test(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& t) const {
+  // det [J; t^T] changes sign at a simple branch point, not at a fold.
+  const int n = n_;
+  Eigen::MatrixXd augmented(n + 1, n + 1);
+  augmented.topRows(n) = jacobian;
+  augmented.row(n) = t.transpose();
+  return augmented.partialPivLu().determinant();
+}
+
+Candidate GeneratorTracer::make_candidate(const Corrected& c) {
+  const int n = n_;
+  const BrakeOrbitShot& shot = c.shot;
+  const int samples = static_cast<int>(shot.t_s.size());  // 2 (orbit_samples - 1) + 1
+  Candidate candidate;
+  GeneratorPoint& p = candidate.point;
+  EventValues& ev = candidate.events;
+  p.q_plus_rad = shot.q_rad.col(0);
+  p.q_minus_rad = shot.q_end_rad;
+  const double tau = c.zeta(n) / omega_;
+  p.period_s = 2.0 * tau;
+  p.frequency_hz = 1.0 / p.period_s;
+  const double V0 = system_.potential(p.q_plus_rad);
+  p.energy_J = V0 - setup_.potential_eq_J;
+  p.residual_rad_s = shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
+  p.floquet = brake_orbit_floquet_multipliers(shot.flow_jacobian);
+  p.stable = floquet_stable(p.floquet);
+  ev.energy = (p.energy_J - setup_.max_energy_J) / setup_.max_energy_J;
+
+  // Along the orbit (all samples): energy drift, deflections, limits.
+  const OrbitBounds& b = setup_.bounds;
+  const bool has_limits = b.q_lower_rad.size() == n, has_deflection = b.theta0_rad.size() == n;
+  p.max_deflection_rad = Eigen::VectorXd::Zero(has_deflection ? n : 0);
+  for (int j = 0; j < samples; ++j) {
+    const auto q = shot.q_rad.col(j);
+    const double E = system_.energy(q, shot.v_rad_s.col(j)) - V0;  // relative to E(0) = V(q+)
+    p.energy_drift = std::max(p.energy_drift, std::abs(E) / std::max(p.energy_J, 1e-300));
+    for (int i = 0; i < n; ++i) {
+      if (has_limits) {
+        const double excess = std::max(q(i) - b.q_upper_rad(i), b.q_lower_rad(i) - q(i));
+        if (excess > ev.joint) ev.joint = excess, ev.joint_index = i;
+      }
+      if (has_deflection) {
+        const double phi = b.theta0_rad(i) - q(i);
+        p.max_deflection_rad(i) = std::max(p.max_deflection_rad(i), std::abs(phi));
+        const double excess = std::max(phi - b.phi_upper_rad(i), b.phi_lower_rad(i) - phi);
+        if (excess > ev.deflection) ev.deflection = excess, ev.deflection_index = i;
+      }
+    }
+  }
+  p.within_limits = !(ev.joint > 0.0);
+  p.within_deflection_bounds = !(ev.deflection > 0.0);
+
+  // Kept samples: every other one; the fit uses them and its error is measured on the others.
+  const int kept = setup_.orbit_samples;
+  p.orbit.t_s.resize(kept);
+  p.orbit.q_rad.resize(n, kept);
+  p.orbit.qd_rad_s.resize(n, kept);
+  for (int j = 0; j < kept; ++j) {
+    p.orbit.t_s(j) = shot.t_s(2 * j);
+    p.orbit.q_rad.col(j) = shot.q_rad.col(2 * j);
+    p.orbit.qd_rad_s.col(j) = shot.v_rad_s.col(2 * j);
+  }
+  if (system_.tcp_position(p.q_plus_rad)) {
+    p.orbit.p_WTcp_m.resize(3, kept);
+    for (int j = 0; j < kept; ++j) p.orbit.p_WTcp_m.col(j) = *system_.tcp_position(p.orbit.q_rad.col(j));
+  } else {
+    p.orbit.p_WTcp_m.resize(3, 0);
+  }
+  p.fourier = fit_brake_orbit_reference(p.period_s, p.orbit.q_rad, kept - 2);
+  for (int j = 1; j < samples; j += 2)
+    p.fourier_fit_error_rad = std::max(
+        p.fourier_fit_error_rad, (p.fourier.derivative(shot.t_s(j), 0) - shot.q_rad.col(j)).lpNorm<Eigen::Infinity>());
+  return candidate;
+}
+
+std::string GeneratorTracer::joint_name(int i) const {
+  if (i >= 0 && i < static_cast<int>(setup_.bounds.joint_names.size())) return "'" + setup_.bounds.joint_names[i] + "'";
+  return std::to_string(i);
+}
+
+void GeneratorTracer::accept(GeneratorPoint point) {
+  result_.points.push_back(std::move(point));
+  if (on_point_) on_point_(result_.points.back());
+}
+
+void GeneratorTracer::stop_for(Event event, const GeneratorPoint& p, const EventValues& v) {
+  std::ostringstream detail;
+  detail.precision(4);
+  if (event == Event::energy) {
+    result_.stop_reason = StopReason::energy_limit;
+    detail << "energy limit " << setup_.max_energy_J << " J reached";
+  } else if (event == Event::joint) {
+    result_.stop_reason = StopReason::joint_limit;
+    detail << "joint " << joint_name(v.joint_index) << " crosses its limit at E = " << p.energy_J << " J";
+  } else {
+    result_.stop_reason = StopReason::deflection_bound;
+    const int i = v.deflection_index;
+    detail << "deflection of joint " << joint_name(i) << " crosses its bound "
+           << std::max(-setup_.bounds.phi_lower_rad(i), setup_.bounds.phi_upper_rad(i)) * kDegPerRad
+           << " deg at E = " << p.energy_J << " J";
+  }
+  result_.stop_detail = detail.str();
+}
+
+std::optional<Candidate> GeneratorTracer::land_on_event(Event event, const Eigen::VectorXd& zeta,
+                                                        const Eigen::VectorXd& t, double h,
+                                                        const EventValues& at_start,
+                                                        const Eigen::MatrixXd& jacobian, Candidate beyond) {
+  // Regula falsi (Illinois) on g(step) between the current point (g < 0) and the crossing step (g > 0). The energy
+  // limit keeps the last point at or below it, limits and bounds keep the first point beyond them.
+  double lo = 0.0, g_lo = value_of(event, at_start), hi = h, g_hi = value_of(event, beyond.events);
+  const double tolerance = event == Event::energy ? 1e-3 : 1e-4;
+  std::optional<Candidate> inside;
+  int same_side = 0;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    if (event == Event::energy ? (inside && g_lo > -tolerance) : (g_hi < tolerance)) break;
+    double step = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+    if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);
+    const std::optional<Corrected> c = correct(zeta + step * t, t, jacobian);
+    if (!c) {
+      if (cancelled()) return std::nullopt;
+      hi = step;  // treat a failed correction like a crossing: search closer to the current point
+      continue;
+    }
+    Candidate candidate = make_candidate(*c);
+    const double g = value_of(event, candidate.events);
+    if (g > 0.0) {
+      hi = step, g_hi = g, beyond = std::move(candidate);
+      if (++same_side >= 2) g_lo *= 0.5;
+    } else {
+      lo = step, g_lo = g, inside = std::move(candidate);
+      same_side = 0;
+    }
+  }
+  if (event == Event::energy) return inside;
+  return beyond;
+}
+
+GeneratorResult GeneratorTracer::run() {
+  const int n = n_;
+  result_.index = setup_.mode.index;
+  const Eigen::VectorXd& v = setup_.mode.shape;
+  // Seed (physics.md 2): q0 = q_eq + s v_k with E = 1/2 s^2 omega^2 v^T M0 v = seed_energy (v is M0-normalized).
+  const double s = std::sqrt(2.0 * options_.seed_energy_J) / omega_;
+  Eigen::VectorXd zeta(n + 1);
+  zeta.head(n) = s * v;
+  zeta(n) = std::numbers::pi;
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(n + 1);
+  t.head(n) = v.normalized();
+  std::optional<Corrected> c = correct(zeta, t, Eigen::MatrixXd());
+  if (!c) {
+    result_.stop_reason = cancelled() ? StopReason::cancelled : StopReason::min_step;
+    result_.stop_detail = cancelled() ? "cancelled" : "the seed orbit near the linear mode did not converge";
+    return result_;
+  }
+  zeta = c->zeta;
+  Eigen::MatrixXd jacobian = c->jacobian;
+  t = tangent(jacobian, t);
+  double test = branch_test(c->jacobian, t);
+  Candidate first = make_candidate(*c);
+  EventValues current_events = first.events;
+  accept(std::move(first.point));
+  if (current_events.energy > 0.0 || current_events.joint > 0.0 || current_events.deflection > 0.0) {
+    const EventValues& ev = current_events;
+    const Event e = ev.joint > 0.0 ? Event::joint : ev.deflection > 0.0 ? Event::deflection : Event::energy;
+    stop_for(e, result_.points.back(), ev);
+    return result_;
+  }
+  double h = options_.max_relative_step * zeta.head(n).norm();
+  while (true) {
+    if (static_cast<int>(result_.points.size()) >= setup_.max_points) {
+      result_.stop_reason = StopReason::point_budget;
+      result_.stop_detail = "point budget of " + std::to_string(setup_.max_points) + " spent";
+      break;
+    }
+    if (cancelled()) {
+      result_.stop_reason = StopReason::cancelled;
+      result_.stop_detail = "cancelled";
+      break;
+    }
+    h = std::min({h, options_.max_step_rad, options_.max_relative_step * zeta.head(n).norm()});
+    if (h < options_.min_step_rad) {
+      result_.stop_reason = StopReason::min_step;
+      std::ostringstream detail;
+      detail.precision(4);
+      detail << "step below " << options_.min_step_rad << " rad at E = " << result_.points.back().energy_J << " J";
+      result_.stop_detail = detail.str();
+      break;
+    }
+    const Eigen::VectorXd predicted = zeta + h * t;
+    c = correct(predicted, t, jacobian);
+    if (!c) {
+      h *= 0.5;
+      continue;
+    }
+    // Branch-jump guard: the tangent may not turn sharply, the period and the far turning point may not jump.
+    const Eigen::VectorXd t_new = tangent(c->jacobian, t);
+    const double turn_deg = std::acos(std::clamp(t_new.dot(t), -1.0, 1.0)) * kDegPerRad;
+    const double period_jump = std::abs(c->zeta(n) - predicted(n)) / zeta(n);
+    const double q_plus_change = (c->zeta.head(n) - zeta.head(n)).norm();
+    const double q_minus_change = (c->shot.q_end_rad - result_.points.back().q_minus_rad).norm();
+    if (turn_deg > options_.max_turn_deg || period_jump > options_.max_period_jump ||
+        q_minus_change > 5.0 * q_plus_change + 1e-9) {
+      h *= 0.5;
+      continue;
+    }
+    Candidate candidate = make_candidate(*c);
+    const EventValues ev = candidate.events;
+    // The first event crossed along the step, by linear interpolation of each event value.
+    std::optional<Event> crossed;
+    double first_fraction = kInf;
+    for (Event e : {Event::energy, Event::joint, Event::deflection}) {
+      const double g1 = value_of(e, ev), g0 = value_of(e, current_events);
+      if (g1 > 0.0) {
+        const double fraction = std::isfinite(g0) ? g0 / (g0 - g1) : 0.0;
+        if (fraction < first_fraction) first_fraction = fraction, crossed = e;
+      }
+    }
+    if (crossed) {
+      std::optional<Candidate> last =
+          land_on_event(*crossed, zeta, t, h, current_events, jacobian, std::move(candidate));
+      if (cancelled()) {
+        result_.stop_reason = StopReason::cancelled;
+        result_.stop_detail = "cancelled";
+        break;
+      }
+      if (last) {
+        stop_for(*crossed, last->point, last->events);
+        accept(std::move(last->point));
+      } else {
+        stop_for(*crossed, result_.points.back(), current_events);
+      }
+      break;
+    }
+    const double test_new = branch_test(c->jacobian, t_new);
+    GeneratorPoint& p = candidate.point;
+    p.branch_point = (test_new > 0.0) != (test > 0.0);
+    const bool stop_here = p.branch_point && options_.stop_at_branch_point;
+    if (stop_here) {
+      std::ostringstream detail;
+      detail.precision(4);
+      detail << "branch point between E = " << result_.points.back().energy_J << " J and " << p.energy_J << " J";
+      result_.stop_reason = StopReason::branch_point;
+      result_.stop_detail = detail.str();
+    }
+    accept(std::move(p));
+    if (stop_here) break;
+    // Adaptive step from the corrector's effort (integrations, chord and Newton).
+    if (c->shots <= options_.target_newton_iterations)
+      h *= 1.6;
+    else if (c->shots > options_.target_newton_iterations + 2)
+      h *= 0.6;
+    zeta = c->zeta;
+    jacobian = c->jacobian;
+    t = t_new;
+    test = test_new;
+    current_events = ev;
+  }
+  return result_;
+}
+
+}  // namespace
+
+GeneratorResult trace_generator(ConservativeSystem& system, const GeneratorSetup& setup,
+                                const std::function<void(const GeneratorPoint&)>& on_point,
+                                const std::atomic<bool>* cancel) {
+  GeneratorTracer tracer(system, setup, on_point, cancel);
+  return tracer.run();
+}
+
+}  // namespace nnm
