@@ -100,6 +100,8 @@ async function loadModel(id) {
   modesResult = null;
   selection = null;
   userChose = false;
+  player.clear();
+  view.clearTrail();
   setup.setModel(model);
   plots.setModel(model);
   modes.setModel(model);

@@ -41,6 +41,17 @@ export class ModePlayer {
     this.el['play-toggle'].setAttribute('aria-pressed', String(playing));
   }
 
+  // Nothing to replay (a new model): the arm keeps whatever pose it is given.
+  clear() {
+    this.result = null;
+    this.selection = null;
+    this.orbit = null;
+    this.el['play-generator'].replaceChildren();
+    this.el['play-generator'].disabled = true;
+    this.el['play-energy'].disabled = true;
+    this.el['play-energy-value'].textContent = '–';
+  }
+
   setResult(result, model) {
     this.result = result;
     this.model = model;

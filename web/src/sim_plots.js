@@ -16,6 +16,12 @@ export function restPoints(tcp, plateZ_m = null) {
   return out;
 }
 
+// Unbiased standard deviation (study 4.15 is its square).
+function std(values) {
+  const mean = values.reduce((a, b) => a + b, 0) / values.length;
+  return Math.sqrt(values.reduce((a, v) => a + (v - mean) ** 2, 0) / (values.length - 1));
+}
+
 export class SimPlots {
   constructor() {
     this.energy = new Plot(document.getElementById('plot-energy'),
@@ -38,8 +44,8 @@ export class SimPlots {
     this.joints.set([...names.map((name, i) => ({ type: 'line', x: frames.t, y: frames.q.map((q) => q[i] * DEG),
       color: JOINT_COLORS[i % JOINT_COLORS.length], width: 1.2, label: name })), ...marker], { xRange });
     const rest = restPoints(frames.tcp, plateZ_m);
-    this.palm.set([{ type: 'scatter', x: rest.map((p) => p[0] * 1000), y: rest.map((p) => p[1] * 1000), color: '#5fd38d',
-      radius: 3, label: `${rest.length} rest points` }]);
-    return rest;
+    const x = rest.map((p) => p[0] * 1000), y = rest.map((p) => p[1] * 1000);
+    const spread = rest.length > 1 ? `, std x ${std(x).toFixed(2)} mm, y ${std(y).toFixed(2)} mm` : '';
+    this.palm.set([{ type: 'scatter', x, y, color: '#5fd38d', radius: 3, label: `${rest.length} rest points${spread}` }]);
   }
 }
