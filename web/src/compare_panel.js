@@ -11,16 +11,12 @@ const COLUMNS = [
 ];
 const NAMES = { energy_pumping: 'Energy Pumping', esp_tracking: 'ESP tracking', non_modal: 'non-modal baseline' };
 
-// A cell's value as one number: variances are summed over x and y, errors taken by magnitude.
-const scalar = (v) => (Array.isArray(v) ? v.reduce((a, b) => a + b, 0) : Math.abs(Number(v)));
+// A cell's value as one number (variances summed over x and y, errors by magnitude); null where undefined.
+const scalar = (v) => {
+  if (Array.isArray(v)) return v.some((x) => x === null) ? null : v.reduce((a, b) => a + b, 0);
+  return v === null || v === undefined ? null : Math.abs(Number(v));
+};
 const format = (v) => (v === 0 ? '0' : v < 1e-2 || v >= 1e4 ? v.toExponential(2) : v.toFixed(3));
-
-// The rows of an `nnm compare --out` result: [{controller, ...metrics}].
-function rowsOf(result) {
-  if (Array.isArray(result.rows)) return result.rows;
-  return Object.entries(result.controllers ?? result).filter(([, v]) => v && typeof v === 'object' && !Array.isArray(v))
-    .map(([controller, v]) => ({ controller, ...(v.metrics ?? v) }));
-}
 
 export class ComparePanel {
   constructor({ live, setup }) {
@@ -51,7 +47,7 @@ export class ComparePanel {
     this.progress(0, 'submitting…');
     try {
       const { result } = await runJob(this.live, 'comparisons', body, { onProgress: (f, m) => this.progress(f, m) });
-      this.table(rowsOf(result));
+      this.table(result.rows); // nnm compare --out: one row of metrics per controller
       this.progress(1, 'done');
     } catch (error) {
       this.progress(0, 'failed');
@@ -63,16 +59,16 @@ export class ComparePanel {
 
   table(rows) {
     const columns = COLUMNS.filter(([key]) => rows.some((r) => r[key] !== undefined));
-    const max = columns.map(([key]) => Math.max(...rows.map((r) => scalar(r[key] ?? 0)), 1e-300));
-    const min = columns.map(([key]) => Math.min(...rows.map((r) => scalar(r[key] ?? Infinity))));
+    const values = columns.map(([key]) => rows.map((r) => scalar(r[key])).filter((v) => v !== null));
+    const max = values.map((v) => Math.max(...v, 1e-300)), min = values.map((v) => Math.min(...v));
     const table = document.createElement('table');
     table.innerHTML = `<thead><tr><th>controller</th>${columns.map(([, text]) => `<th>${text}</th>`).join('')}</tr></thead>`;
     const body = document.createElement('tbody');
     for (const row of rows) {
       const tr = document.createElement('tr');
       tr.innerHTML = `<td>${NAMES[row.controller] ?? row.controller}</td>` + columns.map(([key], c) => {
-        if (row[key] === undefined) return '<td>–</td>';
         const v = scalar(row[key]);
+        if (v === null) return '<td>–</td>';
         return `<td class="bar-cell"><div class="bar${v === min[c] ? ' best' : ''}" style="width:${(100 * v / max[c]).toFixed(1)}%"></div>`
           + `<span>${format(v)}</span></td>`;
       }).join('');

@@ -10,7 +10,7 @@ const DEG = 180 / Math.PI;
 // The link deflection bounds theta_0 -+ phi_max per joint (physics.md 1.1), or null when the result lacks them.
 export function deflectionBox(result) {
   const eq = result?.equilibrium;
-  const phi = eq?.phi_max ?? eq?.deflection_bound;
+  const phi = eq?.deflection_bound;
   if (!eq?.theta || !phi) return null;
   return eq.theta.map((theta, i) => [theta - phi[i], theta + phi[i]]);
 }

@@ -12,19 +12,12 @@ export function fullOrbit(half, period) {
   return { period, t, q, dq };
 }
 
-// Samples as N rows of n values, whether stored as N x n or n x N.
-function rows(matrix, N) {
-  if (matrix.length === N) return matrix;
-  return Array.from({ length: N }, (_, s) => matrix.map((row) => row[s]));
-}
-
-// The orbit of generator point `index` (its `orbit`: {t, q, qd} over half a period), or null without samples.
+// The orbit of generator point `index` (the result's `orbits[index]`: {t, q, qd} over half a period, one row per
+// sample), or null while the result has no samples for it (points streamed during the computation come without).
 export function orbitOf(generator, index) {
-  const point = generator?.points[index];
-  const half = point?.orbit;
-  if (!half?.t?.length) return null;
-  const N = half.t.length;
-  return fullOrbit({ t: half.t, q: rows(half.q, N), dq: rows(half.qd, N) }, point.period);
+  const half = generator?.orbits?.[index], point = generator?.points[index];
+  if (!half?.t?.length || !point) return null;
+  return fullOrbit({ t: half.t, q: half.q, dq: half.qd }, point.period);
 }
 
 // q at time t (looped over the period), linear between samples.

@@ -14,17 +14,17 @@ const PARAMETERS = {
   esp_tracking: [['K_theta', 'K_theta [N m/rad]', ''], ['D_theta', 'D_theta [N m s/rad]', ''], ['D', 'link D [N m s/rad]', '']],
   non_modal: [],
 };
-const TARGETED = new Set(['link_damping_regulation', 'energy_pumping', 'esp_tracking', 'non_modal']);
 
 function emptyFrames() {
   return { t: [], E: [], E_d: [], q: [], tcp: [] };
 }
 
-// The result's frames as columns, whether stored as an array of frame objects or as columns already.
-function framesOf(result) {
-  const f = result.frames;
-  if (!Array.isArray(f)) return { t: f.t, E: f.E, E_d: f.E_d ?? f.t.map(() => null), q: f.q, tcp: f.tcp };
-  return { t: f.map((x) => x.t), E: f.map((x) => x.E), E_d: f.map((x) => x.E_d ?? null), q: f.map((x) => x.q), tcp: f.map((x) => x.tcp) };
+// A metric for the table: numbers to 3 significant figures, null (not defined for this run) as a dash.
+function formatMetric(value) {
+  if (Array.isArray(value)) return value.map(formatMetric).join(', ');
+  if (value === null || value === undefined) return '–';
+  if (typeof value !== 'number') return String(value);
+  return value !== 0 && (Math.abs(value) < 1e-2 || Math.abs(value) >= 1e4) ? value.toExponential(2) : value.toPrecision(3);
 }
 
 export class SimPanel {
@@ -42,6 +42,7 @@ export class SimPanel {
       'download-json', 'download-csv'].map((id) => [id, document.getElementById(id)]));
     this.names = [];
     this.frames = emptyFrames();
+    this.palmMarks = null; // palm positions at the engine's rest points, once a run is finished
     this.job = null;
     this.running = false;
     this.playing = false;
@@ -92,8 +93,9 @@ export class SimPanel {
     for (const input of this.el['controller-params'].querySelectorAll('input')) {
       if (input.value !== '') controller[input.dataset.key] = Number(input.value);
     }
+    // free release and the PD hold need no target; given, it feeds the distance-to-mode metric
     const target = { generator: Number(this.el['sim-generator'].value), energy: Number(this.el['sim-energy'].value) };
-    if (TARGETED.has(type)) controller.target = target;
+    controller.target = target;
     const start = this.el['sim-initial'].value;
     const body = {
       ...this.setup.fields(),
@@ -125,6 +127,7 @@ export class SimPanel {
     const body = this.request();
     this.setPlaying(false);
     this.frames = emptyFrames();
+    this.palmMarks = null;
     this.result = null;
     this.setDownloads(null);
     this.el['sim-metrics'].replaceChildren();
@@ -168,14 +171,17 @@ export class SimPanel {
 
   finish(job, result) {
     this.result = result;
-    this.frames = framesOf(result);
+    const f = result.frames;
+    this.frames = { t: f.t, E: f.E, E_d: f.E_d, q: f.q, tcp: f.tcp };
+    // the engine's own rest points (root finding) replace the ones guessed from the stream
+    const kind = this.plateZ() === null ? 'rest_plus' : 'plate_crossing';
+    this.palmMarks = (result.palm_marks ?? []).filter((m) => m.kind === kind).map((m) => m.tcp);
     this.setDownloads(job);
     const metrics = result.metrics ?? {};
     this.el['sim-metrics'].replaceChildren(...Object.entries(metrics).flatMap(([key, value]) => {
       const dt = document.createElement('dt'), dd = document.createElement('dd');
       dt.textContent = key.replaceAll('_', ' ');
-      dd.textContent = Array.isArray(value) ? value.map((v) => Number(v).toExponential(2)).join(', ')
-        : typeof value === 'number' ? (Math.abs(value) < 1e-2 && value !== 0 ? value.toExponential(2) : value.toFixed(3)) : String(value);
+      dd.textContent = formatMetric(value);
       return [dt, dd];
     }));
     const last = this.frames.t.length - 1;
@@ -232,7 +238,7 @@ export class SimPanel {
     }
     if (!this.dirty) return;
     this.dirty = false;
-    this.plots.update(this.frames, this.names, {
+    this.plots.update(this.frames, this.names, { palmMarks: this.palmMarks,
       plateZ_m: this.plateZ(), cursor: this.running ? null : this.cursor, duration_s: Number(this.el.duration.value) || null });
   }
 }

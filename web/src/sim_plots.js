@@ -32,8 +32,9 @@ export class SimPlots {
       { title: 'Palm at its rest points', xLabel: 'x [mm]', yLabel: 'y [mm]', equalAspect: true, emptyText: 'no rest point yet' });
   }
 
-  // frames: {t: [], E: [], E_d: [], q: [[]], tcp: [[]]}; cursor: the frame index shown (playback) or null.
-  update(frames, names, { plateZ_m = null, cursor = null, duration_s = null } = {}) {
+  // frames: {t: [], E: [], E_d: [], q: [[]], tcp: [[]]}; cursor: the frame index shown (playback) or null;
+  // palmMarks: the engine's rest-point palm positions, or null to find them in the frames.
+  update(frames, names, { palmMarks = null, plateZ_m = null, cursor = null, duration_s = null } = {}) {
     const xRange = duration_s ? [0, duration_s] : null;
     const e = [{ type: 'line', x: frames.t, y: frames.E, color: '#4aa3ff', width: 1.5, label: 'E' }];
     if (frames.E_d.some((v) => v !== null)) e.push({ type: 'line', x: frames.t, y: frames.E_d.map((v) => v ?? NaN),
@@ -43,7 +44,7 @@ export class SimPlots {
     this.energy.set([...e, ...marker], { xRange });
     this.joints.set([...names.map((name, i) => ({ type: 'line', x: frames.t, y: frames.q.map((q) => q[i] * DEG),
       color: JOINT_COLORS[i % JOINT_COLORS.length], width: 1.2, label: name })), ...marker], { xRange });
-    const rest = restPoints(frames.tcp, plateZ_m);
+    const rest = palmMarks ?? restPoints(frames.tcp, plateZ_m);
     const x = rest.map((p) => p[0] * 1000), y = rest.map((p) => p[1] * 1000);
     const spread = rest.length > 1 ? `, std x ${std(x).toFixed(2)} mm, y ${std(y).toFixed(2)} mm` : '';
     this.palm.set([{ type: 'scatter', x, y, color: '#5fd38d', radius: 3, label: `${rest.length} rest points${spread}` }]);
