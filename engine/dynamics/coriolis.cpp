@@ -54,5 +54,8 @@ template const Eigen::MatrixX<double>& coriolis_matrix<double>(const Model&, Dat
 template const Eigen::MatrixX<AdScalar>& coriolis_matrix<AdScalar>(const Model&, DataTpl<AdScalar>&,
                                                                    const ConstVectorRef<AdScalar>&,
                                                                    const ConstVectorRef<AdScalar>&);
+template const Eigen::MatrixX<TimeJet2>& coriolis_matrix<TimeJet2>(const Model&, DataTpl<TimeJet2>&,
+                                                                   const ConstVectorRef<TimeJet2>&,
+                                                                   const ConstVectorRef<TimeJet2>&);
 
 }  // namespace nnm

@@ -31,5 +31,6 @@ DataTpl<S>::DataTpl(const Model& model) {
 
 template struct DataTpl<double>;
 template struct DataTpl<AdScalar>;
+template struct DataTpl<TimeJet2>;
 
 }  // namespace nnm

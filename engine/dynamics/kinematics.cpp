@@ -74,6 +74,7 @@ const Eigen::Matrix<S, 6, Eigen::Dynamic>& frame_jacobian(const Model& model, Da
                                                                         const ConstVectorRef<S>&, int);
 NNM_INSTANTIATE_KINEMATICS(double)
 NNM_INSTANTIATE_KINEMATICS(AdScalar)
+NNM_INSTANTIATE_KINEMATICS(TimeJet2)
 #undef NNM_INSTANTIATE_KINEMATICS
 
 }  // namespace nnm

@@ -48,6 +48,7 @@ const Eigen::VectorX<S>& nonlinear_effects(const Model& model, DataTpl<S>& data,
                                                          const ConstVectorRef<S>&);
 NNM_INSTANTIATE_RNEA(double)
 NNM_INSTANTIATE_RNEA(AdScalar)
+NNM_INSTANTIATE_RNEA(TimeJet2)
 #undef NNM_INSTANTIATE_RNEA
 
 }  // namespace nnm
