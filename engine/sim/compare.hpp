@@ -7,11 +7,13 @@
 
 namespace nnm {
 
-enum class FrictionLevel { baseline, doubled };       // D_m = 1, D_l = 0.1 or 2 and 0.2 N m s/rad (study 4.21-4.22)
+// The model file's friction (the study's D_m = 1, D_l = 0.1 N m s/rad for the David-like arm) or twice it (4.21-4.22).
+enum class FrictionLevel { baseline, doubled };
 
 struct ComparisonRequest {
   Eigen::VectorXd sigma_rad;
   Eigen::VectorXd q_eq_rad;
+  Eigen::VectorXd theta_0_rad;                        // or the motors (exactly one given)
   ModeTarget target;
   FrictionLevel friction = FrictionLevel::baseline;
   double duration_s = 10.0;
@@ -22,13 +24,14 @@ struct ComparisonRequest {
 struct ComparisonRow {
   std::string controller;                             // "energy_pumping", "esp_tracking", "non_modal"
   SimulationMetrics metrics;
-  StopReason stop_reason = StopReason::completed;
+  SimulationStopReason stop_reason = SimulationStopReason::completed;
   double wall_time_s = 0.0;
 };
 
 struct ComparisonResult {
   SimulationSetup setup;
   FrictionLevel friction = FrictionLevel::baseline;
+  MetricWindows metric_windows;
   std::vector<ComparisonRow> rows;
   double wall_time_s = 0.0;
 };

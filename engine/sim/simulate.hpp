@@ -31,7 +31,7 @@ struct InitialState {
 
 // How the motors are held while a link-side damping law acts (controllers 1 and 2): locked exactly at theta_0
 // (the conservative system of the modes, theta' = 0) or by the motor PD (3) with theta_d = theta_0.
-enum class MotorHold { locked, pd };
+enum class MotorHoldKind { locked, pd };
 
 // Motor PD gains of controllers 3, 5, 7 and of the hold after a start-up; empty = the model file's motor_pd.
 struct MotorPdGains {
@@ -42,14 +42,14 @@ struct MotorPdGains {
 // 1. Free release with link-side damping D_l = d I (study 3.3): d > 0 dissipates, d < 0 injects energy.
 struct FreeReleaseParams {
   double link_damping_Nms_rad = 0.0;
-  MotorHold motor_hold = MotorHold::locked;
+  MotorHoldKind motor_hold = MotorHoldKind::locked;
 };
 
 // 2. Link-side damping energy regulation D_l = d I, d = K_E tanh(2 (E - E_d)) (study 4.1.1). A simulation-only
 // device: no real actuator can set the link damping.
 struct LinkDampingRegulationParams {
   double gain_K_E_Nms_rad = 0.2;
-  MotorHold motor_hold = MotorHold::locked;
+  MotorHoldKind motor_hold = MotorHoldKind::locked;
 };
 
 // 3. Motor PD hold u = Kp (theta_d - theta) - Kd theta' + psi(theta_d - q_s), q_s the static link position for theta_d.
@@ -93,8 +93,9 @@ struct ControllerSpec {
 };
 
 // 4. Start-up on a mode (study 4.1.1, Fig. 4.2): from rest at the equilibrium, ESP regulation moves the link to q+ of
-// the target on a C^4 ramp, then at switch_time_s the motors return to theta_0 by the PD and the controller takes over.
+// a target (the controller's unless given) on a C^4 ramp, then at switch_time_s the motors return to theta_0 by the PD and the controller takes over.
 struct StartupParams {
+  std::optional<ModeTarget> target;                   // the start point's orbit; nullopt = the controller's target
   double ramp_time_s = 1.0;
   double switch_time_s = 2.0;
   EspGains gains;
@@ -131,6 +132,7 @@ struct IntegratorSettings {
 struct SimulationRequest {
   Eigen::VectorXd sigma_rad;                          // stiffness preset, one per joint
   Eigen::VectorXd q_eq_rad;                           // link equilibrium; theta_0 = q_eq + psi^-1(g(q_eq))
+  Eigen::VectorXd theta_0_rad;                        // or the motors; q_eq then solves dV/dq = 0 (exactly one given)
   InitialState initial;
   ControllerSpec controller;
   std::optional<StartupParams> startup;
@@ -166,7 +168,7 @@ struct SimulationEvent {
   std::string message;
 };
 
-enum class StopReason {
+enum class SimulationStopReason {
   completed,
   cancelled,
   deflection_bound,                                   // an elastic element reached its bound: a hard stop, not an overshoot
@@ -197,6 +199,16 @@ struct SimulationSetup {
   Eigen::VectorXd q_plus_rad, q_minus_rad;            // target orbit's rest points
 };
 
+// An instant found by root finding where the palm metric looks: a modal rest point (Dq^T q' = 0, arriving at the q+
+// or the q- side) or a downward crossing of the plate height z*.
+struct PalmMark {
+  enum class Kind { rest_plus, rest_minus, plate_crossing };
+  Kind kind = Kind::rest_plus;
+  double t_s = 0.0;
+  Eigen::Vector3d p_WTcp_W = Eigen::Vector3d::Zero();
+  Eigen::VectorXd q_rad;
+};
+
 struct SolverStatistics {
   long steps = 0;
   long rhs_evaluations = 0;
@@ -208,13 +220,14 @@ struct SimulationResult {
   SimulationSetup setup;
   std::vector<SimulationFrame> frames;                // at sample_rate_Hz, t = 0 .. end
   std::vector<SimulationEvent> events;
-  std::vector<double> rest_point_times_s;             // modal rest points (zero crossings of Dq^T q')
+  std::vector<PalmMark> palm_marks;
   SimulationMetrics metrics;
-  StopReason stop_reason = StopReason::completed;
+  SimulationStopReason stop_reason = SimulationStopReason::completed;
   std::string stop_message;
   double end_time_s = 0.0;
-  double wall_time_s = 0.0;
-  double realtime_factor = 0.0;                       // simulated seconds per wall-clock second
+  double wall_time_s = 0.0;                           // the whole call, modes included
+  double integration_time_s = 0.0;                    // the integrator loop alone
+  double realtime_factor = 0.0;                       // end_time_s / integration_time_s
   SolverStatistics solver;
 };
 
@@ -230,7 +243,7 @@ struct SimulationCallbacks {
 // "controller.target") for a request the model cannot serve: sizes, sigma range, an energy beyond the generator's reach.
 SimulationResult simulate(const Robot& robot, const SimulationRequest& request, const SimulationCallbacks& callbacks);
 
-const char* stop_reason_name(StopReason reason);
+const char* stop_reason_name(SimulationStopReason reason);
 const char* event_kind_name(SimulationEventKind kind);
 const char* controller_type_name(const ControllerParams& params);   // the scenario's "type" names
 

@@ -1,0 +1,50 @@
+#pragma once
+// 5. Energy Pumping (physics.md 3.5, study 4.1.2): theta_d = theta_0 + Dtheta, tracked by the motor PD, with
+// Dtheta = -eps tanh(2 (E - E_d)) s(t) Dq and s(t) = tanh(Dq^T q' / v_s), Dq = (q+ - q-)/2 of the target mode.
+// By (1)-(3) dE/dt = psi^T theta' - q'^T D_l q': energy enters only when the motors move with the spring torque, and
+// s(t) makes them step at each turn of the motion (the study's law without it is a constant offset that pumps nothing).
+#include <cmath>
+#include <optional>
+
+#include "engine/control/control_context.hpp"
+#include "engine/control/motor_pd.hpp"
+
+namespace nnm {
+
+class EnergyPumping {
+ public:
+  // theta_0 and its static torque model (exact at theta_0, first order in Dtheta) come with the pd.
+  EnergyPumping(double eps, double velocity_scale_rad2_s, double target_energy_J, Eigen::VectorXd dq_rad,
+                Eigen::VectorXd theta_0_rad, StaticTorque static_torque, MotorPd pd)
+      : eps_(eps), velocity_scale_rad2_s_(velocity_scale_rad2_s), target_energy_J_(target_energy_J),
+        dq_rad_(std::move(dq_rad)), theta_0_rad_(std::move(theta_0_rad)), static_torque_(std::move(static_torque)),
+        pd_(std::move(pd)) {}
+
+  bool motors_locked() const { return false; }
+  bool needs_energy() const { return true; }
+  bool needs_link_jerk() const { return false; }
+
+  template <class S>
+  std::optional<S> link_damping(const ControlContext<S>&) const {
+    return std::nullopt;
+  }
+  template <class S>
+  Eigen::VectorX<S> motor_input(const ControlContext<S>& c) const {
+    using std::tanh;
+    const S modal_velocity = dq_rad_.cast<S>().dot(c.qd);
+    const S scale = -eps_ * tanh(2.0 * (c.energy_J - target_energy_J_)) * tanh(modal_velocity / velocity_scale_rad2_s_);
+    const Eigen::VectorX<S> theta_d = theta_0_rad_.cast<S>() + dq_rad_.cast<S>() * scale;
+    return pd_.input<S>(c, theta_d, static_torque_.at<S>(theta_d));
+  }
+
+ private:
+  double eps_;
+  double velocity_scale_rad2_s_;
+  double target_energy_J_;
+  Eigen::VectorXd dq_rad_;
+  Eigen::VectorXd theta_0_rad_;
+  StaticTorque static_torque_;
+  MotorPd pd_;
+};
+
+}  // namespace nnm

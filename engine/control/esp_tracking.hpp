@@ -1,0 +1,39 @@
+#pragma once
+// 6. ESP tracking of a mode (physics.md 3.6, study 4.2): the ESP law on the mode's periodic Fourier reference, whose
+// phase 0 is the rest point q+. Along an exact mode without friction it keeps theta = theta_0.
+#include <optional>
+
+#include "engine/control/control_context.hpp"
+#include "engine/control/esp_law.hpp"
+#include "engine/modes/fourier_reference.hpp"
+
+namespace nnm {
+
+class EspTracking {
+ public:
+  EspTracking(EspModel model, const EspGains& gains, FourierReference reference)
+      : law_(std::move(model), gains), reference_(std::move(reference)), desired_(reference_.dof(), 5) {}
+
+  bool motors_locked() const { return false; }
+  bool needs_energy() const { return false; }
+  bool needs_link_jerk() const { return true; }
+
+  template <class S>
+  std::optional<S> link_damping(const ControlContext<S>&) const {
+    return std::nullopt;
+  }
+  template <class S>
+  Eigen::VectorX<S> motor_input(const ControlContext<S>& c) {
+    reference_.evaluate(c.t_s, 4, desired_);
+    return law_.input(c, desired_);
+  }
+
+  const FourierReference& reference() const { return reference_; }
+
+ private:
+  EspLaw law_;
+  FourierReference reference_;
+  Eigen::MatrixXd desired_;
+};
+
+}  // namespace nnm

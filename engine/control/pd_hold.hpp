@@ -1,0 +1,31 @@
+#pragma once
+// 3. Motor PD hold (physics.md 3.3): u = Kp (theta_d - theta) - Kd theta' + psi(theta_d - q_s), the model's friction.
+#include <optional>
+
+#include "engine/control/control_context.hpp"
+#include "engine/control/motor_pd.hpp"
+
+namespace nnm {
+
+class PdHold {
+ public:
+  explicit PdHold(MotorHold hold) : hold_(std::move(hold)) {}
+
+  bool motors_locked() const { return false; }
+  bool needs_energy() const { return false; }
+  bool needs_link_jerk() const { return false; }
+
+  template <class S>
+  std::optional<S> link_damping(const ControlContext<S>&) const {
+    return std::nullopt;
+  }
+  template <class S>
+  Eigen::VectorX<S> motor_input(const ControlContext<S>& c) const {
+    return hold_.input<S>(c);
+  }
+
+ private:
+  MotorHold hold_;
+};
+
+}  // namespace nnm

@@ -1,0 +1,261 @@
+#include "engine/sim/closed_loop.hpp"
+
+#include <cmath>
+
+#include "engine/control/time_jet.hpp"
+#include "engine/dynamics/crba.hpp"
+#include "engine/dynamics/kinematics.hpp"
+#include "engine/dynamics/rnea.hpp"
+
+namespace nnm {
+
+template <class S>
+LoopWorkspace<S>::LoopWorkspace(const ElasticArm& arm)
+    : arm_data(arm),
+      energy_data(arm),
+      context(arm.dof()),
+      tau_ext_Nm(Eigen::VectorX<S>::Zero(arm.dof())),
+      u_Nm(Eigen::VectorX<S>::Zero(arm.dof())),
+      thetadd(Eigen::VectorX<S>::Zero(arm.dof())) {
+  contact.tau_ext_Nm = Eigen::VectorX<S>::Zero(arm.dof());
+}
+
+ClosedLoop::ClosedLoop(const ElasticArm& arm, PlantParameters plant, std::vector<ControllerPhase> phases,
+                       Eigen::VectorXd modal_direction, double energy_target_J)
+    : arm_(arm),
+      plant_(std::move(plant)),
+      phases_(std::move(phases)),
+      modal_direction_(std::move(modal_direction)),
+      energy_target_J_(energy_target_J),
+      layout_{arm.dof()},
+      ws_(arm),
+      ws_ad_(arm),
+      x_values_(layout_.size()),
+      jerk_data_(arm.model()),
+      jerk_mass_data_(arm.model()),
+      jerk_q_(arm.dof()),
+      jerk_v_(arm.dof()),
+      jerk_a_(arm.dof()),
+      jerk_(Eigen::VectorXd::Zero(arm.dof())) {
+  const int n = arm.dof();
+  for (int k = 1; k < phase_count(); ++k) roots_.push_back({RootKind::phase_switch, k});
+  if (plant_.plate) {
+    roots_.push_back({RootKind::plate_surface, -1});
+    roots_.push_back({RootKind::plate_push, -1});
+  }
+  for (int i = 0; i < n; ++i) {
+    const Body& body = arm.model().bodies[i];
+    if (std::isfinite(body.lower) && body.lower < body.upper) {
+      roots_.push_back({RootKind::joint_lower, i});
+      roots_.push_back({RootKind::joint_upper, i});
+    }
+    if (std::isfinite(arm.deflection_bounds[i].lower_rad)) roots_.push_back({RootKind::deflection_lower, i});
+    if (std::isfinite(arm.deflection_bounds[i].upper_rad)) roots_.push_back({RootKind::deflection_upper, i});
+  }
+  if (modal_direction_.size() == n) roots_.push_back({RootKind::rest_point, -1});
+}
+
+bool ClosedLoop::motors_locked() const {
+  return std::visit([](const auto& controller) { return controller.motors_locked(); }, phases_[phase_].controller);
+}
+
+template <class S>
+void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>& ws) {
+  const int n = layout_.n;
+  ControlContext<S>& c = ws.context;
+  ControllerPhase& phase = phases_[phase_];
+  c.t_s = t - phase.start_s;
+  c.q = x.segment(layout_.q(), n);
+  c.qd = x.segment(layout_.qd(), n);
+  c.theta = x.segment(layout_.theta(), n);
+  c.thetad = x.segment(layout_.thetad(), n);
+  const Model& model = arm_.model();
+  if (plant_.plate) {
+    plate_contact<S>(model, ws.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate, c.q, c.qd, contact_active(),
+                     ws.contact);
+  }
+  std::visit(
+      [&](auto& controller) {
+        if (controller.needs_energy())
+          c.energy_J = link_energy<S>(arm_, ws.energy_data, c.q, c.qd, c.theta) - plant_.potential_at_equilibrium_J;
+        const std::optional<S> damping = controller.template link_damping<S>(c);
+        ws.damping_override = damping.has_value();
+        ws.tau_ext_Nm = ws.contact.tau_ext_Nm;
+        if (damping) {
+          ws.link_damping_Nms_rad = *damping;
+          ws.tau_ext_Nm -= *damping * c.qd;
+        }
+        const Eigen::VectorXd& friction = damping ? no_friction_ : plant_.link_friction_Nms_rad;
+        c.qdd = link_acceleration<S>(arm_, ws.arm_data, c.q, c.qd, c.theta, friction, ws.tau_ext_Nm);
+        c.psi_Nm = ws.arm_data.psi;
+        if (controller.needs_link_jerk()) {
+          if constexpr (std::is_same_v<S, double>) c.qddd = link_jerk(ws);
+          else c.qddd = ws_.context.qddd;  // jacobian() evaluated the values first
+        }
+        ws.u_Nm = controller.template motor_input<S>(c);
+      },
+      phase.controller);
+  // Motor side, eq. (2); locked motors stay at theta_0 and u is the torque that holds them.
+  if (motors_locked()) {
+    ws.thetadd.setZero();
+  } else {
+    for (int i = 0; i < n; ++i)
+      ws.thetadd(i) = (ws.u_Nm(i) - plant_.motor_friction_Nms_rad(i) * c.thetad(i) - c.psi_Nm(i)) /
+                      plant_.motor_inertia_kgm2(i);
+  }
+  // The power the link side receives, written from the physics rather than from the torque ABA was given.
+  S power = c.psi_Nm.dot(c.thetad) + c.qd.dot(ws.contact.tau_ext_Nm);
+  if (ws.damping_override) power -= ws.link_damping_Nms_rad * c.qd.squaredNorm();
+  else power -= c.qd.dot(plant_.link_friction_Nms_rad.cast<S>().cwiseProduct(c.qd));
+  ws.power_W = power;
+}
+
+const Eigen::VectorXd& ClosedLoop::link_jerk(const LoopWorkspace<double>& ws) {
+  // Along the motion rnea(q, q', q'') = tau(q, q', theta); differentiating once, M q''' = tau' - R with
+  // R = d/dt rnea(q, q', a) at fixed a = q'', which RNEA in time jets gives as the first derivative of
+  // rnea(q + q' t, q' + q'' t, q''). tau' = psi'(phi) (theta' - q') - D_l q'' + tau_ext'.
+  const int n = layout_.n;
+  const ControlContext<double>& c = ws.context;
+  const Model& model = arm_.model();
+  for (int i = 0; i < n; ++i) {
+    jerk_q_(i) = time_jet(c.q(i), c.qd(i), 0.0);
+    jerk_v_(i) = time_jet(c.qd(i), c.qdd(i), 0.0);
+    jerk_a_(i) = time_jet(c.qdd(i), 0.0, 0.0);
+  }
+  const Eigen::VectorX<TimeJet2>& rnea_jet = rnea<TimeJet2>(model, jerk_data_, jerk_q_, jerk_v_, jerk_a_);
+  const Eigen::VectorXd stiffness = elastic_stiffnesses(arm_, c.theta - c.q);
+  for (int i = 0; i < n; ++i) {
+    const double friction = ws.damping_override ? ws.link_damping_Nms_rad : plant_.link_friction_Nms_rad(i);
+    jerk_(i) = stiffness(i) * (c.thetad(i) - c.qd(i)) - friction * c.qdd(i) - jet_d1(rnea_jet(i));
+  }
+  if (plant_.plate && contact_active()) {
+    plate_contact<TimeJet2>(model, jerk_data_, arm_.robot.tcp_frame, *plant_.plate, jerk_q_, jerk_v_, true,
+                            jerk_contact_);
+    for (int i = 0; i < n; ++i) jerk_(i) += jet_d1(jerk_contact_.tau_ext_Nm(i));
+  }
+  jerk_mass_ldlt_.compute(crba<double>(model, jerk_mass_data_, c.q));
+  jerk_ = jerk_mass_ldlt_.solve(jerk_);
+  return jerk_;
+}
+
+void ClosedLoop::rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) {
+  ++rhs_evaluations_;
+  x_values_ = x;
+  evaluate<double>(t, x_values_, ws_);
+  const int n = layout_.n;
+  xdot.segment(layout_.q(), n) = ws_.context.qd;
+  xdot.segment(layout_.qd(), n) = ws_.context.qdd;
+  xdot.segment(layout_.theta(), n) = ws_.context.thetad;
+  xdot.segment(layout_.thetad(), n) = ws_.thetadd;
+  xdot(layout_.supplied()) = ws_.power_W;
+}
+
+void ClosedLoop::jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dfdx) {
+  ++jacobian_evaluations_;
+  x_values_ = x;
+  evaluate<double>(t, x_values_, ws_);
+  const int n = layout_.n, size = layout_.size();
+  seed_ad_vector(x_values_, size, 0, x_ad_);
+  evaluate<AdScalar>(t, x_ad_, ws_ad_);
+  const auto put_row = [&](int row, const AdScalar& value) {
+    if (value.derivatives().size() == 0) dfdx.row(row).setZero();
+    else dfdx.row(row) = value.derivatives().transpose();
+  };
+  for (int i = 0; i < n; ++i) {
+    put_row(layout_.q() + i, ws_ad_.context.qd(i));
+    put_row(layout_.qd() + i, ws_ad_.context.qdd(i));
+    put_row(layout_.theta() + i, ws_ad_.context.thetad(i));
+    put_row(layout_.thetad() + i, ws_ad_.thetadd(i));
+  }
+  put_row(layout_.supplied(), ws_ad_.power_W);
+}
+
+double ClosedLoop::energy(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const int n = layout_.n;
+  x_values_ = x;
+  return link_energy<double>(arm_, ws_.energy_data, x_values_.segment(layout_.q(), n),
+                             x_values_.segment(layout_.qd(), n), x_values_.segment(layout_.theta(), n)) -
+         plant_.potential_at_equilibrium_J;
+}
+
+SimulationFrame ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  x_values_ = x;
+  evaluate<double>(t, x_values_, ws_);
+  const ControlContext<double>& c = ws_.context;
+  SimulationFrame f;
+  f.t_s = t;
+  f.q_rad = c.q;
+  f.qd_rad_s = c.qd;
+  f.theta_rad = c.theta;
+  f.thetad_rad_s = c.thetad;
+  f.u_Nm = ws_.u_Nm;
+  const bool has_energy =
+      std::visit([](const auto& controller) { return controller.needs_energy(); }, phases_[phase_].controller);
+  f.energy_J = has_energy ? ws_.context.energy_J : energy(x);
+  f.energy_target_J = energy_target_J_;
+  f.supplied_energy_J = x(layout_.supplied());
+  f.link_damping_Nms_rad = ws_.damping_override ? ws_.link_damping_Nms_rad
+                                                : (plant_.link_friction_Nms_rad.size() ? plant_.link_friction_Nms_rad(0) : 0.0);
+  f.p_WTcp_W = frame_placement<double>(arm_.model(), ws_.energy_data.dynamics, c.q, arm_.robot.tcp_frame).translation;
+  f.contact_force_N = plant_.plate ? ws_.contact.force_N : 0.0;
+  return f;
+}
+
+void ClosedLoop::init_plate_flags(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  if (!plant_.plate) return;
+  x_values_ = x;
+  const int n = layout_.n;
+  PlateContact<double>& contact = ws_.contact;
+  plate_contact<double>(arm_.model(), ws_.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
+                        x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false, contact);
+  below_plate_ = contact.height_m < plant_.plate->plate_height_m;
+  plate_pushing_ = contact.push_N > 0.0;
+}
+
+void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) {
+  const int n = layout_.n;
+  const auto q = x.segment(layout_.q(), n);
+  const auto qd = x.segment(layout_.qd(), n);
+  const auto theta = x.segment(layout_.theta(), n);
+  bool contact_done = false;
+  for (std::size_t k = 0; k < roots_.size(); ++k) {
+    const RootSpec& root = roots_[k];
+    switch (root.kind) {
+      case RootKind::phase_switch:
+        g(k) = t - phases_[root.index].start_s;
+        break;
+      case RootKind::plate_surface:
+      case RootKind::plate_push:
+        if (!contact_done) {
+          x_values_ = x;
+          plate_contact<double>(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
+                                x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false,
+                                ws_.contact);
+          contact_done = true;
+        }
+        g(k) = root.kind == RootKind::plate_surface ? ws_.contact.height_m - plant_.plate->plate_height_m
+                                                    : ws_.contact.push_N;
+        break;
+      case RootKind::joint_lower:
+        g(k) = q(root.index) - arm_.model().bodies[root.index].lower;
+        break;
+      case RootKind::joint_upper:
+        g(k) = arm_.model().bodies[root.index].upper - q(root.index);
+        break;
+      case RootKind::deflection_lower:
+        g(k) = theta(root.index) - q(root.index) - arm_.deflection_bounds[root.index].lower_rad;
+        break;
+      case RootKind::deflection_upper:
+        g(k) = arm_.deflection_bounds[root.index].upper_rad - (theta(root.index) - q(root.index));
+        break;
+      case RootKind::rest_point:
+        g(k) = modal_direction_.dot(qd);
+        break;
+    }
+  }
+}
+
+template struct LoopWorkspace<double>;
+template struct LoopWorkspace<AdScalar>;
+
+}  // namespace nnm

@@ -1,0 +1,201 @@
+#include "engine/sim/run_scenario.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "engine/metrics/simulation_metrics.hpp"
+#include "engine/sundials/context.hpp"
+#include "engine/sundials/cvode.hpp"
+
+namespace nnm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string at_time(double t_s) {
+  std::ostringstream out;
+  out.precision(6);
+  out << " at t = " << t_s << " s";
+  return out.str();
+}
+
+// Reacts to the roots CVODE found at (t, x): events, discrete-state switches, palm marks. Returns true when the
+// dynamics changed (the integrator restarts there) and sets stop for a hard stop.
+bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, const Eigen::VectorXd& x,
+                  SimulationResult& result, bool& stop) {
+  const bool was_active = loop.contact_active();
+  const int phase_before = loop.phase();
+  bool below = loop.below_plate(), pushing = loop.plate_pushing();
+  const Model& model = loop.arm().model();
+  const auto mark = [&](PalmMark::Kind kind) {
+    const SimulationFrame f = loop.frame(t, x);
+    result.palm_marks.push_back({kind, t, f.p_WTcp_W, f.q_rad});
+  };
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    if (found[k] == 0) continue;
+    ++result.solver.root_events;
+    const RootSpec& root = loop.roots()[k];
+    const bool rising = found[k] > 0;
+    const std::string joint = root.index >= 0 && root.kind != RootKind::phase_switch
+                                  ? model.bodies[root.index].joint_name : std::string();
+    switch (root.kind) {
+      case RootKind::phase_switch:
+        loop.enter_phase(root.index);
+        result.events.push_back({t, SimulationEventKind::controller_switch, -1,
+                                 "switch to " + loop.phase_at(root.index).name + at_time(t)});
+        break;
+      case RootKind::plate_surface:
+        below = !rising;
+        if (!rising) mark(PalmMark::Kind::plate_crossing);
+        break;
+      case RootKind::plate_push:
+        pushing = rising;
+        break;
+      case RootKind::joint_lower:
+      case RootKind::joint_upper:
+        result.events.push_back({t, rising ? SimulationEventKind::joint_limit_left : SimulationEventKind::joint_limit_reached,
+                                 root.index,
+                                 std::string(rising ? "left the " : "reached the ") +
+                                     (root.kind == RootKind::joint_lower ? "lower" : "upper") + " limit of joint '" +
+                                     joint + "'" + at_time(t)});
+        break;
+      case RootKind::deflection_lower:
+      case RootKind::deflection_upper:
+        if (rising) break;
+        result.events.push_back({t, SimulationEventKind::deflection_bound, root.index,
+                                 "the elastic element of joint '" + joint + "' reached its " +
+                                     (root.kind == RootKind::deflection_lower ? "lower" : "upper") +
+                                     " deflection bound (saturated: a hard stop)" + at_time(t)});
+        stop = true;
+        break;
+      case RootKind::rest_point:
+        mark(rising ? PalmMark::Kind::rest_minus : PalmMark::Kind::rest_plus);
+        break;
+    }
+  }
+  loop.set_plate_flags(below, pushing);
+  if (loop.contact_active() != was_active)
+    result.events.push_back({t, loop.contact_active() ? SimulationEventKind::contact_begin
+                                                      : SimulationEventKind::contact_end,
+                             -1, std::string(loop.contact_active() ? "contact with the plate" : "contact ends") +
+                                     at_time(t)});
+  return loop.contact_active() != was_active || loop.phase() != phase_before;
+}
+
+}  // namespace
+
+SimulationResult run_scenario(PreparedScenario& scenario, const SimulationRequest& request,
+                              const SimulationCallbacks& callbacks) {
+  const Clock::time_point start = Clock::now();
+  SimulationResult result;
+  result.setup = scenario.setup;
+  ClosedLoop loop(*scenario.arm, scenario.plant, std::move(scenario.phases),
+                  scenario.reference_mode ? Eigen::VectorXd(0.5 * (scenario.reference_mode->q_plus_rad -
+                                                                    scenario.reference_mode->q_minus_rad))
+                                          : Eigen::VectorXd(),
+                  scenario.energy_target_J);
+  const int size = loop.layout().size();
+
+  SundialsContext context;
+  CvodeOptions options;
+  options.method = CvodeMethod::bdf;
+  options.rtol = request.integrator.relative_tolerance;
+  options.atol = request.integrator.absolute_tolerance;
+  options.max_step = request.integrator.max_step_s;
+  options.max_steps = 1000000;
+  Cvode cvode(
+      context.get(), size, [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef xdot) { loop.rhs(t, x, xdot); },
+      options,
+      [&](double t, Cvode::ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J) { loop.jacobian(t, x, J); });
+  cvode.set_roots(static_cast<int>(loop.roots().size()),
+                  [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef g) { loop.root_values(t, x, g); });
+  cvode.reset(0.0, scenario.x0);
+  loop.init_plate_flags(scenario.x0);
+
+  const double duration = request.duration_s;
+  const double sample_dt = 1.0 / request.sample_rate_Hz;
+  const bool streaming = static_cast<bool>(callbacks.on_frame) && callbacks.frame_rate_Hz > 0.0;
+  const double stream_dt = streaming ? 1.0 / callbacks.frame_rate_Hz : 0.0;
+  const long sample_count = static_cast<long>(std::floor(duration / sample_dt + 1e-9));
+  const long stream_count = streaming ? static_cast<long>(std::floor(duration / stream_dt + 1e-9)) : 0;
+  result.frames.reserve(static_cast<std::size_t>(sample_count + 2));
+
+  const SimulationFrame first = loop.frame(0.0, scenario.x0);
+  result.frames.push_back(first);
+  if (streaming) callbacks.on_frame(first);
+  long next_sample = 1, next_stream = 1;
+  double next_progress = 0.0;
+  long steps_before_reset = 0;
+  bool stop = false;
+  while (!stop) {
+    const double t_sample = next_sample <= sample_count ? next_sample * sample_dt : duration;
+    const double t_stream = next_stream <= stream_count ? next_stream * stream_dt : duration;
+    const double t_out = std::min({t_sample, t_stream, duration});
+    // After a restart at a root that falls on an output time, the output is the restart state itself.
+    const bool at_restart = t_out - cvode.time() <= 1e-12 * std::max(1.0, std::abs(t_out));
+    Cvode::Stop reached = Cvode::Stop::reached;
+    try {
+      if (!at_restart) reached = cvode.advance_to(t_out);
+    } catch (const CvodeError& e) {
+      result.stop_reason = SimulationStopReason::integrator_failure;
+      result.stop_message = std::string(e.what()) + at_time(cvode.time());
+      break;
+    }
+    const double t = cvode.time();
+    if (reached == Cvode::Stop::root) {
+      const Eigen::VectorXd x = cvode.state();
+      if (handle_roots(loop, cvode.roots_found(), t, x, result, stop)) {
+        steps_before_reset += cvode.steps();
+        cvode.reset(t, x);
+      }
+      if (stop) {
+        result.stop_reason = SimulationStopReason::deflection_bound;
+        result.stop_message = result.events.back().message;
+        result.frames.push_back(loop.frame(t, x));
+        if (streaming) callbacks.on_frame(result.frames.back());
+      }
+      continue;
+    }
+    const Eigen::VectorXd& x = cvode.state();
+    const bool is_sample = t_out == t_sample && next_sample <= sample_count;
+    const bool is_stream = streaming && t_out == t_stream && next_stream <= stream_count;
+    if (is_sample || is_stream) {
+      SimulationFrame f = loop.frame(t_out, x);
+      if (is_stream) {
+        callbacks.on_frame(f);
+        ++next_stream;
+      }
+      if (is_sample) {
+        result.frames.push_back(std::move(f));
+        ++next_sample;
+      }
+    }
+    if (t_out >= duration) break;
+    if (callbacks.cancelled && callbacks.cancelled()) {
+      result.stop_reason = SimulationStopReason::cancelled;
+      result.stop_message = "cancelled" + at_time(t_out);
+      break;
+    }
+    if (callbacks.on_progress && t_out >= next_progress) {
+      callbacks.on_progress(t_out / duration, "t = " + std::to_string(t_out) + " s of " + std::to_string(duration));
+      next_progress += 0.01 * duration;
+    }
+  }
+  result.end_time_s = result.frames.back().t_s;
+  result.integration_time_s = seconds_since(start);  // the metrics below are not part of the integration
+  result.realtime_factor = result.integration_time_s > 0.0 ? result.end_time_s / result.integration_time_s : 0.0;
+  result.solver.steps = steps_before_reset + cvode.steps();
+  result.solver.rhs_evaluations = loop.rhs_evaluations();
+  result.solver.jacobian_evaluations = loop.jacobian_evaluations();
+  result.metrics = simulation_metrics(result.frames, result.palm_marks, request.metric_windows,
+                                      scenario.energy_target_J, scenario.orbit_vertices_rad,
+                                      scenario.plant.plate.has_value());
+  return result;
+}
+
+}  // namespace nnm

@@ -1,0 +1,295 @@
+#include "engine/sim/scenario_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "engine/common/errors.hpp"
+#include "engine/control/motor_pd.hpp"
+#include "engine/modes/equilibrium.hpp"
+
+namespace nnm {
+namespace {
+
+// A computed orbit matches a requested energy to this relative tolerance (continuation lands on its energy limit up to
+// its corrector's accuracy); a request beyond the last point by more is above the branch's reach.
+constexpr double kEnergyMatch = 0.02;
+// Vertices of the reference orbit for the phase-free distance: chord error (T/M)^2 |q''| / 8, about 1e-6 rad on the
+// David-like arm (T < 0.5 s, |q''| < 100 rad/s^2).
+constexpr int kOrbitVertices = 1024;
+// Generator points per computed branch: enough for continuation to reach the energies a scenario asks for.
+constexpr int kModePointBudget = 400;
+
+std::string joules(double energy_J) {
+  std::ostringstream out;
+  out.precision(4);
+  out << energy_J << " J";
+  return out.str();
+}
+
+Eigen::VectorXd non_negative_or(const Eigen::VectorXd& given, const Eigen::VectorXd& fallback, int n,
+                                const std::string& field) {
+  if (given.size() == 0) return fallback;
+  if (given.size() != n) throw InputError(field, "must have " + std::to_string(n) + " entries");
+  if (!given.allFinite()) throw InputError(field, "must be finite");
+  if ((given.array() < 0.0).any()) throw InputError(field, "must not be negative");
+  return given;
+}
+
+void require_positive(double value, const std::string& field) {
+  if (!std::isfinite(value)) throw InputError(field, "must be finite");
+  if (!(value > 0.0)) throw InputError(field, "must be positive");
+}
+
+Eigen::VectorXd spring_torques(const ElasticArm& arm, const Eigen::VectorXd& phi_rad) {
+  Eigen::VectorXd tau(arm.dof());
+  for (int i = 0; i < arm.dof(); ++i) tau(i) = elastic_torque(arm.elements[i], phi_rad(i));
+  return tau;
+}
+
+// The motors held at theta_0 by the PD (3), whose static torque there is exactly psi(theta_0 - q_eq) = g(q_eq).
+MotorHold hold_at_equilibrium(const Robot& robot, const ElasticArm& arm, const Equilibrium& eq,
+                              const MotorPdGains& gains, const std::string& field) {
+  return {motor_pd_with_gains(robot, gains.kp_Nm_rad, gains.kd_Nms_rad, field), eq.theta_rad,
+          spring_torques(arm, eq.theta_rad - eq.q_rad)};
+}
+
+// The mode over one period from its Fourier reference (exactly periodic, so the polyline closes).
+Eigen::MatrixXd orbit_vertices(const GeneratorPoint& point) {
+  const int n = point.fourier.dof();
+  Eigen::MatrixXd vertices(n, kOrbitVertices);
+  Eigen::MatrixXd derivative(n, 1);
+  for (int j = 0; j < kOrbitVertices; ++j) {
+    point.fourier.evaluate(point.period_s * j / kOrbitVertices, 0, derivative);
+    vertices.col(j) = derivative.col(0);
+  }
+  return vertices;
+}
+
+void require_springs(const ElasticArm& arm, const std::string& field) {
+  for (int i = 0; i < arm.dof(); ++i)
+    if (std::holds_alternative<NoSpringElement>(arm.elements[i]))
+      throw InputError(field, "ESP needs an elastic element on every joint; joint '" +
+                                  arm.model().bodies[i].joint_name + "' has none");
+}
+
+// Sizes of sigma and of exactly one of q_eq and theta_0.
+void check_equilibrium_fields(const Robot& robot, const SimulationRequest& request) {
+  const int n = robot.dof();
+  if (request.sigma_rad.size() != n) throw InputError("sigma_deg", "must have " + std::to_string(n) + " entries");
+  const bool link = request.q_eq_rad.size() > 0, motors = request.theta_0_rad.size() > 0;
+  if (link == motors) throw InputError("q_eq_deg", "give exactly one of preset, q_eq_deg and theta_deg");
+  if (link && request.q_eq_rad.size() != n) throw InputError("q_eq_deg", "must have " + std::to_string(n) + " entries");
+  if (motors && request.theta_0_rad.size() != n)
+    throw InputError("theta_deg", "must have " + std::to_string(n) + " entries");
+}
+
+}  // namespace
+
+std::vector<NamedModeTarget> named_mode_targets(const Robot& robot, const SimulationRequest& request) {
+  std::vector<NamedModeTarget> named;
+  if (request.initial.kind == InitialState::Kind::on_generator)
+    named.push_back({NamedModeTarget::Role::initial, request.initial.mode, "initial.on_generator", "initial.energy"});
+  if (request.controller.target)
+    named.push_back({NamedModeTarget::Role::controller_target, *request.controller.target, "controller.target.generator", "controller.target.energy"});
+  if (request.startup && request.startup->target)
+    named.push_back({NamedModeTarget::Role::startup_target, *request.startup->target, "startup.target.generator", "startup.target.energy"});
+  for (const NamedModeTarget& t : named) {
+    if (!(t.target.energy_J > 0.0) || !std::isfinite(t.target.energy_J))
+      throw InputError(t.energy_field, "must be a positive number of joules");
+    if (t.target.generator < 1 || t.target.generator > robot.dof())
+      throw InputError(t.generator_field, "mode " + std::to_string(t.target.generator) +
+                                              " does not exist: the model has modes 1.." + std::to_string(robot.dof()));
+  }
+  return named;
+}
+
+std::vector<ModeTarget> modes_needed(const Robot& robot, const SimulationRequest& request) {
+  std::map<int, double> energy_by_generator;
+  for (const NamedModeTarget& t : named_mode_targets(robot, request)) {
+    double& energy = energy_by_generator[t.target.generator];
+    energy = std::max(energy, t.target.energy_J);
+  }
+  std::vector<ModeTarget> needed;
+  for (const auto& [generator, energy] : energy_by_generator) needed.push_back({generator, energy});
+  return needed;
+}
+
+ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& request,
+                                 const std::vector<ModeTarget>& needed) {
+  check_equilibrium_fields(robot, request);
+  if (needed.empty()) return {};
+  ModesRequest modes;
+  modes.equilibrium.sigma_rad = request.sigma_rad;
+  if (request.q_eq_rad.size() > 0) modes.equilibrium.q_eq_rad = request.q_eq_rad;
+  else modes.equilibrium.theta_rad = request.theta_0_rad;
+  double max_energy_J = 0.0;
+  for (const ModeTarget& target : needed) {
+    modes.generators.push_back(target.generator);
+    max_energy_J = std::max(max_energy_J, target.energy_J);
+  }
+  modes.max_energy_J = max_energy_J;
+  modes.max_points = kModePointBudget;
+  modes.threads = 1;
+  return compute_modes(robot, modes);
+}
+
+const GeneratorPoint& mode_point(const ModesResult& modes, const NamedModeTarget& named) {
+  const ModeTarget& target = named.target;
+  const auto generator = std::find_if(modes.generators.begin(), modes.generators.end(),
+                                      [&](const GeneratorResult& g) { return g.index == target.generator; });
+  if (generator == modes.generators.end() || generator->points.empty())
+    throw InputError(named.generator_field, "generator " + std::to_string(target.generator) + " has no orbits");
+  const GeneratorPoint* best = &generator->points.front();
+  for (const GeneratorPoint& point : generator->points)
+    if (std::abs(point.energy_J - target.energy_J) < std::abs(best->energy_J - target.energy_J)) best = &point;
+  if (std::abs(best->energy_J - target.energy_J) > kEnergyMatch * target.energy_J) {
+    const double reach = generator->points.back().energy_J;
+    throw InputError(named.energy_field, joules(target.energy_J) + " is above the reach of generator " +
+                                            std::to_string(target.generator) + ", which ends at " + joules(reach) +
+                                            " (" + stop_reason_name(generator->stop_reason) +
+                                            (generator->stop_detail.empty() ? "" : ": " + generator->stop_detail) + ")");
+  }
+  return *best;
+}
+
+PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
+  const int n = robot.dof();
+  check_equilibrium_fields(robot, request);
+  require_positive(request.duration_s, "duration");
+  require_positive(request.sample_rate_Hz, "sample_rate");
+  if (request.duration_s * request.sample_rate_Hz > 1e7)
+    throw InputError("sample_rate", "more than 10 million frames: lower the rate or the duration");
+
+  PreparedScenario s;
+  s.arm = std::make_unique<ElasticArm>(make_elastic_arm(robot, request.sigma_rad));
+  const ElasticArm& arm = *s.arm;
+  s.equilibrium = request.q_eq_rad.size() > 0 ? equilibrium_from_link(arm, request.q_eq_rad, "q_eq_deg")
+                                              : equilibrium_from_motors(arm, request.theta_0_rad, "theta_deg");
+  const Equilibrium& eq = s.equilibrium;
+
+  // Plant: drives, friction (overrides), plate.
+  s.plant.motor_inertia_kgm2 = robot.motor_inertia_kgm2;
+  s.plant.motor_friction_Nms_rad = non_negative_or(request.friction.motor_Nms_rad, robot.motor_friction_Nms_rad, n,
+                                                   "friction.motor");
+  s.plant.link_friction_Nms_rad = non_negative_or(request.friction.link_Nms_rad, robot.link_friction_Nms_rad, n,
+                                                  "friction.link");
+  if (request.impacts) {
+    const ImpactParams& plate = *request.impacts;
+    if (!std::isfinite(plate.plate_height_m)) throw InputError("impacts.z", "must be finite");
+    require_positive(plate.stiffness_N_m, "impacts.K");
+    if (!std::isfinite(plate.damping_Ns_m) || plate.damping_Ns_m < 0.0)
+      throw InputError("impacts.d", "must be finite and not negative");
+    if (robot.tcp_frame < 0) throw InputError("impacts", "the model has no TCP frame for the plate to touch");
+    s.plant.plate = plate;
+  }
+  s.plant.potential_at_equilibrium_J = eq.potential_J;
+
+  // Orbits: the controller's target and the initial one.
+  const ControllerSpec& spec = request.controller;
+  std::optional<GeneratorPoint> initial_mode, startup_mode;
+  for (const NamedModeTarget& named : named_mode_targets(robot, request)) {
+    const GeneratorPoint& point = mode_point(modes, named);
+    switch (named.role) {
+      case NamedModeTarget::Role::initial: initial_mode = point; break;
+      case NamedModeTarget::Role::controller_target: s.target = point; break;
+      case NamedModeTarget::Role::startup_target: startup_mode = point; break;
+    }
+  }
+  s.reference_mode = s.target ? s.target : initial_mode;
+  s.energy_target_J = s.target ? s.target->energy_J : kNoEnergyTarget;
+  const auto require_target = [&](const char* type) -> const GeneratorPoint& {
+    if (!s.target) throw InputError("controller.target", std::string("required by controller type '") + type + "'");
+    return *s.target;
+  };
+
+  // Start-up: ESP regulation from rest at the equilibrium to q+ of the target, then the switch.
+  const bool has_startup = request.startup.has_value();
+  double clock_start_s = 0.0;
+  if (has_startup) {
+    const StartupParams& startup = *request.startup;
+    require_positive(startup.ramp_time_s, "startup.ramp_time");
+    require_positive(startup.switch_time_s, "startup.switch_time");
+    if (startup.switch_time_s < startup.ramp_time_s)
+      throw InputError("startup.switch_time", "must not come before the end of the ramp (startup.ramp_time)");
+    if (request.initial.kind != InitialState::Kind::equilibrium)
+      throw InputError("initial", "a start-up begins at rest at the equilibrium: use {\"at\": \"equilibrium\"}");
+    const GeneratorPoint& start = startup_mode ? *startup_mode : require_target("startup");
+    require_springs(arm, "startup");
+    EspModel model{&arm, s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad, s.plant.link_friction_Nms_rad};
+    s.phases.push_back({Startup(model, startup.gains, SmoothRamp{eq.q_rad, start.q_plus_rad, startup.ramp_time_s}),
+                        0.0, "startup"});
+    clock_start_s = startup.switch_time_s;
+  }
+  const auto motor_hold = [&](MotorHoldKind kind, const MotorPdGains& gains) -> std::optional<MotorHold> {
+    if (has_startup && kind == MotorHoldKind::locked)
+      throw InputError("controller.motor_hold",
+                       "must be \"pd\" after a start-up: the motors return to theta_0 by the PD");
+    if (kind == MotorHoldKind::locked) return std::nullopt;
+    const MotorPdGains& used = has_startup ? request.startup->hold_gains : gains;
+    return hold_at_equilibrium(robot, arm, eq, used, has_startup ? "startup.hold" : "controller");
+  };
+
+  Controller controller = std::visit(
+      [&](const auto& params) -> Controller {
+        using P = std::decay_t<decltype(params)>;
+        if constexpr (std::is_same_v<P, FreeReleaseParams>) {
+          if (!std::isfinite(params.link_damping_Nms_rad)) throw InputError("controller.d", "must be finite");
+          return FreeRelease(params.link_damping_Nms_rad, motor_hold(params.motor_hold, {}));
+        } else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>) {
+          require_positive(params.gain_K_E_Nms_rad, "controller.K_E");
+          return LinkDampingRegulation(params.gain_K_E_Nms_rad, require_target("link_damping_regulation").energy_J,
+                                       motor_hold(params.motor_hold, {}));
+        } else if constexpr (std::is_same_v<P, PdHoldParams>) {
+          MotorPd pd = motor_pd_with_gains(robot, params.gains.kp_Nm_rad, params.gains.kd_Nms_rad, "controller");
+          if (params.theta_d_rad.size() == 0)
+            return PdHold(MotorHold{pd, eq.theta_rad, spring_torques(arm, eq.theta_rad - eq.q_rad)});
+          if (params.theta_d_rad.size() != n)
+            throw InputError("controller.theta_d_deg", "must have " + std::to_string(n) + " entries");
+          const Equilibrium held = equilibrium_from_motors(arm, params.theta_d_rad, "controller.theta_d_deg");
+          return PdHold(MotorHold{pd, params.theta_d_rad, spring_torques(arm, params.theta_d_rad - held.q_rad)});
+        } else if constexpr (std::is_same_v<P, EnergyPumpingParams>) {
+          const GeneratorPoint& target = require_target("energy_pumping");
+          require_positive(params.eps, "controller.eps");
+          require_positive(params.velocity_scale_rad2_s, "controller.v_s");
+          MotorPd pd = motor_pd_with_gains(robot, params.gains.kp_Nm_rad, params.gains.kd_Nms_rad, "controller");
+          return EnergyPumping(params.eps, params.velocity_scale_rad2_s, target.energy_J,
+                               0.5 * (target.q_plus_rad - target.q_minus_rad), eq.theta_rad,
+                               static_torque_about(arm, eq.q_rad, eq.theta_rad), pd);
+        } else if constexpr (std::is_same_v<P, EspTrackingParams>) {
+          const GeneratorPoint& target = require_target("esp_tracking");
+          require_springs(arm, "controller.type");
+          EspModel model{&arm, s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad,
+                         s.plant.link_friction_Nms_rad};
+          return EspTracking(model, params.gains, target.fourier);
+        } else {
+          const GeneratorPoint& target = require_target("non_modal");
+          MotorPd pd = motor_pd_with_gains(robot, params.gains.kp_Nm_rad, params.gains.kd_Nms_rad, "controller");
+          return NonModal(&arm, target.q_plus_rad, target.q_minus_rad, target.period_s, pd,
+                          s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad, s.plant.link_friction_Nms_rad);
+        }
+      },
+      spec.params);
+  s.phases.push_back({std::move(controller), clock_start_s, controller_type_name(spec.params)});
+
+  // Initial state: at rest, motors at theta_0, at the equilibrium or at q+ of the initial orbit.
+  const StateLayout layout{n};
+  s.x0 = Eigen::VectorXd::Zero(layout.size());
+  s.x0.segment(layout.q(), n) = initial_mode ? initial_mode->q_plus_rad : eq.q_rad;
+  s.x0.segment(layout.theta(), n) = eq.theta_rad;
+
+  if (s.reference_mode) s.orbit_vertices_rad = orbit_vertices(*s.reference_mode);
+  s.setup.q_eq_rad = eq.q_rad;
+  s.setup.theta_0_rad = eq.theta_rad;
+  if (s.reference_mode) {
+    s.setup.has_target = s.target.has_value();
+    s.setup.target = {s.target ? spec.target->generator : request.initial.mode.generator, s.reference_mode->energy_J};
+    s.setup.target_period_s = s.reference_mode->period_s;
+    s.setup.q_plus_rad = s.reference_mode->q_plus_rad;
+    s.setup.q_minus_rad = s.reference_mode->q_minus_rad;
+  }
+  return s;
+}
+
+}  // namespace nnm

@@ -1,0 +1,48 @@
+#include "engine/sim/simulate.hpp"
+
+#include <chrono>
+
+#include "engine/common/errors.hpp"
+#include "engine/sim/run_scenario.hpp"
+#include "engine/sim/scenario_setup.hpp"
+
+namespace nnm {
+
+SimulationResult simulate(const Robot& robot, const SimulationRequest& request, const SimulationCallbacks& callbacks) {
+  const auto start = std::chrono::steady_clock::now();
+  const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request));
+  PreparedScenario scenario = prepare_scenario(robot, request, modes);
+  SimulationResult result = run_scenario(scenario, request, callbacks);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+const char* stop_reason_name(SimulationStopReason reason) {
+  switch (reason) {
+    case SimulationStopReason::completed: return "completed";
+    case SimulationStopReason::cancelled: return "cancelled";
+    case SimulationStopReason::deflection_bound: return "deflection_bound";
+    case SimulationStopReason::integrator_failure: return "integrator_failure";
+  }
+  return "unknown";
+}
+
+const char* event_kind_name(SimulationEventKind kind) {
+  switch (kind) {
+    case SimulationEventKind::contact_begin: return "contact_begin";
+    case SimulationEventKind::contact_end: return "contact_end";
+    case SimulationEventKind::controller_switch: return "controller_switch";
+    case SimulationEventKind::joint_limit_reached: return "joint_limit_reached";
+    case SimulationEventKind::joint_limit_left: return "joint_limit_left";
+    case SimulationEventKind::deflection_bound: return "deflection_bound";
+  }
+  return "unknown";
+}
+
+const char* controller_type_name(const ControllerParams& params) {
+  constexpr const char* kNames[] = {"free",           "link_damping_regulation", "pd_hold",
+                                    "energy_pumping", "esp_tracking",            "non_modal"};
+  return kNames[params.index()];
+}
+
+}  // namespace nnm

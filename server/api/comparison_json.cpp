@@ -1,0 +1,137 @@
+#include "server/api/comparison_json.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "engine/common/errors.hpp"
+#include "engine/model/json_fields.hpp"
+#include "server/api/simulation_json.hpp"
+
+namespace nnm::api {
+namespace {
+
+namespace jf = json_fields;
+using json = nlohmann::json;
+
+json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+const char* row_title(const std::string& controller) {
+  if (controller == "energy_pumping") return "Energy Pumping";
+  if (controller == "esp_tracking") return "ESP tracking";
+  if (controller == "non_modal") return "non-modal baseline";
+  return controller.c_str();
+}
+
+std::string cell(const json& value, int precision = 4) {
+  if (value.is_null()) return "n/a";
+  std::ostringstream out;
+  out << std::setprecision(precision) << value.get<double>();
+  return out.str();
+}
+
+}  // namespace
+
+ComparisonRequest comparison_request_from_json(const json& body, const Robot& robot) {
+  jf::require_keys_within(body, "",
+                          {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg", "generator", "energy", "friction",
+                           "duration", "sample_rate"});
+  ComparisonRequest request;
+  const EquilibriumFields equilibrium = equilibrium_fields_from_json(body, robot);
+  request.sigma_rad = equilibrium.sigma_rad;
+  request.q_eq_rad = equilibrium.q_eq_rad;
+  request.theta_0_rad = equilibrium.theta_0_rad;
+  const json& generator = jf::member(body, "", "generator");
+  const double k = jf::number(generator, "generator");
+  if (k < 1.0 || std::floor(k) != k) throw InputError("generator", "must be a mode number (an integer >= 1)");
+  request.target.generator = static_cast<int>(k);
+  request.target.energy_J = jf::positive_number(jf::member(body, "", "energy"), "energy");
+  if (body.contains("friction")) {
+    const std::string level = jf::text(body["friction"], "friction");
+    if (level == "doubled") request.friction = FrictionLevel::doubled;
+    else if (level != "baseline") throw InputError("friction", "must be \"baseline\" or \"doubled\", not \"" + level + "\"");
+  }
+  if (body.contains("duration")) request.duration_s = jf::positive_number(body["duration"], "duration");
+  if (body.contains("sample_rate")) request.sample_rate_Hz = jf::positive_number(body["sample_rate"], "sample_rate");
+  return request;
+}
+
+json canonical_comparison_json(const ComparisonRequest& r, const std::string& model_id) {
+  return {{"model", model_id},
+          {"sigma_rad", vector_json(r.sigma_rad)},
+          {"q_eq_rad", vector_json(r.q_eq_rad)},
+          {"theta_0_rad", vector_json(r.theta_0_rad)},
+          {"generator", r.target.generator},
+          {"energy", r.target.energy_J},
+          {"friction", friction_level_name(r.friction)},
+          {"duration", r.duration_s},
+          {"sample_rate", r.sample_rate_Hz},
+          {"metrics", {{"settle_time", r.metric_windows.settle_time_s},
+                       {"power_window", {r.metric_windows.power_start_s, r.metric_windows.power_end_s}}}}};
+}
+
+json comparison_result_to_json(const ComparisonResult& result) {
+  json out;
+  const SimulationSetup& s = result.setup;
+  out["setup"] = {{"q_eq_rad", vector_json(s.q_eq_rad)}, {"theta_0_rad", vector_json(s.theta_0_rad)},
+                  {"mode", {{"generator", s.target.generator}, {"energy", s.target.energy_J},
+                            {"period_s", s.target_period_s}, {"q_plus_rad", vector_json(s.q_plus_rad)},
+                            {"q_minus_rad", vector_json(s.q_minus_rad)}}}};
+  out["friction"] = friction_level_name(result.friction);
+  out["settle_time"] = result.metric_windows.settle_time_s;
+  out["power_window"] = {result.metric_windows.power_start_s, result.metric_windows.power_end_s};
+  out["rows"] = json::array();
+  for (const ComparisonRow& row : result.rows) {
+    json r = simulation_metrics_to_json(row.metrics);
+    r["controller"] = row.controller;
+    r["energy_error"] = r["energy_error_ss"];
+    r["stop_reason"] = stop_reason_name(row.stop_reason);
+    r["seconds"] = row.wall_time_s;
+    out["rows"].push_back(std::move(r));
+  }
+  out["timing"] = {{"seconds", result.wall_time_s}};
+  return out;
+}
+
+std::string comparison_csv(const json& result) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "controller,distance_to_mode,palm_var_x,palm_var_y,mechanical_power,energy_error,stop_reason\n";
+  const auto value = [&](const json& v) {
+    if (!v.is_null()) out << v.get<double>();
+  };
+  for (const json& row : result.at("rows")) {
+    out << row.at("controller").get<std::string>() << ",";
+    value(row.at("distance_to_mode"));
+    out << ",";
+    value(row.at("palm_var_xy")[0]);
+    out << ",";
+    value(row.at("palm_var_xy")[1]);
+    out << ",";
+    value(row.at("mechanical_power"));
+    out << ",";
+    value(row.at("energy_error"));
+    out << "," << row.at("stop_reason").get<std::string>() << "\n";
+  }
+  return out.str();
+}
+
+std::string comparison_markdown(const json& result) {
+  std::ostringstream out;
+  const json& mode = result.at("setup").at("mode");
+  const json& window = result.at("power_window");
+  out << "Generator " << mode.at("generator").get<int>() << " at " << cell(mode.at("energy")) << " J (period "
+      << cell(mode.at("period_s")) << " s), friction " << result.at("friction").get<std::string>() << "\n\n";
+  out << "| controller | distance to mode [rad] | palm Var(x) [m^2] | palm Var(y) [m^2] | mechanical power W [W], t = "
+      << cell(window[0]) << ".." << cell(window[1]) << " s | energy error RMS [J], t >= " << cell(result.at("settle_time"))
+      << " s |\n";
+  out << "|---|---|---|---|---|---|\n";
+  for (const json& row : result.at("rows")) {
+    out << "| " << row_title(row.at("controller").get<std::string>()) << " | " << cell(row.at("distance_to_mode"))
+        << " | " << cell(row.at("palm_var_xy")[0]) << " | " << cell(row.at("palm_var_xy")[1]) << " | "
+        << cell(row.at("mechanical_power")) << " | " << cell(row.at("energy_error")) << " |\n";
+  }
+  return out.str();
+}
+
+}  // namespace nnm::api

@@ -1,0 +1,436 @@
+#include "server/api/simulation_json.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "engine/common/errors.hpp"
+#include "engine/model/json_fields.hpp"
+
+namespace nnm::api {
+namespace {
+
+namespace jf = json_fields;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+using json = nlohmann::json;
+
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+// An optional member read by `read`, or the fallback.
+template <class Read, class T>
+T optional_member(const json& object, const std::string& path, const char* key, Read read, T fallback) {
+  const auto found = object.find(key);
+  if (found == object.end()) return fallback;
+  return read(*found, join(path, key));
+}
+
+double number_or(const json& object, const std::string& path, const char* key, double fallback) {
+  return optional_member(object, path, key, [](const json& v, const std::string& p) { return jf::number(v, p); },
+                         fallback);
+}
+
+double positive_or(const json& object, const std::string& path, const char* key, double fallback) {
+  return optional_member(object, path, key,
+                         [](const json& v, const std::string& p) { return jf::positive_number(v, p); }, fallback);
+}
+
+double non_negative_or(const json& object, const std::string& path, const char* key, double fallback) {
+  const double x = number_or(object, path, key, fallback);
+  if (x < 0.0) throw InputError(join(path, key), "must not be negative");
+  return x;
+}
+
+bool bool_or(const json& object, const std::string& path, const char* key, bool fallback) {
+  return optional_member(object, path, key,
+                         [](const json& v, const std::string& p) {
+                           if (!v.is_boolean()) throw InputError(p, "must be a boolean");
+                           return v.get<bool>();
+                         },
+                         fallback);
+}
+
+// A non-negative number for every joint, or one per joint; empty when absent.
+Eigen::VectorXd joint_gains_or_empty(const json& object, const std::string& path, const char* key, int n) {
+  const auto found = object.find(key);
+  if (found == object.end()) return {};
+  const Eigen::VectorXd gains = jf::scalar_or_array(*found, join(path, key), n);
+  if ((gains.array() < 0.0).any()) throw InputError(join(path, key), "must not be negative");
+  return gains;
+}
+
+int mode_number(const json& value, const std::string& path) {
+  if (!value.is_number_integer() && !(value.is_number() && std::floor(value.get<double>()) == value.get<double>()))
+    throw InputError(path, "must be an integer (a mode number, 1-based)");
+  const double k = jf::number(value, path);
+  if (k < 1.0) throw InputError(path, "must be a mode number >= 1");
+  return static_cast<int>(k);
+}
+
+ModeTarget mode_target(const json& value, const std::string& path) {
+  jf::require_keys_within(value, path, {"generator", "energy"});
+  return {mode_number(jf::member(value, path, "generator"), join(path, "generator")),
+          jf::positive_number(jf::member(value, path, "energy"), join(path, "energy"))};
+}
+
+MotorHoldKind motor_hold_or(const json& object, const std::string& path, MotorHoldKind fallback) {
+  const auto found = object.find("motor_hold");
+  if (found == object.end()) return fallback;
+  const std::string text = jf::text(*found, join(path, "motor_hold"));
+  if (text == "locked") return MotorHoldKind::locked;
+  if (text == "pd") return MotorHoldKind::pd;
+  throw InputError(join(path, "motor_hold"), "must be \"locked\" or \"pd\", not \"" + text + "\"");
+}
+
+EspGains esp_gains(const json& object, const std::string& path) {
+  EspGains gains;
+  gains.link_damping_Nms_rad = non_negative_or(object, path, "D", gains.link_damping_Nms_rad);
+  gains.motor_stiffness_Nm_rad = non_negative_or(object, path, "K_theta", gains.motor_stiffness_Nm_rad);
+  gains.motor_damping_Nms_rad = non_negative_or(object, path, "D_theta", gains.motor_damping_Nms_rad);
+  gains.compensate_friction = bool_or(object, path, "compensate_friction", gains.compensate_friction);
+  return gains;
+}
+
+MotorPdGains pd_gains(const json& object, const std::string& path, int n) {
+  return {joint_gains_or_empty(object, path, "kp", n), joint_gains_or_empty(object, path, "kd", n)};
+}
+
+ControllerSpec controller_spec(const json& c, const Robot& robot) {
+  const std::string path = "controller";
+  if (!c.is_object()) throw InputError(path, "must be a JSON object with a \"type\"");
+  const std::string type = jf::text(jf::member(c, path, "type"), "controller.type");
+  const int n = robot.dof();
+  ControllerSpec spec;
+  if (type == "free") {
+    jf::require_keys_within(c, path, {"type", "d", "motor_hold", "target"});
+    spec.params = FreeReleaseParams{number_or(c, path, "d", 0.0), motor_hold_or(c, path, MotorHoldKind::locked)};
+  } else if (type == "link_damping_regulation") {
+    jf::require_keys_within(c, path, {"type", "K_E", "motor_hold", "target"});
+    spec.params = LinkDampingRegulationParams{positive_or(c, path, "K_E", LinkDampingRegulationParams{}.gain_K_E_Nms_rad),
+                                              motor_hold_or(c, path, MotorHoldKind::locked)};
+  } else if (type == "pd_hold") {
+    jf::require_keys_within(c, path, {"type", "theta_d_deg", "kp", "kd", "target"});
+    PdHoldParams params;
+    if (c.contains("theta_d_deg"))
+      params.theta_d_rad = kRadPerDeg * jf::number_array(c["theta_d_deg"], "controller.theta_d_deg", n);
+    params.gains = pd_gains(c, path, n);
+    spec.params = params;
+  } else if (type == "energy_pumping") {
+    jf::require_keys_within(c, path, {"type", "eps", "v_s", "kp", "kd", "target"});
+    EnergyPumpingParams params;
+    params.eps = positive_or(c, path, "eps", params.eps);
+    params.velocity_scale_rad2_s = positive_or(c, path, "v_s", params.velocity_scale_rad2_s);
+    params.gains = pd_gains(c, path, n);
+    spec.params = params;
+  } else if (type == "esp_tracking") {
+    jf::require_keys_within(c, path, {"type", "D", "K_theta", "D_theta", "compensate_friction", "target"});
+    spec.params = EspTrackingParams{esp_gains(c, path)};
+  } else if (type == "non_modal") {
+    jf::require_keys_within(c, path, {"type", "kp", "kd", "target"});
+    spec.params = NonModalParams{pd_gains(c, path, n)};
+  } else {
+    throw InputError("controller.type", "unknown controller \"" + type +
+                                            "\" (known: free, link_damping_regulation, pd_hold, energy_pumping, "
+                                            "esp_tracking, non_modal)");
+  }
+  if (c.contains("target")) spec.target = mode_target(c["target"], "controller.target");
+  return spec;
+}
+
+InitialState initial_state(const json& value) {
+  const std::string path = "initial";
+  InitialState initial;
+  if (!value.is_object()) throw InputError(path, "must be {\"at\": \"equilibrium\"} or {\"on_generator\": k, \"energy\": J}");
+  if (value.contains("at")) {
+    jf::require_keys_within(value, path, {"at"});
+    const std::string at = jf::text(value["at"], "initial.at");
+    if (at != "equilibrium") throw InputError("initial.at", "must be \"equilibrium\", not \"" + at + "\"");
+    return initial;
+  }
+  jf::require_keys_within(value, path, {"on_generator", "energy"});
+  initial.kind = InitialState::Kind::on_generator;
+  initial.mode = {mode_number(jf::member(value, path, "on_generator"), "initial.on_generator"),
+                  jf::positive_number(jf::member(value, path, "energy"), "initial.energy")};
+  return initial;
+}
+
+StartupParams startup_params(const json& value, int n) {
+  const std::string path = "startup";
+  jf::require_keys_within(value, path,
+                          {"target", "ramp_time", "switch_time", "D", "K_theta", "D_theta", "compensate_friction",
+                           "kp", "kd"});
+  StartupParams startup;
+  if (value.contains("target")) startup.target = mode_target(value["target"], "startup.target");
+  startup.ramp_time_s = positive_or(value, path, "ramp_time", startup.ramp_time_s);
+  startup.switch_time_s = positive_or(value, path, "switch_time", std::max(startup.switch_time_s, startup.ramp_time_s));
+  startup.gains = esp_gains(value, path);
+  startup.hold_gains = pd_gains(value, path, n);
+  return startup;
+}
+
+FrictionOverride friction(const json& value, const Robot& robot) {
+  const std::string path = "friction";
+  if (value.is_string()) {
+    const std::string level = value.get<std::string>();
+    if (level != "baseline" && level != "doubled")
+      throw InputError(path, "must be \"baseline\", \"doubled\" or {\"motor\": ..., \"link\": ...}, not \"" + level + "\"");
+    const double scale = level == "doubled" ? 2.0 : 1.0;
+    return {scale * robot.motor_friction_Nms_rad, scale * robot.link_friction_Nms_rad};
+  }
+  jf::require_keys_within(value, path, {"motor", "link"});
+  FrictionOverride out{robot.motor_friction_Nms_rad, robot.link_friction_Nms_rad};
+  const int n = robot.dof();
+  if (value.contains("motor")) out.motor_Nms_rad = jf::scalar_or_array(value["motor"], "friction.motor", n);
+  if (value.contains("link")) out.link_Nms_rad = jf::scalar_or_array(value["link"], "friction.link", n);
+  if ((out.motor_Nms_rad.array() < 0.0).any()) throw InputError("friction.motor", "must not be negative");
+  if ((out.link_Nms_rad.array() < 0.0).any()) throw InputError("friction.link", "must not be negative");
+  return out;
+}
+
+ImpactParams impacts(const json& value) {
+  const std::string path = "impacts";
+  jf::require_keys_within(value, path, {"z", "K", "d"});
+  ImpactParams plate;
+  plate.plate_height_m = number_or(value, path, "z", plate.plate_height_m);
+  plate.stiffness_N_m = positive_or(value, path, "K", plate.stiffness_N_m);
+  plate.damping_Ns_m = non_negative_or(value, path, "d", plate.damping_Ns_m);
+  return plate;
+}
+
+json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json mode_target_json(const std::optional<ModeTarget>& target) {
+  if (!target) return nullptr;
+  return {{"generator", target->generator}, {"energy", target->energy_J}};
+}
+
+json gains_json(const MotorPdGains& gains) { return {{"kp", vector_json(gains.kp_Nm_rad)}, {"kd", vector_json(gains.kd_Nms_rad)}}; }
+
+json esp_gains_json(const EspGains& g) {
+  return {{"D", g.link_damping_Nms_rad}, {"K_theta", g.motor_stiffness_Nm_rad}, {"D_theta", g.motor_damping_Nms_rad},
+          {"compensate_friction", g.compensate_friction}};
+}
+
+const char* hold_name(MotorHoldKind kind) { return kind == MotorHoldKind::locked ? "locked" : "pd"; }
+
+json controller_json(const ControllerSpec& spec) {
+  json c = std::visit(
+      [](const auto& p) -> json {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, FreeReleaseParams>)
+          return {{"d", p.link_damping_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
+        else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>)
+          return {{"K_E", p.gain_K_E_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
+        else if constexpr (std::is_same_v<P, PdHoldParams>)
+          return {{"theta_d_rad", vector_json(p.theta_d_rad)}, {"gains", gains_json(p.gains)}};
+        else if constexpr (std::is_same_v<P, EnergyPumpingParams>)
+          return {{"eps", p.eps}, {"v_s", p.velocity_scale_rad2_s}, {"gains", gains_json(p.gains)}};
+        else if constexpr (std::is_same_v<P, EspTrackingParams>)
+          return esp_gains_json(p.gains);
+        else
+          return {{"gains", gains_json(p.gains)}};
+      },
+      spec.params);
+  c["type"] = controller_type_name(spec.params);
+  c["target"] = mode_target_json(spec.target);
+  return c;
+}
+
+// Frames as columns: a vector per scalar signal, an array of rows per vector signal.
+json frame_columns(const std::vector<SimulationFrame>& frames) {
+  json t = json::array(), E = json::array(), E_d = json::array(), supplied = json::array(), d = json::array(),
+       F_z = json::array(), q = json::array(), qd = json::array(), theta = json::array(), thetad = json::array(),
+       u = json::array(), tcp = json::array();
+  for (const SimulationFrame& f : frames) {
+    t.push_back(f.t_s);
+    E.push_back(f.energy_J);
+    E_d.push_back(number_or_null(f.energy_target_J));
+    supplied.push_back(f.supplied_energy_J);
+    d.push_back(f.link_damping_Nms_rad);
+    F_z.push_back(f.contact_force_N);
+    q.push_back(vector_json(f.q_rad));
+    qd.push_back(vector_json(f.qd_rad_s));
+    theta.push_back(vector_json(f.theta_rad));
+    thetad.push_back(vector_json(f.thetad_rad_s));
+    u.push_back(vector_json(f.u_Nm));
+    tcp.push_back(vector_json(f.p_WTcp_W));
+  }
+  return {{"t", t}, {"E", E}, {"E_d", E_d}, {"supplied", supplied}, {"d", d}, {"F_z", F_z}, {"q", q}, {"qd", qd},
+          {"theta", theta}, {"thetad", thetad}, {"u", u}, {"tcp", tcp}};
+}
+
+const char* palm_mark_name(PalmMark::Kind kind) {
+  switch (kind) {
+    case PalmMark::Kind::rest_plus: return "rest_plus";
+    case PalmMark::Kind::rest_minus: return "rest_minus";
+    case PalmMark::Kind::plate_crossing: return "plate_crossing";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+EquilibriumFields equilibrium_fields_from_json(const json& body, const Robot& robot) {
+  const int n = robot.dof();
+  const int given = static_cast<int>(body.contains("preset")) + static_cast<int>(body.contains("q_eq_deg")) +
+                    static_cast<int>(body.contains("theta_deg"));
+  if (given != 1) throw InputError(body.contains("preset") ? "preset" : "q_eq_deg",
+                                   "give exactly one of preset, q_eq_deg and theta_deg");
+  EquilibriumFields fields;
+  if (body.contains("preset")) {
+    if (body.contains("sigma_deg")) throw InputError("sigma_deg", "a preset brings its own sigma: leave sigma_deg out");
+    const Preset& preset = robot.preset(jf::text(body["preset"], "preset"));
+    fields.sigma_rad = preset.sigma_rad;
+    fields.q_eq_rad = preset.q_eq_rad;
+    return fields;
+  }
+  fields.sigma_rad = body.contains("sigma_deg") ? Eigen::VectorXd(kRadPerDeg * jf::scalar_or_array(body["sigma_deg"], "sigma_deg", n))
+                                                : robot.sigma_default_rad;
+  if (body.contains("q_eq_deg")) fields.q_eq_rad = kRadPerDeg * jf::number_array(body["q_eq_deg"], "q_eq_deg", n);
+  else fields.theta_0_rad = kRadPerDeg * jf::number_array(body["theta_deg"], "theta_deg", n);
+  return fields;
+}
+
+SimulationRequest simulation_request_from_json(const json& scenario, const Robot& robot) {
+  jf::require_keys_within(scenario, "",
+                          {"model", "sigma_deg", "q_eq_deg", "theta_deg", "preset", "initial", "controller", "startup",
+                           "friction", "impacts", "duration", "sample_rate", "metrics", "integrator"});
+  SimulationRequest request;
+  const EquilibriumFields equilibrium = equilibrium_fields_from_json(scenario, robot);
+  request.sigma_rad = equilibrium.sigma_rad;
+  request.q_eq_rad = equilibrium.q_eq_rad;
+  request.theta_0_rad = equilibrium.theta_0_rad;
+  if (scenario.contains("initial")) request.initial = initial_state(scenario["initial"]);
+  request.controller = controller_spec(jf::member(scenario, "", "controller"), robot);
+  if (scenario.contains("startup")) request.startup = startup_params(scenario["startup"], robot.dof());
+  request.friction = scenario.contains("friction") ? friction(scenario["friction"], robot)
+                                                   : FrictionOverride{robot.motor_friction_Nms_rad, robot.link_friction_Nms_rad};
+  if (scenario.contains("impacts")) request.impacts = impacts(scenario["impacts"]);
+  request.duration_s = positive_or(scenario, "", "duration", request.duration_s);
+  request.sample_rate_Hz = positive_or(scenario, "", "sample_rate", request.sample_rate_Hz);
+  if (scenario.contains("metrics")) {
+    const json& m = scenario["metrics"];
+    jf::require_keys_within(m, "metrics", {"settle_time", "power_window"});
+    request.metric_windows.settle_time_s = non_negative_or(m, "metrics", "settle_time", request.metric_windows.settle_time_s);
+    if (m.contains("power_window")) {
+      const Eigen::VectorXd window = jf::number_array(m["power_window"], "metrics.power_window", 2);
+      if (!(window(0) >= 0.0 && window(1) > window(0)))
+        throw InputError("metrics.power_window", "must be [t0, t1] with 0 <= t0 < t1");
+      request.metric_windows.power_start_s = window(0);
+      request.metric_windows.power_end_s = window(1);
+    }
+  }
+  if (scenario.contains("integrator")) {
+    const json& i = scenario["integrator"];
+    jf::require_keys_within(i, "integrator", {"rtol", "atol", "max_step"});
+    request.integrator.relative_tolerance = positive_or(i, "integrator", "rtol", request.integrator.relative_tolerance);
+    request.integrator.absolute_tolerance = positive_or(i, "integrator", "atol", request.integrator.absolute_tolerance);
+    request.integrator.max_step_s = positive_or(i, "integrator", "max_step", request.integrator.max_step_s);
+  }
+  return request;
+}
+
+json canonical_simulation_json(const SimulationRequest& r, const std::string& model_id) {
+  json c;
+  c["model"] = model_id;
+  c["sigma_rad"] = vector_json(r.sigma_rad);
+  c["q_eq_rad"] = vector_json(r.q_eq_rad);
+  c["theta_0_rad"] = vector_json(r.theta_0_rad);
+  c["initial"] = r.initial.kind == InitialState::Kind::equilibrium
+                     ? json{{"at", "equilibrium"}}
+                     : json{{"on_generator", r.initial.mode.generator}, {"energy", r.initial.mode.energy_J}};
+  c["controller"] = controller_json(r.controller);
+  if (r.startup) {
+    const StartupParams& s = *r.startup;
+    c["startup"] = {{"target", s.target ? mode_target_json(s.target) : json(nullptr)}, {"ramp_time", s.ramp_time_s},
+                    {"switch_time", s.switch_time_s}, {"gains", esp_gains_json(s.gains)},
+                    {"hold_gains", gains_json(s.hold_gains)}};
+  } else {
+    c["startup"] = nullptr;
+  }
+  c["friction"] = {{"motor", vector_json(r.friction.motor_Nms_rad)}, {"link", vector_json(r.friction.link_Nms_rad)}};
+  c["impacts"] = r.impacts ? json{{"z", r.impacts->plate_height_m}, {"K", r.impacts->stiffness_N_m},
+                                  {"d", r.impacts->damping_Ns_m}}
+                           : json(nullptr);
+  c["duration"] = r.duration_s;
+  c["sample_rate"] = r.sample_rate_Hz;
+  c["metrics"] = {{"settle_time", r.metric_windows.settle_time_s},
+                  {"power_window", {r.metric_windows.power_start_s, r.metric_windows.power_end_s}}};
+  c["integrator"] = {{"rtol", r.integrator.relative_tolerance}, {"atol", r.integrator.absolute_tolerance},
+                     {"max_step", r.integrator.max_step_s}};
+  return c;
+}
+
+json simulation_metrics_to_json(const SimulationMetrics& m) {
+  return {{"settle_time", m.settle_time_s},
+          {"energy_error_ss", number_or_null(m.energy_error_ss_rms_J)},
+          {"energy_error_mean", number_or_null(m.energy_error_ss_mean_J)},
+          {"energy_error_band", {number_or_null(m.energy_error_ss_min_J), number_or_null(m.energy_error_ss_max_J)}},
+          {"distance_to_mode", number_or_null(m.distance_to_mode_rad)},
+          {"palm_var_xy", {number_or_null(m.palm_var_xy_m2.x()), number_or_null(m.palm_var_xy_m2.y())}},
+          {"palm_samples", m.palm_samples},
+          {"mechanical_power", number_or_null(m.mechanical_power_W)},
+          {"energy_balance_error", m.energy_balance_error_J},
+          {"final_energy", m.final_energy_J}};
+}
+
+json simulation_result_to_json(const SimulationResult& result, const Robot& robot) {
+  json out;
+  out["joints"] = json::array();
+  for (const Body& body : robot.rigid.bodies) out["joints"].push_back(body.joint_name);
+  const SimulationSetup& s = result.setup;
+  out["setup"] = {{"q_eq_rad", vector_json(s.q_eq_rad)}, {"theta_0_rad", vector_json(s.theta_0_rad)}};
+  out["setup"]["mode"] = s.q_plus_rad.size() == 0
+                             ? json(nullptr)
+                             : json{{"generator", s.target.generator}, {"energy", s.target.energy_J},
+                                    {"is_target", s.has_target}, {"period_s", s.target_period_s},
+                                    {"q_plus_rad", vector_json(s.q_plus_rad)}, {"q_minus_rad", vector_json(s.q_minus_rad)}};
+  out["frames"] = frame_columns(result.frames);
+  out["events"] = json::array();
+  for (const SimulationEvent& e : result.events)
+    out["events"].push_back({{"t", e.t_s}, {"kind", event_kind_name(e.kind)},
+                             {"joint", e.joint >= 0 ? json(robot.rigid.bodies[e.joint].joint_name) : json(nullptr)},
+                             {"message", e.message}});
+  out["palm_marks"] = json::array();
+  for (const PalmMark& mark : result.palm_marks)
+    out["palm_marks"].push_back({{"t", mark.t_s}, {"kind", palm_mark_name(mark.kind)},
+                                 {"tcp", vector_json(mark.p_WTcp_W)}, {"q", vector_json(mark.q_rad)}});
+  out["metrics"] = simulation_metrics_to_json(result.metrics);
+  out["stop"] = {{"reason", stop_reason_name(result.stop_reason)}, {"message", result.stop_message},
+                 {"end_time", result.end_time_s}};
+  out["timing"] = {{"seconds", result.wall_time_s}, {"integration_seconds", result.integration_time_s},
+                   {"realtime_factor", result.realtime_factor}};
+  out["solver"] = {{"steps", result.solver.steps}, {"rhs_evaluations", result.solver.rhs_evaluations},
+                   {"jacobian_evaluations", result.solver.jacobian_evaluations},
+                   {"root_events", result.solver.root_events}};
+  return out;
+}
+
+std::string simulation_csv(const json& result) {
+  const json& joints = result.at("joints");
+  const json& f = result.at("frames");
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "t";
+  for (const char* signal : {"q", "qd", "theta", "thetad", "u"})
+    for (const json& joint : joints) out << "," << signal << "_" << joint.get<std::string>();
+  out << ",E,E_d,supplied,d,tcp_x,tcp_y,tcp_z,F_z\n";
+  const std::size_t count = f.at("t").size();
+  const auto cell = [&](const json& value) {
+    if (value.is_null()) out << ",";
+    else out << "," << value.get<double>();
+  };
+  for (std::size_t k = 0; k < count; ++k) {
+    out << f["t"][k].get<double>();
+    for (const char* signal : {"q", "qd", "theta", "thetad", "u"})
+      for (const json& value : f[signal][k]) cell(value);
+    for (const char* signal : {"E", "E_d", "supplied", "d"}) cell(f[signal][k]);
+    for (const json& value : f["tcp"][k]) cell(value);
+    cell(f["F_z"][k]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace nnm::api

@@ -1,0 +1,42 @@
+#pragma once
+// The scenario JSON of `nnm simulate` and POST /api/simulations (issue 4) <-> SimulationRequest, the result as JSON and
+// CSV, and the canonical request for hashing. Degrees only where a key ends in _deg; everything else SI.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/model/robot.hpp"
+#include "engine/sim/simulate.hpp"
+
+namespace nnm::api {
+
+// The stiffness preset and equilibrium of a request body: sigma_deg (number or one per joint; default the model's)
+// with exactly one of q_eq_deg and theta_deg, or a preset name (which brings its sigma). Shared with comparisons.
+struct EquilibriumFields {
+  Eigen::VectorXd sigma_rad;
+  Eigen::VectorXd q_eq_rad;              // one of these two is empty
+  Eigen::VectorXd theta_0_rad;
+};
+EquilibriumFields equilibrium_fields_from_json(const nlohmann::json& body, const Robot& robot);
+
+// The scenario for robot ("model" may be present: the caller resolved it). Strict: an unknown key, a wrong type, a
+// non-finite number, a negative duration, an unknown controller or preset throw InputError naming the JSON path.
+// An energy beyond a generator's reach is found by simulate(), which throws InputError naming the energy field.
+SimulationRequest simulation_request_from_json(const nlohmann::json& scenario, const Robot& robot);
+
+// Every field of the request with its defaults resolved, SI, keys sorted: two requests computing the same thing dump
+// to the same string (the result cache's key), whether they named a preset or its values.
+nlohmann::json canonical_simulation_json(const SimulationRequest& request, const std::string& model_id);
+
+// physics.md 5 metrics: energy_error_ss (RMS of E - E_d after settling) with its band and mean, distance_to_mode,
+// palm_var_xy, palm_samples, mechanical_power, energy_balance_error, final_energy, settle_time; NaN as null.
+nlohmann::json simulation_metrics_to_json(const SimulationMetrics& metrics);
+
+// The result of `nnm simulate --out` and GET /api/results/{id}: joints, setup, frames (columns), events, palm_marks,
+// metrics, stop, timing, solver.
+nlohmann::json simulation_result_to_json(const SimulationResult& result, const Robot& robot);
+
+// One row per frame of a simulation result JSON: t, q_*, qd_*, theta_*, thetad_*, u_*, E, E_d, supplied, d, tcp_x,
+// tcp_y, tcp_z, F_z.
+std::string simulation_csv(const nlohmann::json& result);
+
+}  // namespace nnm::api

@@ -1,0 +1,65 @@
+#include "server/cli/compare_command.hpp"
+
+#include <fstream>
+#include <iostream>
+
+#include "engine/common/errors.hpp"
+#include "engine/sim/compare.hpp"
+#include "server/api/comparison_json.hpp"
+#include "server/cli/options.hpp"
+
+namespace nnm::cli {
+namespace {
+
+const CommandSpec kCompare{
+    "compare",
+    "Runs Energy Pumping, ESP tracking and the non-modal baseline on one target mode from rest at its q+ and prints "
+    "the study's comparison (4.2) as a Markdown table: distance to the mode, palm variance at the rest points, "
+    "mechanical power (t = 5..10 s) and the energy error.",
+    {{"model", "FILE", "model file (JSON next to its URDF)", true},
+     {"preset", "NAME", "stiffness preset and equilibrium (e.g. \"candidate 2\")", true},
+     {"generator", "K", "mode number (1-based, ascending linear frequency)", true},
+     {"energy", "J", "energy of the target orbit [J]", true},
+     {"friction", "LEVEL", "baseline (the model's D_m, D_l) or doubled (default baseline)"},
+     {"duration", "S", "simulated time [s] (default 10)"},
+     {"out", "FILE", "result JSON"},
+     {"csv", "FILE", "the table as CSV"}}};
+
+}  // namespace
+
+int run_compare_command(const std::vector<std::string>& args) {
+  std::string help;
+  const std::optional<Options> options = parse_options(kCompare, args, help);
+  if (!options) {
+    std::cout << help;
+    return 0;
+  }
+  const Robot robot = load_robot(options->value("model"));
+  nlohmann::json body = {{"preset", options->value("preset")},
+                         {"generator", options->number("generator")},
+                         {"energy", options->number("energy")}};
+  if (options->has("friction")) body["friction"] = options->value("friction");
+  if (options->has("duration")) body["duration"] = options->number("duration");
+  const ComparisonRequest request = [&] {
+    try {
+      return api::comparison_request_from_json(body, robot);
+    } catch (const InputError& e) {
+      throw InputError("--" + e.field(), e.reason());  // the body's keys are the options' names
+    }
+  }();
+  const nlohmann::json json = api::comparison_result_to_json(compare(robot, request, {}));
+  if (options->has("out")) {
+    std::ofstream file(options->value("out"));
+    if (!file) throw InputError("--out", "cannot write '" + options->value("out") + "'");
+    file << json.dump(2) << "\n";
+  }
+  if (options->has("csv")) {
+    std::ofstream file(options->value("csv"));
+    if (!file) throw InputError("--csv", "cannot write '" + options->value("csv") + "'");
+    file << api::comparison_csv(json);
+  }
+  std::cout << api::comparison_markdown(json);
+  return 0;
+}
+
+}  // namespace nnm::cli
