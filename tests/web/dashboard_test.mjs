@@ -44,7 +44,8 @@ function startServer(dataDir) {
   return { server, url, log: () => log };
 }
 
-// Luminance mean and variance of a PNG, or the mean absolute difference of two, computed in the page's own canvas.
+// Luminance mean and variance of a PNG, or the fraction of pixels whose luminance differs by more than 8 grey levels
+// between two, computed in the page's own canvas.
 async function imageStats(page, pngA, pngB = null) {
   return page.evaluate(async ([a, b]) => {
     const pixels = async (b64) => {
@@ -62,9 +63,9 @@ async function imageStats(page, pngA, pngB = null) {
       return { mean, variance: x.reduce((s, v) => s + (v - mean) ** 2, 0) / x.length };
     }
     const y = await pixels(b);
-    let diff = 0;
-    for (let i = 0; i < x.length; ++i) diff += Math.abs(x[i] - y[i]);
-    return { meanAbsDiff: diff / x.length };
+    let changed = 0;
+    for (let i = 0; i < x.length; ++i) if (Math.abs(x[i] - y[i]) > 8) ++changed;
+    return { changedFraction: changed / x.length };
   }, [pngA.toString('base64'), pngB ? pngB.toString('base64') : null]);
 }
 
@@ -121,6 +122,7 @@ try {
   // 3. Energy Pumping streams: the energy plot grows and the arm moves
   await page.click('#tab-simulate');
   await page.selectOption('#controller', 'energy_pumping');
+  await page.selectOption('#sim-initial', 'on_generator'); // released on the mode: it swings from the first frame
   await page.fill('#duration', '20'); // long enough to outlast slow screenshots on a busy machine
   await page.click('#run');
   await page.waitForFunction(() => Number(document.querySelector('#plot-energy').dataset.points) > 5, null, { timeout: 120000 });
@@ -135,8 +137,10 @@ try {
   check('both pose screenshots were taken while the run streamed', stillRunning);
   check('energy plot grows while the simulation runs', later > early, `${early} -> ${later} points`);
   const moved = await imageStats(page, poseA, poseB);
-  // the swinging forearm and the growing trail change many pixels; rendering noise alone leaves the frame identical
-  check('arm pose changes between two screenshots', moved.meanAbsDiff > 0.05, `mean |diff| ${moved.meanAbsDiff.toFixed(3)} grey levels`);
+  // SwiftShader renders a still scene to identical pixels (0 changed); the swinging arm and its trail change at
+  // least a few thousand of the view's ~400k pixels: 0.1 % is far above noise and far below any real swing
+  check('arm pose changes between two screenshots', moved.changedFraction > 1e-3,
+    `${(100 * moved.changedFraction).toFixed(2)} % of the view's pixels changed`);
   await page.waitForFunction(() => document.querySelector('#sim-percent').textContent === '100 %'
     && !document.querySelector('#run').disabled, null, { timeout: 300000 });
   check('no console errors while simulating', consoleErrors.length === 0, consoleErrors.join(' | '));

@@ -13,6 +13,7 @@ import { generatorColor } from './colors.js';
 
 const $ = (id) => document.getElementById(id);
 const DEG = Math.PI / 180;
+const DEFAULT_ENERGY_J = 0.5;
 
 function status(id, text, ok) {
   const el = $(id);
@@ -62,8 +63,9 @@ function fillGeneratorChoices(result) {
 }
 
 function selectMode(s) {
+  const otherGenerator = s.generator !== selection?.generator;
   selection = s;
-  plots.update(modesResult, selection);
+  plots.update(modesResult, selection, { choosePair: otherGenerator }); // a new generator: the joints it moves most
   modes.summarize(modesResult, model, selection, generatorColor);
   const point = modesResult.generators.find((g) => g.index === s.generator)?.points[s.point];
   if (point) {
@@ -79,10 +81,11 @@ function showModes(result, final) {
   const valid = selection && result.generators.some((g) => g.index === selection.generator && g.points.length > selection.point)
     && (userChose || !final);
   if (final || !valid) {
-    // a fresh result starts on its first generator, part way up, where the motion is clearly visible
+    // a fresh result starts on its first generator near 0.5 J (the study's energies), where the motion is clearly visible
     const g = valid ? result.generators.find((x) => x.index === selection.generator) : result.generators.find((x) => x.points.length);
     if (!g) return;
-    const point = valid ? selection.point : Math.floor(g.points.length / 2);
+    const energy = (i) => Math.abs(Math.log(g.points[i].energy / DEFAULT_ENERGY_J));
+    const point = valid ? selection.point : g.points.reduce((best, _, i) => (energy(i) < energy(best) ? i : best), 0);
     selection = { generator: g.index, point };
     if (showing === 'mode') player.select(selection, { fromUser: false });
   }

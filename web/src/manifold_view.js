@@ -21,16 +21,21 @@ function loop(orbit, i, j, k) {
   return out;
 }
 
-function label(text) {
+// A text sprite 0.11 units tall, as wide as its text, anchored at (ax, 0.5) of its own box.
+function label(text, ax) {
   const canvas = document.createElement('canvas');
-  canvas.width = 512; canvas.height = 64;
   const g = canvas.getContext('2d');
-  g.font = '30px system-ui, sans-serif';
+  const font = '36px system-ui, sans-serif';
+  g.font = font;
+  canvas.width = Math.ceil(g.measureText(text).width) + 8;
+  canvas.height = 48;
+  g.font = font;
   g.fillStyle = '#dfe6ee';
-  g.textAlign = 'center'; g.textBaseline = 'middle';
-  g.fillText(text, 256, 32);
+  g.textBaseline = 'middle';
+  g.fillText(text, 4, 24);
   const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false }));
-  sprite.scale.set(0.8, 0.1, 1);
+  sprite.scale.set(0.11 * canvas.width / canvas.height, 0.11, 1);
+  sprite.center.set(ax, 0.5);
   return sprite;
 }
 
@@ -47,7 +52,7 @@ export class ManifoldView {
     this.camera.up.set(0, 0, 1);
     this.camera.position.set(1.6, -1.9, 1.15);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.target.set(0, 0, 0);
+    this.controls.target.set(0, 0, -0.06);
     this.controls.update();
     this.needsRender = true; // drawn on demand: after new content, a turn of the camera or a resize
     this.controls.addEventListener('change', () => { this.needsRender = true; });
@@ -120,10 +125,12 @@ export class ManifoldView {
     }
 
     const names3 = [`${names[i]} [deg]`, `${names[j]} [deg]`, `${names[k]}' [deg/s]`];
-    const axisEnds = [[0, -0.62, -0.62], [0.62, 0, -0.62], [-0.62, -0.62, 0]];
+    // beside the middle of the x and y edges, above the top of the z edge; anchored so they grow into the view
+    const places = [[[0, -0.62, -0.6], 0.5], [[0.6, 0.1, -0.62], 0.1], [[-0.5, -0.5, 0.62], 0]];
     names3.forEach((text, c) => {
-      const sprite = label(`${text}  ${lo[c].toFixed(0)}..${hi[c].toFixed(0)}`);
-      sprite.position.fromArray(axisEnds[c]);
+      const [position, ax] = places[c];
+      const sprite = label(`${text}  ${lo[c].toFixed(0)} .. ${hi[c].toFixed(0)}`, ax);
+      sprite.position.fromArray(position);
       this.content.add(sprite);
     });
   }

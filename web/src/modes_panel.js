@@ -106,7 +106,7 @@ export class ModesPanel {
     });
     const table = document.createElement('table');
     table.innerHTML = '<caption class="visually-hidden">generators</caption><thead><tr><th>gen</th><th>f0 [Hz]</th><th>dominant</th>'
-      + '<th>pts</th><th>E max [J]</th><th>stop</th></tr></thead>';
+      + '<th>pts</th><th>E max [J]</th><th>stopped by</th></tr></thead>';
     const body = document.createElement('tbody');
     body.append(...rows);
     table.append(body);

@@ -8,7 +8,7 @@ function jointInputs(container, joints, field, values, step) {
     const input = document.createElement('input');
     input.type = 'number';
     input.step = step;
-    input.value = String(values[i] ?? 0);
+    input.value = String(Number((values[i] ?? 0).toFixed(3))); // 7.4999999 from the radian round trip reads 7.5
     input.id = `${field}-${i}`;
     input.dataset.field = `${field}[${i}]`;
     label.append(joint.name, input);
