@@ -113,14 +113,16 @@ struct SpatialInertia {
     h.template tail<3>() = I_com * v.template tail<3>() + p_com.cross(h.template head<3>());
     return h;
   }
-  // The 6x6 matrix [[m 1, -m [c]], [m [c], I_com - m [c]^2]].
+  // The 6x6 matrix [[m 1, -m [c]], [m [c], I_com - m [c]^2]], with -[c]^2 = |c|^2 1 - c c^T.
   SpatialMatrix<S> matrix() const {
     SpatialMatrix<S> I6;
     const Eigen::Matrix3<S> mc = mass_kg * skew<S>(p_com);
+    const Eigen::Vector3<S> m_p_com = mass_kg * p_com;
     I6.template topLeftCorner<3, 3>() = mass_kg * Eigen::Matrix3<S>::Identity();
     I6.template topRightCorner<3, 3>() = -mc;
     I6.template bottomLeftCorner<3, 3>() = mc;
-    I6.template bottomRightCorner<3, 3>() = I_com - mc * skew<S>(p_com);
+    I6.template bottomRightCorner<3, 3>().noalias() = I_com - m_p_com * p_com.transpose();
+    I6.template bottomRightCorner<3, 3>().diagonal().array() += m_p_com.dot(p_com);
     return I6;
   }
 };
