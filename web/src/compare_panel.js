@@ -66,7 +66,8 @@ export class ComparePanel {
     const body = document.createElement('tbody');
     for (const row of rows) {
       const tr = document.createElement('tr');
-      tr.innerHTML = `<td>${NAMES[row.controller] ?? row.controller}</td>` + columns.map(([key], c) => {
+      const stopped = row.stop_reason && row.stop_reason !== 'completed' ? `<br><small class="stopped">stopped: ${row.stop_reason.replaceAll('_', ' ')}</small>` : '';
+      tr.innerHTML = `<td>${NAMES[row.controller] ?? row.controller}${stopped}</td>` + columns.map(([key], c) => {
         const v = scalar(row[key]);
         if (v === null) return '<td>–</td>';
         return `<td class="bar-cell"><div class="bar${v === min[c] ? ' best' : ''}" style="width:${(100 * v / max[c]).toFixed(1)}%"></div>`

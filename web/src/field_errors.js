@@ -25,6 +25,7 @@ export function showError(scope, error, formError) {
   const control = controlFor(scope, error.field);
   if (!control) {
     formError.textContent = `${error.message}${error.field ? ` (${error.field})` : ''}`;
+    formError.scrollIntoView({ block: 'nearest' });
     return;
   }
   const note = document.createElement('p');
@@ -37,4 +38,5 @@ export function showError(scope, error, formError) {
   // beside the control: after its row (or after the labelled cell in a grid)
   const anchor = control.closest('.row') ?? control.closest('label') ?? control;
   anchor.after(note);
+  note.scrollIntoView({ block: 'nearest' });
 }

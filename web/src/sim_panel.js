@@ -189,7 +189,12 @@ export class SimPanel {
     this.el['sim-time'].disabled = last < 1;
     this.el['sim-play'].disabled = last < 1;
     this.showFrame(last);
-    this.progress(1, `${this.frames.t.length} frames, ${result.timing?.realtime_factor ? `${result.timing.realtime_factor.toFixed(0)}x real time` : 'done'}`);
+    this.progress(1, `${this.frames.t.length} frames, ${result.timing.realtime_factor.toFixed(0)}x real time`);
+    // a run the engine ended early (a deflection bound is a hard stop, the integrator may fail) says why
+    if (result.stop.reason !== 'completed') {
+      this.el['sim-error'].textContent = `stopped at t = ${result.stop.end_time.toFixed(3)} s: ${result.stop.message || result.stop.reason.replaceAll('_', ' ')}`;
+      this.el['sim-error'].scrollIntoView({ block: 'nearest' });
+    }
   }
 
   setDownloads(job) {
