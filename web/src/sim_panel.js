@@ -164,6 +164,9 @@ export class SimPanel {
     f.t.push(frame.t); f.E.push(frame.E); f.E_d.push(frame.E_d); f.q.push(frame.q); f.tcp.push(frame.tcp);
     this.view.setPose(frame.q);
     this.view.pushTrail(frame.tcp);
+    // streamed frames run at real-time pace, so simulated time is the surest measure of progress
+    const fraction = frame.t / Number(this.el.duration.value);
+    if (fraction > this.el['sim-progress'].value) this.progress(Math.min(fraction, 1), null);
     this.caption.textContent = `simulation, t = ${frame.t.toFixed(2)} s\nE = ${frame.E.toFixed(3)} J`
       + `${frame.E_d === null ? '' : `   E_d = ${frame.E_d.toFixed(3)} J`}${frame.F_z > 0 ? `   F_z = ${frame.F_z.toFixed(1)} N` : ''}`;
     this.dirty = true;
