@@ -22,4 +22,10 @@ foreach(test_source ${NNM_ENGINE_TESTS})
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
 endforeach()
 
+# The dashboard in a real browser: Debian's chromium driven by playwright-core (web/node_modules, `npm ci` in web/)
+# against `nnm serve` on a free port; screenshots of each state in web-screenshots/.
+add_test(NAME web_dashboard COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard_test.mjs
+         --nnm $<TARGET_FILE:nnm> --out ${CMAKE_CURRENT_BINARY_DIR}/web-screenshots)
+set_tests_properties(web_dashboard PROPERTIES LABELS browser TIMEOUT 900 RUN_SERIAL TRUE)
+
 add_subdirectory(bench)
