@@ -41,11 +41,12 @@ BrakeOrbitShooter::BrakeOrbitShooter(ConservativeSystem& system, const Eigen::Ve
     Sdot.bottomRows(n).noalias() = dqdd_dq_ * S.topRows(n);
     Sdot.bottomRows(n).noalias() += dqdd_dv_ * S.bottomRows(n);
   };
-  // Sensitivities follow the state's steps without their own error test: they solve the linearization of the same
-  // smooth flow, and the monodromy they give is checked against exact multipliers in the tests.
-  sensitivity_options_.error_control = false;
-  sensitivity_options_.rtol = rtol;
-  sensitivity_options_.atol = Eigen::VectorXd::Constant(2 * n, rtol);
+  // Sensitivities take part in the error test at a looser tolerance: without it their error reaches 1e-7 on strongly
+  // nonlinear orbits, with it at 1e3 rtol (1e-8) the monodromy is good to ~1e-8 (the 1e-6 stability threshold needs
+  // that) for ~10 % more work. Entries are O(1) (q directions) and O(1 / omega) (v directions): absolute = relative.
+  sensitivity_options_.error_control = true;
+  sensitivity_options_.rtol = 1e3 * rtol;
+  sensitivity_options_.atol = Eigen::VectorXd::Constant(2 * n, 1e3 * rtol);
   cvode_->enable_sensitivities(sensitivity_rhs, Eigen::MatrixXd::Identity(2 * n, 2 * n), sensitivity_options_);
 }
 

@@ -83,6 +83,11 @@ class GeneratorTracer {
 
  private:
   bool cancelled() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
+  // Second-order predictor along the branch: tangent plus the curvature seen over the last step.
+  Eigen::VectorXd predict(const Eigen::VectorXd& zeta, const Eigen::VectorXd& t, double step) const {
+    return curvature_.size() == zeta.size() ? Eigen::VectorXd(zeta + step * t + 0.5 * step * step * curvature_)
+                                            : Eigen::VectorXd(zeta + step * t);
+  }
   std::optional<Corrected> correct(const Eigen::VectorXd& zeta_predicted, const Eigen::VectorXd& tangent,
                                    const Eigen::MatrixXd& jacobian_guess);
   Eigen::VectorXd tangent(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& previous) const;
@@ -107,6 +112,7 @@ class GeneratorTracer {
   int n_;
   double omega_;
   BrakeOrbitShooter shooter_;
+  Eigen::VectorXd curvature_;  // dt/ds, empty until two points exist
   GeneratorResult result_;
 };
 
@@ -122,6 +128,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
   c.jacobian = jacobian_guess.size() > 0 ? jacobian_guess : Eigen::MatrixXd::Zero(n, n + 1);
   bool exact_next = jacobian_guess.size() == 0;
   double previous_residual = kInf;
+  Eigen::VectorXd step, previous_r;  // the last Newton step and the residual before it
   for (int iteration = 0; iteration < options_.max_newton_iterations + 2; ++iteration) {
     if (cancelled()) return std::nullopt;
     const double tau = c.zeta(n) / omega_;
@@ -133,7 +140,12 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
       return std::nullopt;  // the caller halves the step
     }
     ++c.shots;
-    if (exact) c.jacobian.leftCols(n) = c.shot.flow_jacobian.bottomLeftCorner(n, n);
+    if (exact) {
+      c.jacobian.leftCols(n) = c.shot.flow_jacobian.bottomLeftCorner(n, n);
+    } else if (step.size() > 0) {
+      // Broyden: the chord Jacobian learns the secant r(zeta) - r(zeta - step) (superlinear instead of linear).
+      c.jacobian += (c.shot.v_end_rad_s - previous_r - c.jacobian * step) * step.transpose() / step.squaredNorm();
+    }
     c.jacobian.col(n) = c.shot.a_end_rad_s2 / omega_;  // dr/dtau is exact on every shot
     const double residual = c.shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
     if (residual < options_.residual_tol_rad_s) {
@@ -141,10 +153,12 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
       exact_next = true;  // same zeta again, now with sensitivities
       continue;
     }
-    const double rate = residual / previous_residual;
+    const double rate = residual / previous_residual;  // 0 on the first shot
     if (rate > 2.0 || (exact && iteration >= options_.max_newton_iterations)) return std::nullopt;  // diverging
-    // Chord steps converge linearly: switch to exact Newton when they are slow or about to converge.
-    exact_next = exact || rate > 0.5 || std::min(rate, 0.1) * residual < options_.residual_tol_rad_s;
+    // Chord steps converge linearly (assume a rate of 0.1 until measured): switch to exact Newton when they are slow,
+    // or when the next residual will be below the tolerance, so that the converged shot carries the sensitivities.
+    const double expected_rate = iteration == 0 ? 0.1 : rate;
+    exact_next = exact || rate > 0.5 || expected_rate * residual < options_.residual_tol_rad_s;
     previous_residual = residual;
     Eigen::MatrixXd augmented(n + 1, n + 1);
     augmented.topRows(n) = c.jacobian;
@@ -152,7 +166,9 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     Eigen::VectorXd rhs(n + 1);
     rhs.head(n) = -c.shot.v_end_rad_s;
     rhs(n) = -t.dot(c.zeta - zeta_predicted);
-    c.zeta += augmented.partialPivLu().solve(rhs);
+    step = augmented.partialPivLu().solve(rhs);
+    previous_r = c.shot.v_end_rad_s;
+    c.zeta += step;
   }
   return std::nullopt;
 }
@@ -286,7 +302,7 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, const Eigen
     if (event == Event::energy ? (inside && g_lo > -tolerance) : (g_hi < tolerance)) break;
     double step = lo + (hi - lo) * g_lo / (g_lo - g_hi);
     if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);
-    const std::optional<Corrected> c = correct(zeta + step * t, t, jacobian);
+    const std::optional<Corrected> c = correct(predict(zeta, t, step), t, jacobian);
     if (!c) {
       if (cancelled()) return std::nullopt;
       hi = step;  // treat a failed correction like a crossing: search closer to the current point
@@ -357,7 +373,7 @@ GeneratorResult GeneratorTracer::run() {
       result_.stop_detail = detail.str();
       break;
     }
-    const Eigen::VectorXd predicted = zeta + h * t;
+    const Eigen::VectorXd predicted = predict(zeta, t, h);
     c = correct(predicted, t, jacobian);
     if (!c) {
       h *= 0.5;
@@ -420,6 +436,7 @@ GeneratorResult GeneratorTracer::run() {
       h *= 1.6;
     else if (c->shots > options_.target_newton_iterations + 2)
       h *= 0.6;
+    curvature_ = (t_new - t) / (c->zeta - zeta).norm();
     zeta = c->zeta;
     jacobian = c->jacobian;
     t = t_new;

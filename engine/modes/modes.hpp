@@ -26,7 +26,7 @@ struct ContinuationOptions {
   double seed_energy_J = 1e-4;           // energy of the first orbit (physics.md 2: about 1e-4 J)
   double residual_tol_rad_s = 1e-9;      // Newton stops when |q'(T/2)| is below this
   int max_newton_iterations = 8;         // exact Newton iterations per point; more: the step is halved
-  int target_newton_iterations = 4;      // integrations per point: at most this, the step grows; 2 more, it shrinks
+  int target_newton_iterations = 5;      // integrations per point: at most this, the step grows; 2 more, it shrinks
   double max_step_rad = 0.03;            // arclength step cap in (q, omega_k tau) [rad]
   double max_relative_step = 0.25;       // step cap relative to the amplitude |q+ - q_eq| (log-spaced at low energy)
   double min_step_rad = 1e-7;            // below this: stop with StopReason::min_step
