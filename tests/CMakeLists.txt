@@ -16,6 +16,9 @@ foreach(test_source ${NNM_ENGINE_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
   target_link_libraries(${test_name} PRIVATE nnm_engine nnm_test_support GTest::gtest PkgConfig::OROCOS_KDL)
+  if(test_name STREQUAL "test_sim_scenarios")
+    target_link_libraries(${test_name} PRIVATE nnm_api)  # scenario files go through server/api/simulation_json
+  endif()
   target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${test_name} PRIVATE
     NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NNM_SHARED_FIXTURES="${NNM_SHARED_FIXTURES}")

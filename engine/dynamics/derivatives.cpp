@@ -4,6 +4,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/dynamics/aba.hpp"
+#include "engine/dynamics/coriolis.hpp"
 #include "engine/dynamics/crba.hpp"
 #include "engine/dynamics/rnea.hpp"
 
@@ -12,9 +13,9 @@ namespace nnm {
 namespace {
 
 const Model& checked_for_ad(const Model& model) {
-  if (2 * model.dof() > kAdMaxDirections)
+  if (model.dof() > kAdMaxDirections)
     throw InputError("model", "forward_dynamics_derivatives supports at most " +
-                                  std::to_string(kAdMaxDirections / 2) + " joints, the model has " +
+                                  std::to_string(kAdMaxDirections) + " joints, the model has " +
                                   std::to_string(model.dof()));
   return model;
 }
@@ -44,14 +45,15 @@ const ForwardDynamicsDerivatives& forward_dynamics_derivatives(const Model& mode
   result.dqdd_dtau.setIdentity();
   work.ldlt_M.solveInPlace(result.dqdd_dtau);
 
-  seed_ad_vector(q, 2 * n, 0, work.q_ad);
-  seed_ad_vector(v, 2 * n, n, work.v_ad);
-  for (int i = 0; i < n; ++i) work.qdd_ad(i) = AdScalar(result.qdd(i), AdDerivatives::Zero(2 * n));
-  const AdVector& tau_ad = rnea<AdScalar>(model, work.ad_data, work.q_ad, work.v_ad, work.qdd_ad);
+  seed_ad_vector(q, n, 0, work.q_ad);
   for (int i = 0; i < n; ++i) {
-    work.dtau_dq.row(i) = tau_ad(i).derivatives().head(n).transpose();
-    work.dtau_dv.row(i) = tau_ad(i).derivatives().tail(n).transpose();
+    work.v_ad(i) = AdScalar(v(i), AdDerivatives::Zero(n));
+    work.qdd_ad(i) = AdScalar(result.qdd(i), AdDerivatives::Zero(n));
   }
+  const AdVector& tau_ad = rnea<AdScalar>(model, work.ad_data, work.q_ad, work.v_ad, work.qdd_ad);
+  for (int i = 0; i < n; ++i) work.dtau_dq.row(i) = tau_ad(i).derivatives().transpose();
+  // tau depends on v only through C(q, v) v, and d(C v)/dv = 2C for the Christoffel-consistent C.
+  work.dtau_dv = 2.0 * coriolis_matrix<double>(model, work.data, q, v);
   result.dqdd_dq.noalias() = -result.dqdd_dtau * work.dtau_dq;
   result.dqdd_dv.noalias() = -result.dqdd_dtau * work.dtau_dv;
   return result;

@@ -17,7 +17,7 @@ struct ForwardDynamicsDerivatives {
   Eigen::MatrixXd dqdd_dtau;  // = M(q)^-1
 };
 
-// Workspace of forward_dynamics_derivatives, sized once from a Model with 2 dof() <= kAdMaxDirections.
+// Workspace of forward_dynamics_derivatives, sized once from a Model with dof() <= kAdMaxDirections.
 struct ForwardDynamicsDerivativesData {
   explicit ForwardDynamicsDerivativesData(const Model& model);
   Data data;
@@ -28,8 +28,9 @@ struct ForwardDynamicsDerivativesData {
   ForwardDynamicsDerivatives result;
 };
 
-// From tau = rnea(q, v, qdd(q, v, tau)): dqdd/dq = -M^-1 drnea/dq, dqdd/dv = -M^-1 drnea/dv, dqdd/dtau = M^-1, with the
-// rnea partials by forward-mode AD in 2n directions (Carpentier and Mansard, RSS 2018). Allocation-free.
+// From tau = rnea(q, v, qdd(q, v, tau)): dqdd/dq = -M^-1 drnea/dq, dqdd/dv = -M^-1 drnea/dv, dqdd/dtau = M^-1
+// (Carpentier and Mansard, RSS 2018), drnea/dq by forward-mode AD in n directions, drnea/dv = 2 C(q, v) exactly.
+// Allocation-free.
 const ForwardDynamicsDerivatives& forward_dynamics_derivatives(const Model& model, ForwardDynamicsDerivativesData& work,
                                                                const Eigen::Ref<const Eigen::VectorXd>& q,
                                                                const Eigen::Ref<const Eigen::VectorXd>& v,

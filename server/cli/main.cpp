@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "engine/common/errors.hpp"
+#include "server/cli/compare_command.hpp"
 #include "server/cli/inspect_command.hpp"
 #include "server/cli/pendulum_command.hpp"
+#include "server/cli/simulate_command.hpp"
 
 namespace {
 
@@ -21,6 +23,10 @@ const Subcommand kSubcommands[] = {
      nnm::cli::run_inspect_command},
     {"pendulum-inertia", "moment of inertia from a measured pendulum period (study eqs. 2.8-2.9)",
      nnm::cli::run_pendulum_command},
+    {"simulate", "run a scenario file: controllers, impacts, metrics (frames as JSON or CSV)",
+     nnm::cli::run_simulate_command},
+    {"compare", "Energy Pumping vs ESP tracking vs a non-modal baseline on one mode (the study's table 4.2)",
+     nnm::cli::run_compare_command},
 };
 
 void print_usage(std::ostream& out) {

@@ -95,8 +95,8 @@ TEST_P(AdDynamics, ForwardDynamicsDerivativesMatchCentralDifferences) {
   }
 }
 
-// Two exact routes to the same derivatives: the RNEA identity (forward_dynamics_derivatives) and AD through the ABA in
-// 3n directions. Both are exact up to rounding amplified by cond(M) < 1e5: 1e-10.
+// Two exact routes to the same derivatives: the RNEA identity with dh/dv = 2C (forward_dynamics_derivatives) and AD
+// through the ABA in 3n directions. Both are exact up to rounding amplified by cond(M) < 1e5: 1e-10.
 TEST_P(AdDynamics, ForwardDynamicsDerivativesMatchAdThroughAba) {
   const int n = model_.dof();
   DataTpl<AdScalar> ad_data(model_);
@@ -166,6 +166,23 @@ TEST_P(AdDynamics, MassMatrixRateIsCoriolisPlusTranspose) {
       for (int c = 0; c < n; ++c) M_dot(r, c) = M_t(r, c).derivatives().size() > 0 ? M_t(r, c).derivatives()(0) : 0.0;
     const Eigen::MatrixXd C = coriolis_matrix(model_, data, q, v);
     EXPECT_LT(relative_error(C + C.transpose(), M_dot), 1e-12) << "q = " << q.transpose();
+  }
+}
+
+// C is the Christoffel-consistent factorisation (C_ij = sum_k Gamma_ijk v_k, Gamma symmetric in j, k), hence
+// dh/dv = 2C, which forward_dynamics_derivatives relies on; dh/dv exact by AD of the RNEA: 1e-12 relative.
+TEST_P(AdDynamics, NonlinearEffectsVelocityJacobianIsTwiceCoriolis) {
+  const int n = model_.dof();
+  Data data(model_);
+  DataTpl<AdScalar> ad_data(model_);
+  AdVector q_ad(n), v_ad;
+  for (int k = 0; k < kStates; ++k) {
+    const Eigen::VectorXd q = random_configuration(model_, rng_);
+    const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
+    for (int i = 0; i < n; ++i) q_ad(i) = AdScalar(q(i), AdDerivatives::Zero(n));
+    seed_ad_vector(v, n, 0, v_ad);
+    const Eigen::MatrixXd dh_dv = jacobian(nonlinear_effects(model_, ad_data, q_ad, v_ad), n);
+    EXPECT_LT(relative_error(2.0 * coriolis_matrix(model_, data, q, v), dh_dv), 1e-12) << "q = " << q.transpose();
   }
 }
 
