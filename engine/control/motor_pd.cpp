@@ -30,14 +30,16 @@ StaticTorque static_torque_about(const ElasticArm& arm, const Eigen::VectorXd& q
   return torque;
 }
 
-MotorPd motor_pd_with_gains(const Robot& robot, const Eigen::VectorXd& kp_Nm_rad, const Eigen::VectorXd& kd_Nms_rad,
-                            const std::string& field) {
-  const auto pick = [&](const Eigen::VectorXd& given, const Eigen::VectorXd& model, const std::string& key) {
-    if (given.size() == 0) return model;
-    if (given.size() != robot.dof())
+MotorPd motor_pd_with_gains(const Robot& robot, const std::vector<double>& kp_Nm_rad,
+                            const std::vector<double>& kd_Nms_rad, const std::string& field) {
+  const auto pick = [&](const std::vector<double>& given, const Eigen::VectorXd& model, const std::string& key) {
+    if (given.empty()) return model;
+    if (static_cast<int>(given.size()) != robot.dof())
       throw InputError(field + "." + key, "must have " + std::to_string(robot.dof()) + " entries");
-    if ((given.array() < 0.0).any()) throw InputError(field + "." + key, "must not be negative");
-    return given;
+    const Eigen::VectorXd gains = Eigen::Map<const Eigen::VectorXd>(given.data(), robot.dof());
+    if (!gains.allFinite() || (gains.array() < 0.0).any())
+      throw InputError(field + "." + key, "must be finite and not negative");
+    return gains;
   };
   return {pick(kp_Nm_rad, robot.motor_kp_Nm_rad, "kp"), pick(kd_Nms_rad, robot.motor_kd_Nms_rad, "kd")};
 }

@@ -3,6 +3,7 @@
 // for theta_d. Shared by the hold, Energy Pumping and the hold after a start-up.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "engine/control/control_context.hpp"
 #include "engine/plant/elastic_arm.hpp"
@@ -56,7 +57,7 @@ struct MotorHold {
 
 // The gains given, or the model file's motor_pd where a vector is empty; InputError(field) for a wrong size or a
 // negative gain.
-MotorPd motor_pd_with_gains(const Robot& robot, const Eigen::VectorXd& kp_Nm_rad, const Eigen::VectorXd& kd_Nms_rad,
-                            const std::string& field);
+MotorPd motor_pd_with_gains(const Robot& robot, const std::vector<double>& kp_Nm_rad,
+                            const std::vector<double>& kd_Nms_rad, const std::string& field);
 
 }  // namespace nnm

@@ -49,10 +49,8 @@ Eigen::VectorXd spring_torques(const ElasticArm& arm, const Eigen::VectorXd& phi
 }
 
 // The motors held at theta_0 by the PD (3), whose static torque there is exactly psi(theta_0 - q_eq) = g(q_eq).
-MotorHold hold_at_equilibrium(const Robot& robot, const ElasticArm& arm, const Equilibrium& eq,
-                              const MotorPdGains& gains, const std::string& field) {
-  return {motor_pd_with_gains(robot, gains.kp_Nm_rad, gains.kd_Nms_rad, field), eq.theta_rad,
-          spring_torques(arm, eq.theta_rad - eq.q_rad)};
+MotorHold hold_at_equilibrium(const ElasticArm& arm, const Equilibrium& eq, const MotorPd& pd) {
+  return {pd, eq.theta_rad, spring_torques(arm, eq.theta_rad - eq.q_rad)};
 }
 
 // The mode over one period from its Fourier reference (exactly periodic, so the polyline closes).
@@ -106,52 +104,62 @@ std::vector<NamedModeTarget> named_mode_targets(const Robot& robot, const Simula
 }
 
 std::vector<ModeTarget> modes_needed(const Robot& robot, const SimulationRequest& request) {
-  std::map<int, double> energy_by_generator;
-  for (const NamedModeTarget& t : named_mode_targets(robot, request)) {
-    double& energy = energy_by_generator[t.target.generator];
-    energy = std::max(energy, t.target.energy_J);
-  }
   std::vector<ModeTarget> needed;
-  for (const auto& [generator, energy] : energy_by_generator) needed.push_back({generator, energy});
+  for (const NamedModeTarget& t : named_mode_targets(robot, request)) {
+    const bool known = std::any_of(needed.begin(), needed.end(), [&](const ModeTarget& m) {
+      return m.generator == t.target.generator && m.energy_J == t.target.energy_J;
+    });
+    if (!known) needed.push_back(t.target);
+  }
   return needed;
 }
 
 ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& request,
                                  const std::vector<ModeTarget>& needed) {
   check_equilibrium_fields(robot, request);
-  if (needed.empty()) return {};
-  ModesRequest modes;
-  modes.equilibrium.sigma_rad = request.sigma_rad;
-  if (request.q_eq_rad.size() > 0) modes.equilibrium.q_eq_rad = request.q_eq_rad;
-  else modes.equilibrium.theta_rad = request.theta_0_rad;
-  double max_energy_J = 0.0;
-  for (const ModeTarget& target : needed) {
-    modes.generators.push_back(target.generator);
-    max_energy_J = std::max(max_energy_J, target.energy_J);
+  // One continuation per distinct energy: each ends on its energy limit, so the last point is the orbit asked for.
+  std::map<double, std::vector<int>> generators_by_energy;
+  for (const ModeTarget& target : needed) generators_by_energy[target.energy_J].push_back(target.generator);
+  ModesResult all;
+  for (const auto& [energy_J, generators] : generators_by_energy) {
+    ModesRequest modes;
+    modes.equilibrium.sigma_rad = request.sigma_rad;
+    if (request.q_eq_rad.size() > 0) modes.equilibrium.q_eq_rad = request.q_eq_rad;
+    else modes.equilibrium.theta_rad = request.theta_0_rad;
+    modes.generators = generators;
+    modes.max_energy_J = energy_J;
+    modes.max_points = kModePointBudget;
+    modes.threads = 1;
+    ModesResult result = compute_modes(robot, modes);
+    if (all.generators.empty()) all = std::move(result);
+    else for (GeneratorResult& generator : result.generators) all.generators.push_back(std::move(generator));
   }
-  modes.max_energy_J = max_energy_J;
-  modes.max_points = kModePointBudget;
-  modes.threads = 1;
-  return compute_modes(robot, modes);
+  return all;
 }
 
 const GeneratorPoint& mode_point(const ModesResult& modes, const NamedModeTarget& named) {
   const ModeTarget& target = named.target;
-  const auto generator = std::find_if(modes.generators.begin(), modes.generators.end(),
-                                      [&](const GeneratorResult& g) { return g.index == target.generator; });
-  if (generator == modes.generators.end() || generator->points.empty())
-    throw InputError(named.generator_field, "generator " + std::to_string(target.generator) + " has no orbits");
-  const GeneratorPoint* best = &generator->points.front();
-  for (const GeneratorPoint& point : generator->points)
-    if (std::abs(point.energy_J - target.energy_J) < std::abs(best->energy_J - target.energy_J)) best = &point;
-  if (std::abs(best->energy_J - target.energy_J) > kEnergyMatch * target.energy_J) {
-    const double reach = generator->points.back().energy_J;
-    throw InputError(named.energy_field, joules(target.energy_J) + " is above the reach of generator " +
-                                            std::to_string(target.generator) + ", which ends at " + joules(reach) +
-                                            " (" + stop_reason_name(generator->stop_reason) +
-                                            (generator->stop_detail.empty() ? "" : ": " + generator->stop_detail) + ")");
+  const GeneratorPoint* best = nullptr;
+  const GeneratorResult* highest = nullptr;  // the branch that reached furthest, for the error
+  for (const GeneratorResult& generator : modes.generators) {
+    if (generator.index != target.generator || generator.points.empty()) continue;
+    for (const GeneratorPoint& point : generator.points)
+      if (!best || std::abs(point.energy_J - target.energy_J) < std::abs(best->energy_J - target.energy_J))
+        best = &point;
+    if (!highest || generator.points.back().energy_J > highest->points.back().energy_J) highest = &generator;
   }
-  return *best;
+  if (!best)
+    throw InputError(named.generator_field, "generator " + std::to_string(target.generator) + " has no orbits");
+  if (std::abs(best->energy_J - target.energy_J) <= kEnergyMatch * target.energy_J) return *best;
+  const double reach = highest->points.back().energy_J;
+  if (target.energy_J > reach)
+    throw InputError(named.energy_field, joules(target.energy_J) + " is above the reach of generator " +
+                                             std::to_string(target.generator) + ", which ends at " + joules(reach) +
+                                             " (" + stop_reason_name(highest->stop_reason) +
+                                             (highest->stop_detail.empty() ? "" : ": " + highest->stop_detail) + ")");
+  throw InputError(named.energy_field, "no computed orbit of generator " + std::to_string(target.generator) +
+                                           " lies within 2 % of " + joules(target.energy_J) +
+                                           " (nearest: " + joules(best->energy_J) + ")");
 }
 
 PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
@@ -222,13 +230,13 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
                         0.0, "startup"});
     clock_start_s = startup.switch_time_s;
   }
-  const auto motor_hold = [&](MotorHoldKind kind, const MotorPdGains& gains) -> std::optional<MotorHold> {
+  const MotorPd pd = motor_pd_with_gains(robot, spec.motor_kp_Nm_rad, spec.motor_kd_Nms_rad, "controller");
+  const auto motor_hold = [&](MotorHoldKind kind) -> std::optional<MotorHold> {
     if (has_startup && kind == MotorHoldKind::locked)
       throw InputError("controller.motor_hold",
                        "must be \"pd\" after a start-up: the motors return to theta_0 by the PD");
     if (kind == MotorHoldKind::locked) return std::nullopt;
-    const MotorPdGains& used = has_startup ? request.startup->hold_gains : gains;
-    return hold_at_equilibrium(robot, arm, eq, used, has_startup ? "startup.hold" : "controller");
+    return hold_at_equilibrium(arm, eq, pd);
   };
 
   Controller controller = std::visit(
@@ -236,24 +244,22 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
         using P = std::decay_t<decltype(params)>;
         if constexpr (std::is_same_v<P, FreeReleaseParams>) {
           if (!std::isfinite(params.link_damping_Nms_rad)) throw InputError("controller.d", "must be finite");
-          return FreeRelease(params.link_damping_Nms_rad, motor_hold(params.motor_hold, {}));
+          return FreeRelease(params.link_damping_Nms_rad, motor_hold(params.motor_hold));
         } else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>) {
           require_positive(params.gain_K_E_Nms_rad, "controller.K_E");
           return LinkDampingRegulation(params.gain_K_E_Nms_rad, require_target("link_damping_regulation").energy_J,
-                                       motor_hold(params.motor_hold, {}));
+                                       motor_hold(params.motor_hold));
         } else if constexpr (std::is_same_v<P, PdHoldParams>) {
-          MotorPd pd = motor_pd_with_gains(robot, params.gains.kp_Nm_rad, params.gains.kd_Nms_rad, "controller");
-          if (params.theta_d_rad.size() == 0)
-            return PdHold(MotorHold{pd, eq.theta_rad, spring_torques(arm, eq.theta_rad - eq.q_rad)});
-          if (params.theta_d_rad.size() != n)
+          if (spec.hold_theta_d_rad.empty()) return PdHold(hold_at_equilibrium(arm, eq, pd));
+          if (static_cast<int>(spec.hold_theta_d_rad.size()) != n)
             throw InputError("controller.theta_d_deg", "must have " + std::to_string(n) + " entries");
-          const Equilibrium held = equilibrium_from_motors(arm, params.theta_d_rad, "controller.theta_d_deg");
-          return PdHold(MotorHold{pd, params.theta_d_rad, spring_torques(arm, params.theta_d_rad - held.q_rad)});
+          const Eigen::VectorXd theta_d = Eigen::Map<const Eigen::VectorXd>(spec.hold_theta_d_rad.data(), n);
+          const Equilibrium held = equilibrium_from_motors(arm, theta_d, "controller.theta_d_deg");
+          return PdHold(MotorHold{pd, theta_d, spring_torques(arm, theta_d - held.q_rad)});
         } else if constexpr (std::is_same_v<P, EnergyPumpingParams>) {
           const GeneratorPoint& target = require_target("energy_pumping");
           require_positive(params.eps, "controller.eps");
           require_positive(params.velocity_scale_rad2_s, "controller.v_s");
-          MotorPd pd = motor_pd_with_gains(robot, params.gains.kp_Nm_rad, params.gains.kd_Nms_rad, "controller");
           return EnergyPumping(params.eps, params.velocity_scale_rad2_s, target.energy_J,
                                0.5 * (target.q_plus_rad - target.q_minus_rad), eq.theta_rad,
                                static_torque_about(arm, eq.q_rad, eq.theta_rad), pd);
@@ -265,7 +271,6 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
           return EspTracking(model, params.gains, target.fourier);
         } else {
           const GeneratorPoint& target = require_target("non_modal");
-          MotorPd pd = motor_pd_with_gains(robot, params.gains.kp_Nm_rad, params.gains.kd_Nms_rad, "controller");
           return NonModal(&arm, target.q_plus_rad, target.q_minus_rad, target.period_s, pd,
                           s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad, s.plant.link_friction_Nms_rad);
         }

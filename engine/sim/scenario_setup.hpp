@@ -40,11 +40,11 @@ struct NamedModeTarget {
 // existing mode number.
 std::vector<NamedModeTarget> named_mode_targets(const Robot& robot, const SimulationRequest& request);
 
-// The generators (and the highest energy on each) a request needs, for one compute_modes call.
+// The distinct (generator, energy) pairs a request needs.
 std::vector<ModeTarget> modes_needed(const Robot& robot, const SimulationRequest& request);
 
-// Checks the request's stiffness and equilibrium fields, then compute_modes for those generators at the request's
-// equilibrium, up to their energies; an empty result when none is needed.
+// Checks the request's stiffness and equilibrium fields, then one compute_modes per distinct energy (its generators
+// continued up to it, so that each branch ends on the orbit asked for); an empty result when none is needed.
 ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& request,
                                  const std::vector<ModeTarget>& needed);
 

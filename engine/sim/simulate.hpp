@@ -33,12 +33,6 @@ struct InitialState {
 // (the conservative system of the modes, theta' = 0) or by the motor PD (3) with theta_d = theta_0.
 enum class MotorHoldKind { locked, pd };
 
-// Motor PD gains of controllers 3, 5, 7 and of the hold after a start-up; empty = the model file's motor_pd.
-struct MotorPdGains {
-  Eigen::VectorXd kp_Nm_rad;
-  Eigen::VectorXd kd_Nms_rad;
-};
-
 // 1. Free release with link-side damping D_l = d I (study 3.3): d > 0 dissipates, d < 0 injects energy.
 struct FreeReleaseParams {
   double link_damping_Nms_rad = 0.0;
@@ -52,17 +46,14 @@ struct LinkDampingRegulationParams {
   MotorHoldKind motor_hold = MotorHoldKind::locked;
 };
 
-// 3. Motor PD hold u = Kp (theta_d - theta) - Kd theta' + psi(theta_d - q_s), q_s the static link position for theta_d.
-struct PdHoldParams {
-  Eigen::VectorXd theta_d_rad;                        // empty = theta_0
-  MotorPdGains gains;
-};
+// 3. Motor PD hold u = Kp (theta_d - theta) - Kd theta' + psi(theta_d - q_s), q_s the static link position for theta_d
+// (ControllerSpec::hold_theta_d_rad, default theta_0).
+struct PdHoldParams {};
 
 // 5. Energy Pumping (study 4.1.2): theta_d = theta_0 - eps tanh(2 (E - E_d)) tanh(Dq^T q' / v_s) Dq, by the PD (3).
 struct EnergyPumpingParams {
-  double eps = 0.05;                                  // motor offset per unit Dq = (q+ - q-)/2 at full energy error
-  double velocity_scale_rad2_s = 0.05;                // v_s
-  MotorPdGains gains;
+  double eps = 0.1;                                   // motor offset per unit Dq = (q+ - q-)/2 at full energy error
+  double velocity_scale_rad2_s = 0.2;                 // v_s
 };
 
 // Gains of Elastic Structure Preserving control (Keppler et al. 2018), diagonal, one value for every joint.
@@ -80,26 +71,31 @@ struct EspTrackingParams {
 
 // 7. Non-modal baseline: per joint a sinusoid between the mode's turning points with its period, rigid inverse dynamics
 // through psi^-1 as motor feed-forward, tracked by the motor PD.
-struct NonModalParams {
-  MotorPdGains gains;
-};
+struct NonModalParams {};
 
+// Every alternative holds plain numbers only (per-joint values live in ControllerSpec), so that requests copy and
+// reassign without allocation.
 using ControllerParams = std::variant<FreeReleaseParams, LinkDampingRegulationParams, PdHoldParams,
                                       EnergyPumpingParams, EspTrackingParams, NonModalParams>;
 
 struct ControllerSpec {
   ControllerParams params;
   std::optional<ModeTarget> target;                   // required by 2, 5, 6, 7; for 1 and 3 it only feeds the metrics
+  // The motor PD of controllers 3, 5, 7 and of every hold (also after a start-up), one per joint; empty = the model
+  // file's motor_pd.
+  std::vector<double> motor_kp_Nm_rad;
+  std::vector<double> motor_kd_Nms_rad;
+  std::vector<double> hold_theta_d_rad;               // controller 3's set point, one per joint; empty = theta_0
 };
 
 // 4. Start-up on a mode (study 4.1.1, Fig. 4.2): from rest at the equilibrium, ESP regulation moves the link to q+ of
-// a target (the controller's unless given) on a C^4 ramp, then at switch_time_s the motors return to theta_0 by the PD and the controller takes over.
+// a target (the controller's unless given) on a C^4 ramp; at switch_time_s the motors return to theta_0 by the
+// controller's motor PD and the controller takes over.
 struct StartupParams {
   std::optional<ModeTarget> target;                   // the start point's orbit; nullopt = the controller's target
   double ramp_time_s = 1.0;
   double switch_time_s = 2.0;
   EspGains gains;
-  MotorPdGains hold_gains;                            // the PD that returns the motors to theta_0
 };
 
 // A horizontal plate at z = plate_height_m in the base frame (physics.md 4): F_z = max(0, -K (z - z*) - d z') below it.

@@ -51,12 +51,12 @@ bool bool_or(const json& object, const std::string& path, const char* key, bool 
 }
 
 // A non-negative number for every joint, or one per joint; empty when absent.
-Eigen::VectorXd joint_gains_or_empty(const json& object, const std::string& path, const char* key, int n) {
+std::vector<double> joint_gains_or_empty(const json& object, const std::string& path, const char* key, int n) {
   const auto found = object.find(key);
   if (found == object.end()) return {};
   const Eigen::VectorXd gains = jf::scalar_or_array(*found, join(path, key), n);
   if ((gains.array() < 0.0).any()) throw InputError(join(path, key), "must not be negative");
-  return gains;
+  return std::vector<double>(gains.data(), gains.data() + n);
 }
 
 int mode_number(const json& value, const std::string& path) {
@@ -91,10 +91,6 @@ EspGains esp_gains(const json& object, const std::string& path) {
   return gains;
 }
 
-MotorPdGains pd_gains(const json& object, const std::string& path, int n) {
-  return {joint_gains_or_empty(object, path, "kp", n), joint_gains_or_empty(object, path, "kd", n)};
-}
-
 ControllerSpec controller_spec(const json& c, const Robot& robot) {
   const std::string path = "controller";
   if (!c.is_object()) throw InputError(path, "must be a JSON object with a \"type\"");
@@ -102,38 +98,40 @@ ControllerSpec controller_spec(const json& c, const Robot& robot) {
   const int n = robot.dof();
   ControllerSpec spec;
   if (type == "free") {
-    jf::require_keys_within(c, path, {"type", "d", "motor_hold", "target"});
+    jf::require_keys_within(c, path, {"type", "d", "motor_hold", "kp", "kd", "target"});
     spec.params = FreeReleaseParams{number_or(c, path, "d", 0.0), motor_hold_or(c, path, MotorHoldKind::locked)};
   } else if (type == "link_damping_regulation") {
-    jf::require_keys_within(c, path, {"type", "K_E", "motor_hold", "target"});
+    jf::require_keys_within(c, path, {"type", "K_E", "motor_hold", "kp", "kd", "target"});
     spec.params = LinkDampingRegulationParams{positive_or(c, path, "K_E", LinkDampingRegulationParams{}.gain_K_E_Nms_rad),
                                               motor_hold_or(c, path, MotorHoldKind::locked)};
   } else if (type == "pd_hold") {
     jf::require_keys_within(c, path, {"type", "theta_d_deg", "kp", "kd", "target"});
-    PdHoldParams params;
-    if (c.contains("theta_d_deg"))
-      params.theta_d_rad = kRadPerDeg * jf::number_array(c["theta_d_deg"], "controller.theta_d_deg", n);
-    params.gains = pd_gains(c, path, n);
-    spec.params = params;
+    if (c.contains("theta_d_deg")) {
+      const Eigen::VectorXd theta_d = kRadPerDeg * jf::number_array(c["theta_d_deg"], "controller.theta_d_deg", n);
+      spec.hold_theta_d_rad.assign(theta_d.data(), theta_d.data() + n);
+    }
+    spec.params = PdHoldParams{};
   } else if (type == "energy_pumping") {
     jf::require_keys_within(c, path, {"type", "eps", "v_s", "kp", "kd", "target"});
     EnergyPumpingParams params;
     params.eps = positive_or(c, path, "eps", params.eps);
     params.velocity_scale_rad2_s = positive_or(c, path, "v_s", params.velocity_scale_rad2_s);
-    params.gains = pd_gains(c, path, n);
     spec.params = params;
   } else if (type == "esp_tracking") {
     jf::require_keys_within(c, path, {"type", "D", "K_theta", "D_theta", "compensate_friction", "target"});
     spec.params = EspTrackingParams{esp_gains(c, path)};
   } else if (type == "non_modal") {
     jf::require_keys_within(c, path, {"type", "kp", "kd", "target"});
-    spec.params = NonModalParams{pd_gains(c, path, n)};
+    spec.params = NonModalParams{};
   } else {
     throw InputError("controller.type", "unknown controller \"" + type +
                                             "\" (known: free, link_damping_regulation, pd_hold, energy_pumping, "
                                             "esp_tracking, non_modal)");
   }
   if (c.contains("target")) spec.target = mode_target(c["target"], "controller.target");
+  // The motor PD of the hold and of controllers 3, 5 and 7 (ESP and the link-damping laws without a hold ignore it).
+  spec.motor_kp_Nm_rad = joint_gains_or_empty(c, path, "kp", n);
+  spec.motor_kd_Nms_rad = joint_gains_or_empty(c, path, "kd", n);
   return spec;
 }
 
@@ -154,17 +152,15 @@ InitialState initial_state(const json& value) {
   return initial;
 }
 
-StartupParams startup_params(const json& value, int n) {
+StartupParams startup_params(const json& value) {
   const std::string path = "startup";
   jf::require_keys_within(value, path,
-                          {"target", "ramp_time", "switch_time", "D", "K_theta", "D_theta", "compensate_friction",
-                           "kp", "kd"});
+                          {"target", "ramp_time", "switch_time", "D", "K_theta", "D_theta", "compensate_friction"});
   StartupParams startup;
   if (value.contains("target")) startup.target = mode_target(value["target"], "startup.target");
   startup.ramp_time_s = positive_or(value, path, "ramp_time", startup.ramp_time_s);
   startup.switch_time_s = positive_or(value, path, "switch_time", std::max(startup.switch_time_s, startup.ramp_time_s));
   startup.gains = esp_gains(value, path);
-  startup.hold_gains = pd_gains(value, path, n);
   return startup;
 }
 
@@ -205,8 +201,6 @@ json mode_target_json(const std::optional<ModeTarget>& target) {
   return {{"generator", target->generator}, {"energy", target->energy_J}};
 }
 
-json gains_json(const MotorPdGains& gains) { return {{"kp", vector_json(gains.kp_Nm_rad)}, {"kd", vector_json(gains.kd_Nms_rad)}}; }
-
 json esp_gains_json(const EspGains& g) {
   return {{"D", g.link_damping_Nms_rad}, {"K_theta", g.motor_stiffness_Nm_rad}, {"D_theta", g.motor_damping_Nms_rad},
           {"compensate_friction", g.compensate_friction}};
@@ -222,18 +216,19 @@ json controller_json(const ControllerSpec& spec) {
           return {{"d", p.link_damping_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
         else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>)
           return {{"K_E", p.gain_K_E_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
-        else if constexpr (std::is_same_v<P, PdHoldParams>)
-          return {{"theta_d_rad", vector_json(p.theta_d_rad)}, {"gains", gains_json(p.gains)}};
         else if constexpr (std::is_same_v<P, EnergyPumpingParams>)
-          return {{"eps", p.eps}, {"v_s", p.velocity_scale_rad2_s}, {"gains", gains_json(p.gains)}};
+          return {{"eps", p.eps}, {"v_s", p.velocity_scale_rad2_s}};
         else if constexpr (std::is_same_v<P, EspTrackingParams>)
           return esp_gains_json(p.gains);
         else
-          return {{"gains", gains_json(p.gains)}};
+          return json::object();
       },
       spec.params);
   c["type"] = controller_type_name(spec.params);
   c["target"] = mode_target_json(spec.target);
+  c["kp"] = spec.motor_kp_Nm_rad;
+  c["kd"] = spec.motor_kd_Nms_rad;
+  c["theta_d_rad"] = spec.hold_theta_d_rad;
   return c;
 }
 
@@ -303,7 +298,7 @@ SimulationRequest simulation_request_from_json(const json& scenario, const Robot
   request.theta_0_rad = equilibrium.theta_0_rad;
   if (scenario.contains("initial")) request.initial = initial_state(scenario["initial"]);
   request.controller = controller_spec(jf::member(scenario, "", "controller"), robot);
-  if (scenario.contains("startup")) request.startup = startup_params(scenario["startup"], robot.dof());
+  if (scenario.contains("startup")) request.startup = startup_params(scenario["startup"]);
   request.friction = scenario.contains("friction") ? friction(scenario["friction"], robot)
                                                    : FrictionOverride{robot.motor_friction_Nms_rad, robot.link_friction_Nms_rad};
   if (scenario.contains("impacts")) request.impacts = impacts(scenario["impacts"]);
@@ -344,8 +339,7 @@ json canonical_simulation_json(const SimulationRequest& r, const std::string& mo
   if (r.startup) {
     const StartupParams& s = *r.startup;
     c["startup"] = {{"target", s.target ? mode_target_json(s.target) : json(nullptr)}, {"ramp_time", s.ramp_time_s},
-                    {"switch_time", s.switch_time_s}, {"gains", esp_gains_json(s.gains)},
-                    {"hold_gains", gains_json(s.hold_gains)}};
+                    {"switch_time", s.switch_time_s}, {"gains", esp_gains_json(s.gains)}};
   } else {
     c["startup"] = nullptr;
   }

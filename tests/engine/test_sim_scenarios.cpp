@@ -1,0 +1,154 @@
+// Scenario files (issue 4) through server/api/simulation_json and simulate(): a good scenario maps to the request it
+// names (and a preset to the same canonical request as its values), bad ones fail with an InputError naming the field:
+// unknown controller, unknown key, negative duration, NaN, wrong type, an energy above the generator's reach.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+
+#include "engine/common/errors.hpp"
+#include "engine/sim/simulate.hpp"
+#include "server/api/simulation_json.hpp"
+#include "support/fixtures.hpp"
+
+namespace nnm {
+namespace {
+
+using json = nlohmann::json;
+
+const Robot& david() {
+  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
+  return robot;
+}
+
+json good_scenario() {
+  return json::parse(R"({"model": "david_arm", "preset": "candidate 2",
+    "initial": {"on_generator": 1, "energy": 2.0},
+    "controller": {"type": "energy_pumping", "eps": 0.1, "target": {"generator": 1, "energy": 2.0}},
+    "friction": "doubled", "duration": 3, "sample_rate": 250})");
+}
+
+// The InputError's field, or "" when none was thrown.
+std::string failing_field(const json& scenario) {
+  try {
+    api::simulation_request_from_json(scenario, david());
+  } catch (const InputError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+TEST(Scenario, MapsToTheRequestItNames) {
+  const SimulationRequest r = api::simulation_request_from_json(good_scenario(), david());
+  const Preset& preset = david().preset("candidate 2");
+  EXPECT_EQ(r.sigma_rad, preset.sigma_rad);
+  EXPECT_EQ(r.q_eq_rad, preset.q_eq_rad);
+  EXPECT_EQ(r.initial.kind, InitialState::Kind::on_generator);
+  EXPECT_EQ(r.initial.mode.generator, 1);
+  ASSERT_TRUE(std::holds_alternative<EnergyPumpingParams>(r.controller.params));
+  EXPECT_EQ(std::get<EnergyPumpingParams>(r.controller.params).eps, 0.1);
+  EXPECT_EQ(std::get<EnergyPumpingParams>(r.controller.params).velocity_scale_rad2_s,
+            EnergyPumpingParams{}.velocity_scale_rad2_s);
+  ASSERT_TRUE(r.controller.target.has_value());
+  EXPECT_EQ(r.controller.target->energy_J, 2.0);
+  EXPECT_EQ(r.friction.motor_Nms_rad, 2.0 * david().motor_friction_Nms_rad);  // "doubled" (study 4.21)
+  EXPECT_EQ(r.friction.link_Nms_rad, 2.0 * david().link_friction_Nms_rad);
+  EXPECT_EQ(r.duration_s, 3.0);
+  EXPECT_EQ(r.sample_rate_Hz, 250.0);
+  // The preset and its values (in degrees) are one computation: the same canonical request.
+  json explicit_values = good_scenario();
+  explicit_values.erase("preset");
+  explicit_values["sigma_deg"] = 5;
+  explicit_values["q_eq_deg"] = {-30, 10, -10, 100};
+  const SimulationRequest same = api::simulation_request_from_json(explicit_values, david());
+  const json canonical = api::canonical_simulation_json(r, "david_arm");
+  const json canonical_same = api::canonical_simulation_json(same, "david_arm");
+  // Degrees to radians rounds the same way in the model file and here: equal to the last bit.
+  EXPECT_EQ(canonical.dump(), canonical_same.dump());
+  json other = explicit_values;
+  other["duration"] = 4;
+  EXPECT_NE(api::canonical_simulation_json(api::simulation_request_from_json(other, david()), "david_arm").dump(),
+            canonical.dump());
+}
+
+TEST(Scenario, BadScenariosNameTheirField) {
+  json s = good_scenario();
+  s["controller"]["type"] = "pid";
+  EXPECT_EQ(failing_field(s), "controller.type");
+
+  s = good_scenario();
+  s["duration"] = -1;
+  EXPECT_EQ(failing_field(s), "duration");
+
+  s = good_scenario();
+  s["sample_rate"] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(failing_field(s), "sample_rate");
+
+  s = good_scenario();
+  s["controller"]["eps"] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(failing_field(s), "controller.eps");
+
+  s = good_scenario();
+  s["duration"] = "10";
+  EXPECT_EQ(failing_field(s), "duration");
+
+  s = good_scenario();
+  s["impacts"] = {{"z", -0.4}, {"stiffness", 100}};
+  EXPECT_EQ(failing_field(s), "impacts.stiffness");
+
+  s = good_scenario();
+  s["controller"]["target"] = {{"generator", 1.5}, {"energy", 2.0}};
+  EXPECT_EQ(failing_field(s), "controller.target.generator");
+
+  s = good_scenario();
+  s["q_eq_deg"] = {1, 2, 3, 4};  // with the preset
+  EXPECT_EQ(failing_field(s), "preset");
+
+  s = good_scenario();
+  s["friction"] = "tripled";
+  EXPECT_EQ(failing_field(s), "friction");
+
+  s = good_scenario();
+  s["initial"] = {{"at", "home"}};
+  EXPECT_EQ(failing_field(s), "initial.at");
+}
+
+TEST(Scenario, EnergyAboveTheGeneratorsReachIsAnInputError) {
+  // Candidate 2's mode 3 ends at a deflection bound near 3 J (joint 'elbow'): 20 J cannot be served.
+  json s = good_scenario();
+  s["initial"] = {{"at", "equilibrium"}};
+  s["controller"]["target"] = {{"generator", 3}, {"energy", 20.0}};
+  const SimulationRequest request = api::simulation_request_from_json(s, david());
+  try {
+    simulate(david(), request, {});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "controller.target.energy");
+    EXPECT_NE(e.reason().find("above the reach of generator 3"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("deflection"), std::string::npos) << e.reason();
+  }
+}
+
+TEST(Scenario, ResultJsonAndCsv) {
+  json s = good_scenario();
+  s["controller"] = {{"type", "pd_hold"}};
+  s["initial"] = {{"at", "equilibrium"}};
+  s["duration"] = 0.5;
+  s["sample_rate"] = 20;
+  const SimulationResult result = simulate(david(), api::simulation_request_from_json(s, david()), {});
+  const json out = api::simulation_result_to_json(result, david());
+  ASSERT_EQ(out["frames"]["t"].size(), 11u);  // t = 0, 0.05, .., 0.5
+  EXPECT_EQ(out["frames"]["q"][0].size(), 4u);
+  EXPECT_TRUE(out["frames"]["E_d"][0].is_null());  // no target
+  EXPECT_EQ(out["stop"]["reason"], "completed");
+  EXPECT_TRUE(out["metrics"]["energy_error_ss"].is_null());
+  const std::string csv = api::simulation_csv(out);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 12);  // header + 11 frames
+  EXPECT_EQ(csv.rfind("t,q_shoulder_1,q_shoulder_2,q_upper_arm,q_elbow,qd_shoulder_1", 0), 0u);
+}
+
+}  // namespace
+}  // namespace nnm

@@ -1,0 +1,66 @@
+// Streaming and cancellation of simulate(): frames reach the callback at the chosen rate of simulated time while the
+// run goes on, in order and equal to the result's frames at shared times; cancel stops the run promptly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "engine/modes/equilibrium.hpp"
+#include "engine/sim/simulate.hpp"
+#include "support/fixtures.hpp"
+
+namespace nnm {
+namespace {
+
+const Robot& david() {
+  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
+  return robot;
+}
+
+SimulationRequest hold_request(double duration_s) {
+  const Preset& preset = david().preset("candidate 1");
+  SimulationRequest request;
+  request.sigma_rad = preset.sigma_rad;
+  request.q_eq_rad = preset.q_eq_rad;
+  request.controller.params = PdHoldParams{};
+  // Motors held 0.1 rad off theta_0 on the first shoulder joint: the arm swings to its new rest position.
+  const Eigen::VectorXd theta_0 =
+      equilibrium_from_link(make_elastic_arm(david(), preset.sigma_rad), preset.q_eq_rad).theta_rad;
+  request.controller.hold_theta_d_rad = {theta_0(0) + 0.1, theta_0(1), theta_0(2), theta_0(3)};
+  request.duration_s = duration_s;
+  request.sample_rate_Hz = 100.0;
+  return request;
+}
+
+TEST(Streaming, FramesAtTheChosenRate) {
+  std::vector<SimulationFrame> streamed;
+  SimulationCallbacks callbacks;
+  callbacks.frame_rate_Hz = 30.0;
+  callbacks.on_frame = [&](const SimulationFrame& f) { streamed.push_back(f); };
+  const SimulationResult result = simulate(david(), hold_request(1.0), callbacks);
+  // t = 0, 1/30, .., 30/30: 31 frames, in order.
+  ASSERT_EQ(streamed.size(), 31u);
+  for (std::size_t k = 0; k < streamed.size(); ++k) EXPECT_NEAR(streamed[k].t_s, k / 30.0, 1e-12);
+  // At t = 0 and t = 1 (shared with the 100 Hz result) the streamed frame is the result's.
+  EXPECT_EQ(streamed.front().q_rad, result.frames.front().q_rad);
+  EXPECT_NEAR((streamed.back().q_rad - result.frames.back().q_rad).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(streamed.back().energy_J, result.frames.back().energy_J, 1e-12);
+  // The set point is static: the shoulder settles toward it (the motor at 0.1 rad off, the link following).
+  EXPECT_GT(result.frames.back().theta_rad(0) - result.setup.theta_0_rad(0), 0.09);
+}
+
+TEST(Streaming, CancelStopsTheRun) {
+  double last_t = 0.0;
+  SimulationCallbacks callbacks;
+  callbacks.frame_rate_Hz = 100.0;
+  callbacks.on_frame = [&](const SimulationFrame& f) { last_t = f.t_s; };
+  callbacks.cancelled = [&] { return last_t >= 0.5; };
+  const SimulationResult result = simulate(david(), hold_request(10.0), callbacks);
+  EXPECT_EQ(result.stop_reason, SimulationStopReason::cancelled);
+  // Polled at every output time (100 Hz here): stops at the first after 0.5 s.
+  EXPECT_NEAR(result.end_time_s, 0.5, 0.011);
+  EXPECT_LT(result.frames.size(), 60u);
+}
+
+}  // namespace
+}  // namespace nnm
