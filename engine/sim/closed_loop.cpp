@@ -60,7 +60,7 @@ bool ClosedLoop::motors_locked() const {
 }
 
 template <class S>
-void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>& ws) {
+void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>& ws, bool link_acceleration) {
   const int n = layout_.n;
   ControlContext<S>& c = ws.context;
   ControllerPhase& phase = phases_[phase_];
@@ -86,8 +86,12 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
           ws.tau_ext_Nm -= *damping * c.qd;
         }
         const Eigen::VectorXd& friction = damping ? no_friction_ : plant_.link_friction_Nms_rad;
-        c.qdd = link_acceleration<S>(arm_, ws.arm_data, c.q, c.qd, c.theta, friction, ws.tau_ext_Nm);
-        c.psi_Nm = ws.arm_data.psi;
+        if (link_acceleration || controller.needs_link_jerk()) {
+          c.qdd = nnm::link_acceleration<S>(arm_, ws.arm_data, c.q, c.qd, c.theta, friction, ws.tau_ext_Nm);
+          c.psi_Nm = ws.arm_data.psi;
+        } else {
+          c.psi_Nm = elastic_torques<S>(arm_, ws.arm_data, c.q, c.theta);
+        }
         if (controller.needs_link_jerk()) {
           if constexpr (std::is_same_v<S, double>) c.qddd = link_jerk(ws);
           else c.qddd = ws_.context.qddd;  // jacobian() evaluated the values first
@@ -180,7 +184,7 @@ double ClosedLoop::energy(const Eigen::Ref<const Eigen::VectorXd>& x) {
 
 SimulationFrame ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_values_ = x;
-  evaluate<double>(t, x_values_, ws_);
+  evaluate<double>(t, x_values_, ws_, false);
   const ControlContext<double>& c = ws_.context;
   SimulationFrame f;
   f.t_s = t;

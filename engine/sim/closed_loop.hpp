@@ -115,8 +115,9 @@ class ClosedLoop {
   long jacobian_evaluations() const { return jacobian_evaluations_; }
 
  private:
+  // Everything at (t, x); without link_acceleration, q'' is left out unless the controller needs it (frames).
   template <class S>
-  void evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>& ws);
+  void evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>& ws, bool link_acceleration = true);
   // q''' = d/dt q''(q, q', theta) at the values of ws (time jets through RNEA; a controller's link damping d
   // counts as constant over the instant: no law that needs q''' sets it).
   const Eigen::VectorXd& link_jerk(const LoopWorkspace<double>& ws);

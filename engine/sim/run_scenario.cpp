@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/metrics/simulation_metrics.hpp"
@@ -12,6 +13,7 @@ namespace nnm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kNever = std::numeric_limits<double>::infinity();
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -108,6 +110,9 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   options.atol = request.integrator.absolute_tolerance;
   options.max_step = request.integrator.max_step_s;
   options.max_steps = 1000000;
+  // The Jacobian drifts slowly over a period of hundreds of steps: refreshing it every 200 steps (not 51) costs no
+  // extra Newton iterations on the David-like arm and a quarter of the AD passes.
+  options.jacobian_reuse_steps = 200;
   Cvode cvode(
       context.get(), size, [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef xdot) { loop.rhs(t, x, xdot); },
       options,
@@ -132,15 +137,33 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   double next_progress = 0.0;
   long steps_before_reset = 0;
   bool stop = false;
+  Eigen::VectorXd x_out(size);
+  // The frames of every output time up to t, interpolated within the last step (CVODE's dense output).
+  const auto emit_until = [&](double t) {
+    const double slack = 1e-12 * std::max(1.0, t);
+    while (true) {
+      const double t_sample = next_sample <= sample_count ? next_sample * sample_dt : kNever;
+      const double t_stream = next_stream <= stream_count ? next_stream * stream_dt : kNever;
+      const double t_out = std::min(t_sample, t_stream);
+      if (t_out > t + slack) return;
+      cvode.interpolate(std::min(t_out, t), 0, x_out);
+      SimulationFrame f = loop.frame(t_out, x_out);
+      if (t_out == t_stream) {
+        callbacks.on_frame(f);
+        ++next_stream;
+      }
+      if (t_out == t_sample) {
+        result.frames.push_back(std::move(f));
+        ++next_sample;
+      }
+    }
+  };
+  cvode.set_stop_time(duration);
   while (!stop) {
-    const double t_sample = next_sample <= sample_count ? next_sample * sample_dt : duration;
-    const double t_stream = next_stream <= stream_count ? next_stream * stream_dt : duration;
-    const double t_out = std::min({t_sample, t_stream, duration});
-    // After a restart at a root that falls on an output time, the output is the restart state itself.
-    const bool at_restart = t_out - cvode.time() <= 1e-12 * std::max(1.0, std::abs(t_out));
     Cvode::Stop reached = Cvode::Stop::reached;
     try {
-      if (!at_restart) reached = cvode.advance_to(t_out);
+      reached = cvode.step_towards(duration);
+      emit_until(cvode.time());
     } catch (const CvodeError& e) {
       result.stop_reason = SimulationStopReason::integrator_failure;
       result.stop_message = std::string(e.what()) + at_time(cvode.time());
@@ -152,37 +175,24 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       if (handle_roots(loop, cvode.roots_found(), t, x, result, stop)) {
         steps_before_reset += cvode.steps();
         cvode.reset(t, x);
+        cvode.set_stop_time(duration);
       }
       if (stop) {
         result.stop_reason = SimulationStopReason::deflection_bound;
         result.stop_message = result.events.back().message;
         result.frames.push_back(loop.frame(t, x));
         if (streaming) callbacks.on_frame(result.frames.back());
-      }
-      continue;
-    }
-    const Eigen::VectorXd& x = cvode.state();
-    const bool is_sample = t_out == t_sample && next_sample <= sample_count;
-    const bool is_stream = streaming && t_out == t_stream && next_stream <= stream_count;
-    if (is_sample || is_stream) {
-      SimulationFrame f = loop.frame(t_out, x);
-      if (is_stream) {
-        callbacks.on_frame(f);
-        ++next_stream;
-      }
-      if (is_sample) {
-        result.frames.push_back(std::move(f));
-        ++next_sample;
+        break;
       }
     }
-    if (t_out >= duration) break;
+    if (t >= duration) break;
     if (callbacks.cancelled && callbacks.cancelled()) {
       result.stop_reason = SimulationStopReason::cancelled;
-      result.stop_message = "cancelled" + at_time(t_out);
+      result.stop_message = "cancelled" + at_time(t);
       break;
     }
-    if (callbacks.on_progress && t_out >= next_progress) {
-      callbacks.on_progress(t_out / duration, "t = " + std::to_string(t_out) + " s of " + std::to_string(duration));
+    if (callbacks.on_progress && t >= next_progress) {
+      callbacks.on_progress(t / duration, "t = " + std::to_string(t) + " s of " + std::to_string(duration));
       next_progress += 0.01 * duration;
     }
   }

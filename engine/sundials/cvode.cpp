@@ -103,6 +103,8 @@ Cvode::Cvode(SUNContext context, int size, Rhs rhs, const CvodeOptions& options,
   check(CVodeSetMaxNumSteps(memory_, options.max_steps), "CVodeSetMaxNumSteps");
   if (options.max_step > 0.0) check(CVodeSetMaxStep(memory_, options.max_step), "CVodeSetMaxStep");
   if (options.initial_step > 0.0) check(CVodeSetInitStep(memory_, options.initial_step), "CVodeSetInitStep");
+  if (options.jacobian_reuse_steps > 0)
+    check(CVodeSetJacEvalFrequency(memory_, options.jacobian_reuse_steps), "CVodeSetJacEvalFrequency");
 }
 
 Cvode::~Cvode() {
@@ -177,6 +179,15 @@ void Cvode::set_stop_time(double t_stop) { check(CVodeSetStopTime(memory_, t_sto
 Cvode::Stop Cvode::advance_to(double t_out) {
   realtype t_reached = t_;
   const int flag = CVode(memory_, t_out, callbacks_->y->get(), &t_reached, CV_NORMAL);
+  check(flag, "CVode");
+  t_ = t_reached;
+  y_ = callbacks_->y->values();
+  return flag == CV_ROOT_RETURN ? Stop::root : Stop::reached;
+}
+
+Cvode::Stop Cvode::step_towards(double t_out) {
+  realtype t_reached = t_;
+  const int flag = CVode(memory_, t_out, callbacks_->y->get(), &t_reached, CV_ONE_STEP);
   check(flag, "CVode");
   t_ = t_reached;
   y_ = callbacks_->y->values();

@@ -28,6 +28,7 @@ struct CvodeOptions {
   long max_steps = 100000;                // per advance_to call
   double max_step = 0.0;                  // 0: no limit
   double initial_step = 0.0;              // 0: CVODES' estimate
+  long jacobian_reuse_steps = 0;          // most steps between Jacobian evaluations (msbj); 0: CVODES' 51
 };
 
 // Forward sensitivities S = dy/dp (n x count) with S' = J S + df/dp, given as a whole by the user.
@@ -71,6 +72,9 @@ class Cvode {
   enum class Stop { reached, root };
   // Integrates to t_out (interpolated when a step passed it), or to the first root before it.
   Stop advance_to(double t_out);
+  // One internal step towards t_out (CV_ONE_STEP; it may pass t_out unless a stop time forbids), or to the first root
+  // in it; interpolate() then covers the step. For dense output at many times without a CVode call per time.
+  Stop step_towards(double t_out);
 
   double time() const { return t_; }
   const Eigen::VectorXd& state() const { return y_; }

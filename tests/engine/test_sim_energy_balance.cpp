@@ -60,6 +60,7 @@ TEST_P(EnergyBalance, SuppliedEnergyMatchesTheChangeOfE) {
   if (c.impacts) request.impacts = ImpactParams{-0.5, 6000.0, 2000.0};  // 1 cm above the palm's low point, -0.510 m
   request.duration_s = 2.0;
   request.sample_rate_Hz = 500.0;
+  request.integrator = {1e-8, 1e-10, 0.01};  // tighter than the defaults, so that a 1e-4 J bound means something
   const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request));
   PreparedScenario scenario = prepare_scenario(robot, request, modes);
   const SimulationResult result = run_scenario(scenario, request, {});

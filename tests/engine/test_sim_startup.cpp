@@ -28,7 +28,7 @@ TEST(Startup, ThenLinkDampingRegulationConvergesToTheTargetEnergy) {
   ASSERT_EQ(result.events.size(), 1u);
   EXPECT_EQ(result.events.front().kind, SimulationEventKind::controller_switch);
   EXPECT_NEAR(result.events.front().t_s, 2.0, 1e-9);
-  // At the switch the link rests at the start point: ESP regulation is exact on the model (CVODE at rtol 1e-8).
+  // At the switch the link rests at the start point: ESP regulation is exact on the model, up to CVODE's tolerances.
   const SimulationFrame& at_switch = result.frames[400];
   ASSERT_NEAR(at_switch.t_s, 2.0, 1e-12);
   EXPECT_LT((at_switch.q_rad - result.setup.q_plus_rad).norm(), 1e-5);
