@@ -7,3 +7,23 @@ target_link_libraries(nnm_api PUBLIC nnm_engine)
 file(GLOB NNM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(nnm ${NNM_CLI_SOURCES})
 target_link_libraries(nnm PRIVATE nnm_api)
+
+# The server of `nnm serve` (server/http, ws, jobs, store, assets, app): Boost.Beast, SQLite, assimp.
+find_package(Boost 1.74 REQUIRED COMPONENTS system)
+find_package(SQLite3 REQUIRED)
+find_package(assimp REQUIRED)
+
+# Boost.Asio and Boost.Beast compiled once, for the server and the tests' clients.
+add_library(nnm_net STATIC ${CMAKE_CURRENT_SOURCE_DIR}/http/separate_compilation.cpp)
+target_compile_definitions(nnm_net PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(nnm_net PUBLIC Boost::system Threads::Threads)
+
+file(GLOB NNM_SERVER_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/http/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ws/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/jobs/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/assets/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+list(REMOVE_ITEM NNM_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/http/separate_compilation.cpp)
+add_library(nnm_server STATIC ${NNM_SERVER_SOURCES})
+# app/serve_command.cpp uses the CLI's option parser (server/cli/options.cpp, part of the nnm executable).
+target_link_libraries(nnm_server PUBLIC nnm_api nnm_net SQLite::SQLite3 assimp::assimp)
+target_compile_definitions(nnm_server PRIVATE NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(nnm PRIVATE nnm_server)

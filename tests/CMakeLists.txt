@@ -31,4 +31,5 @@ add_test(NAME web_dashboard COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboa
          --nnm $<TARGET_FILE:nnm> --out ${CMAKE_CURRENT_BINARY_DIR}/web-screenshots)
 set_tests_properties(web_dashboard PROPERTIES LABELS browser TIMEOUT 900 RUN_SERIAL TRUE)
 
+add_subdirectory(server)
 add_subdirectory(bench)

@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "engine/common/errors.hpp"
+#include "server/app/serve_command.hpp"
 #include "server/cli/compare_command.hpp"
 #include "server/cli/inspect_command.hpp"
+#include "server/cli/modes_command.hpp"
 #include "server/cli/pendulum_command.hpp"
 #include "server/cli/simulate_command.hpp"
 
@@ -21,12 +23,15 @@ struct Subcommand {
 const Subcommand kSubcommands[] = {
     {"inspect", "print a model's joints, masses, M(q), g(q), h(q, q'), TCP pose, energy and elastic elements (JSON)",
      nnm::cli::run_inspect_command},
+    {"modes", "equilibrium, linear modes and nonlinear-mode generators of a model at a stiffness preset (JSON)",
+     nnm::cli::run_modes_command},
     {"pendulum-inertia", "moment of inertia from a measured pendulum period (study eqs. 2.8-2.9)",
      nnm::cli::run_pendulum_command},
     {"simulate", "run a scenario file: controllers, impacts, metrics (frames as JSON or CSV)",
      nnm::cli::run_simulate_command},
     {"compare", "Energy Pumping vs ESP tracking vs a non-modal baseline on one mode (the study's table 4.2)",
      nnm::cli::run_compare_command},
+    {"serve", "serve the dashboard: REST + WebSocket API on one port (docs/api.md)", nnm::app::run_serve_command},
 };
 
 void print_usage(std::ostream& out) {

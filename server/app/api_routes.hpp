@@ -1,0 +1,27 @@
+#pragma once
+// The REST endpoints of docs/api.md on a Router.
+#include <memory>
+#include <vector>
+
+#include "server/app/job_kind.hpp"
+#include "server/app/model_registry.hpp"
+#include "server/assets/mesh_cache.hpp"
+#include "server/http/router.hpp"
+#include "server/jobs/job_service.hpp"
+#include "server/ws/hub.hpp"
+
+namespace nnm::app {
+
+// What the handlers use; everything must outlive the router.
+struct ApiContext {
+  const ModelRegistry* models = nullptr;
+  assets::MeshCache* meshes = nullptr;
+  jobs::JobService* jobs = nullptr;
+  ws::Hub* hub = nullptr;
+  std::vector<JobKind> kinds;
+  RequestLimits limits;
+};
+
+void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> context);
+
+}  // namespace nnm::app

@@ -1,0 +1,7 @@
+#include "server/app/job_kind.hpp"
+
+namespace nnm::app {
+
+std::vector<JobKind> job_kinds() { return {modes_job_kind(), simulation_job_kind(), comparison_job_kind()}; }
+
+}  // namespace nnm::app

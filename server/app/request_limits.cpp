@@ -1,0 +1,36 @@
+#include "server/app/request_limits.hpp"
+
+#include "engine/common/errors.hpp"
+
+namespace nnm::app {
+namespace {
+std::string number_text(double x) {
+  std::string text = std::to_string(x);
+  while (text.size() > 1 && text.back() == '0') text.pop_back();
+  if (!text.empty() && text.back() == '.') text.pop_back();
+  return text;
+}
+}  // namespace
+
+void check_energy(double energy_J, const std::string& field, const RequestLimits& limits) {
+  if (energy_J < 0.0) throw InputError(field, "must not be negative");
+  if (energy_J > limits.max_energy_J)
+    throw InputError(field, "is above this server's maximum of " + number_text(limits.max_energy_J) + " J (nnm serve --max-energy)");
+}
+
+void check_duration(double duration_s, double sample_rate_Hz, const RequestLimits& limits) {
+  if (!(duration_s > 0.0)) throw InputError("duration", "must be positive");
+  if (duration_s > limits.max_duration_s)
+    throw InputError("duration", "is above this server's maximum of " + number_text(limits.max_duration_s) + " s (nnm serve --max-duration)");
+  if (duration_s * sample_rate_Hz > limits.max_frames)
+    throw InputError("sample_rate", "duration times sample_rate is above this server's maximum of " +
+                                        number_text(limits.max_frames) + " frames");
+}
+
+void check_sigma(const Robot& robot, const Eigen::VectorXd& sigma_rad) { elastic_elements_at(robot, sigma_rad); }
+
+std::string cache_key(const nlohmann::json& canonical_request, const ModelEntry& model) {
+  return nlohmann::json({{"model_fingerprint", model.fingerprint}, {"request", canonical_request}}).dump();
+}
+
+}  // namespace nnm::app

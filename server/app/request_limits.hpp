@@ -1,0 +1,20 @@
+#pragma once
+// Checks of engine requests against the server's RequestLimits; InputError (422 out_of_range) naming the field.
+#include <string>
+
+#include "server/app/job_kind.hpp"
+
+namespace nnm::app {
+
+// 0 <= energy_J <= limits.max_energy_J.
+void check_energy(double energy_J, const std::string& field, const RequestLimits& limits);
+// 0 < duration_s <= limits.max_duration_s and duration_s * sample_rate_Hz <= limits.max_frames.
+void check_duration(double duration_s, double sample_rate_Hz, const RequestLimits& limits);
+
+// Every joint's sigma inside its elastic element's range (InputError "sigma_deg" otherwise).
+void check_sigma(const Robot& robot, const Eigen::VectorXd& sigma_rad);
+
+// The cache key of a request: its canonical JSON and the model's fingerprint (an edited model file is a new request).
+std::string cache_key(const nlohmann::json& canonical_request, const ModelEntry& model);
+
+}  // namespace nnm::app

@@ -1,0 +1,93 @@
+#include "server/http/http_session.hpp"
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/beast/http/read.hpp>
+#include <boost/beast/http/write.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
+
+namespace nnm::http {
+namespace beast = boost::beast;
+
+namespace {
+// A 413'd client gets this long, and this many bytes, to finish sending before the connection closes.
+constexpr auto kDrainTimeout = std::chrono::seconds(5);
+constexpr std::uint64_t kDrainLimitBytes = 64ull << 20;
+}  // namespace
+
+HttpSession::HttpSession(boost::asio::ip::tcp::socket socket, std::shared_ptr<const HttpService> service)
+    : stream_(std::move(socket)), service_(std::move(service)) {}
+
+void HttpSession::run() {
+  // The socket's executor is this connection's strand: start there.
+  boost::asio::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->read_request(); });
+}
+
+void HttpSession::read_request() {
+  parser_.emplace();
+  parser_->body_limit(service_->limits.body_limit_bytes);
+  stream_.expires_after(service_->limits.request_timeout);
+  beast::http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+void HttpSession::on_read(beast::error_code error, std::size_t) {
+  if (error == beast::http::error::end_of_stream || error == beast::error::timeout || error == boost::asio::error::operation_aborted)
+    return close();
+  if (error == beast::http::error::body_limit) {
+    Response response = error_response({413, "too_large", "request body over " +
+                                            std::to_string(service_->limits.body_limit_bytes) + " bytes", ""});
+    response.keep_alive(false);
+    return write(std::move(response));
+  }
+  if (error) {
+    if (!parser_->is_header_done()) return close();
+    Response response = error_response({400, "malformed_request", error.message(), ""});
+    response.keep_alive(false);
+    return write(std::move(response));
+  }
+  if (beast::websocket::is_upgrade(parser_->get()) && parser_->get().target() == service_->websocket_path && service_->upgrade) {
+    stream_.expires_never();
+    return service_->upgrade(stream_.release_socket(), parser_->release());
+  }
+  Request request = parser_->release();
+  Response response = service_->router.handle(request);
+  response.keep_alive(request.keep_alive());
+  write(std::move(response));
+}
+
+void HttpSession::write(Response response) {
+  response_ = std::move(response);
+  const bool close_after = !response_->keep_alive();
+  beast::http::async_write(stream_, *response_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close_after));
+}
+
+void HttpSession::on_write(bool close_after, beast::error_code error, std::size_t) {
+  const bool too_large = response_ && response_->result() == Status::payload_too_large;
+  response_.reset();
+  if (error) return close();
+  if (too_large) return drain_then_close();
+  if (close_after) return close();
+  read_request();
+}
+
+void HttpSession::drain_then_close() {
+  beast::error_code ignored;
+  stream_.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_send, ignored);
+  stream_.expires_after(kDrainTimeout);
+  drain();
+}
+
+void HttpSession::drain() {
+  stream_.async_read_some(boost::asio::buffer(discard_), [self = shared_from_this()](beast::error_code error, std::size_t bytes) {
+    self->discarded_bytes_ += bytes;
+    if (error || self->discarded_bytes_ > kDrainLimitBytes) return self->close();
+    self->drain();
+  });
+}
+
+void HttpSession::close() {
+  beast::error_code ignored;
+  stream_.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ignored);
+  stream_.socket().close(ignored);
+}
+
+}  // namespace nnm::http

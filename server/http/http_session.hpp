@@ -1,0 +1,59 @@
+#pragma once
+// One HTTP/1.1 connection (keep-alive) on its own strand: read a request, route it, write the answer; hands a
+// WebSocket upgrade to the upgrade handler.
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core/flat_buffer.hpp>
+#include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/parser.hpp>
+#include <array>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "server/http/router.hpp"
+
+namespace nnm::http {
+
+struct HttpLimits {
+  std::uint64_t body_limit_bytes = 1 << 20;     // larger request bodies are answered 413
+  std::chrono::seconds request_timeout{30};     // a request (or the next one on a kept-alive connection) must arrive within
+};
+
+// Takes over a connection whose request asks for a WebSocket upgrade at HttpService::websocket_path.
+using UpgradeHandler = std::function<void(boost::asio::ip::tcp::socket socket, Request request)>;
+
+// What every connection shares.
+struct HttpService {
+  Router router;
+  HttpLimits limits;
+  std::string websocket_path = "/ws";
+  UpgradeHandler upgrade;
+};
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(boost::asio::ip::tcp::socket socket, std::shared_ptr<const HttpService> service);
+  void run();
+
+ private:
+  void read_request();
+  void on_read(boost::beast::error_code error, std::size_t bytes);
+  void write(Response response);
+  void on_write(bool close, boost::beast::error_code error, std::size_t bytes);
+  // After a 413 the client may still be sending: read and discard so it sees the answer, then close.
+  void drain_then_close();
+  void drain();
+  void close();
+
+  boost::beast::tcp_stream stream_;
+  boost::beast::flat_buffer buffer_;
+  std::shared_ptr<const HttpService> service_;
+  std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
+  std::optional<Response> response_;  // alive until its write completes
+  std::array<char, 16384> discard_{};
+  std::uint64_t discarded_bytes_ = 0;
+};
+
+}  // namespace nnm::http

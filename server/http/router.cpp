@@ -1,0 +1,84 @@
+#include "server/http/router.hpp"
+
+#include <exception>
+
+#include "engine/common/errors.hpp"
+#include "server/http/safe_path.hpp"
+
+namespace nnm::http {
+namespace {
+
+std::vector<std::string> split_pattern(const std::string& pattern) {
+  std::vector<std::string> parts;
+  std::size_t start = 1;
+  while (start <= pattern.size()) {
+    const std::size_t slash = pattern.find('/', start);
+    parts.push_back(pattern.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  return parts;
+}
+
+api::ApiError not_found(const std::string& what) { return {404, "not_found", what + " not found", ""}; }
+
+}  // namespace
+
+void Router::add(boost::beast::http::verb method, const std::string& pattern, Handler handler) {
+  routes_.push_back({method, split_pattern(pattern), std::move(handler)});
+}
+
+bool Router::match(const std::vector<std::string>& pattern, const std::vector<std::string>& segments, PathParams& params) {
+  params.clear();
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] == "{*}") {
+      if (i >= segments.size()) return false;
+      std::string rest;
+      for (std::size_t j = i; j < segments.size(); ++j) {
+        if (segments[j].empty()) return false;
+        rest += (j > i ? "/" : "") + segments[j];
+      }
+      params.push_back(rest);
+      return true;
+    }
+    if (i >= segments.size()) return false;
+    if (pattern[i] == "{}") {
+      if (segments[i].empty()) return false;
+      params.push_back(segments[i]);
+    } else if (pattern[i] != segments[i]) {
+      return false;
+    }
+  }
+  return pattern.size() == segments.size();
+}
+
+Response Router::handle(const Request& request) const {
+  const std::string target(request.target());
+  const auto segments = decode_path_segments(target);
+  if (!segments) return error_response(not_found("path"));
+  try {
+    PathParams params;
+    std::string allowed;
+    for (const Route& route : routes_) {
+      if (!match(route.pattern, *segments, params)) continue;
+      if (route.method == request.method()) return route.handler(request, params);
+      allowed += (allowed.empty() ? "" : ", ") + std::string(boost::beast::http::to_string(route.method));
+    }
+    if (!allowed.empty()) {
+      Response response = error_response({405, "method_not_allowed", std::string(request.method_string()) + " not allowed here", ""});
+      response.set(boost::beast::http::field::allow, allowed);
+      return response;
+    }
+    const bool is_api = !segments->empty() && (*segments)[0] == "api";
+    if (!is_api && fallback_ && request.method() == boost::beast::http::verb::get) return fallback_(request, *segments);
+    return error_response(not_found("route"));
+  } catch (const api::ApiException& e) {
+    return error_response(e.error());
+  } catch (const InputError& e) {
+    return error_response(api::api_error_from_input(e));
+  } catch (const std::exception& e) {
+    return error_response({500, "internal", e.what(), ""});
+  }
+}
+
+}  // namespace nnm::http

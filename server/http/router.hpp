@@ -1,0 +1,35 @@
+#pragma once
+// Method + path-pattern routing of REST requests; handlers answer synchronously (engine work goes to server/jobs).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "server/http/message.hpp"
+
+namespace nnm::http {
+
+// The decoded values of a pattern's "{}" segments (and of a trailing "{*}": the rest, joined by '/'), in order.
+using PathParams = std::vector<std::string>;
+using Handler = std::function<Response(const Request& request, const PathParams& params)>;
+
+class Router {
+ public:
+  // Pattern: "/api/jobs/{}" ("{}" = one segment), "/api/models/{}/meshes/{*}" ("{*}" = one or more trailing segments).
+  void add(boost::beast::http::verb method, const std::string& pattern, Handler handler);
+  // Answers GET requests no route matched (static files); without one they are 404.
+  void set_fallback(Handler handler) { fallback_ = std::move(handler); }
+  // The answer: the handler's, or 404 / 405 / the ApiException's error / 422 for an InputError / 500 for other exceptions.
+  Response handle(const Request& request) const;
+
+ private:
+  struct Route {
+    boost::beast::http::verb method;
+    std::vector<std::string> pattern;
+    Handler handler;
+  };
+  static bool match(const std::vector<std::string>& pattern, const std::vector<std::string>& segments, PathParams& params);
+  std::vector<Route> routes_;
+  Handler fallback_;
+};
+
+}  // namespace nnm::http

@@ -1,0 +1,34 @@
+#pragma once
+// The JSON a job shows: its REST status and its WebSocket messages (docs/api.md).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "server/jobs/job_state.hpp"
+
+namespace nnm::jobs {
+
+// A job as clients see it.
+struct JobView {
+  std::int64_t id = 0;
+  std::string kind;
+  JobState state = JobState::queued;
+  double progress = 0.0;
+  std::string message;
+  nlohmann::json error;  // {"code", "message", "field"} or null
+};
+
+// GET /api/jobs/{id}.
+nlohmann::json job_status_json(const JobView& job);
+// {"type": "state", ...}.
+nlohmann::json state_message(const JobView& job);
+// {"type": "progress", ...}.
+nlohmann::json progress_message(std::int64_t job, double progress, const std::string& message);
+// {"type": "generator_point", ...}.
+nlohmann::json point_message(std::int64_t job, int generator, const nlohmann::json& point);
+// {"type": "end", ...}; metrics null when the job has none.
+nlohmann::json end_message(const JobView& job, const nlohmann::json& metrics);
+// "/api/results/{id}".
+std::string result_url(std::int64_t job);
+
+}  // namespace nnm::jobs

@@ -1,0 +1,40 @@
+#pragma once
+// A fixed set of worker threads for engine work, fed from a FIFO queue; the I/O threads never compute. The queue's bound
+// is the job service's (it counts jobs, not tasks).
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace nnm::jobs {
+
+class WorkerPool {
+ public:
+  // workers >= 1 threads.
+  explicit WorkerPool(int workers);
+  // Runs what is queued, then joins.
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+  // Queues the task; false when the pool is shutting down.
+  bool submit(std::function<void()> task);
+  std::size_t queued() const;
+  std::size_t running() const;
+  int workers() const { return static_cast<int>(threads_.size()); }
+  // Stops taking tasks, runs the queued ones, joins the threads. Idempotent.
+  void shutdown();
+
+ private:
+  void work();
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> queue_;
+  std::size_t running_ = 0;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace nnm::jobs

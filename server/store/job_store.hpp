@@ -1,0 +1,50 @@
+#pragma once
+// The persistent record of the server: requests (canonical JSON and its hash), jobs and their states, results.
+// SQLite in WAL mode under the data directory; every write is committed before the call returns, so a kill -9 loses
+// nothing that was reported done.
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "server/store/sqlite_db.hpp"
+
+namespace nnm::store {
+
+struct JobRecord {
+  std::int64_t id = 0;
+  std::string kind;           // modes | simulation | comparison
+  std::string state;          // queued | running | done | failed | cancelled | interrupted
+  double progress = 0.0;      // 0..1
+  std::string message;
+  std::string error_json;     // the error object, empty when none
+  std::string request_json;   // canonical request
+  double created_unix_s = 0.0;
+  double finished_unix_s = 0.0;  // 0 while unfinished
+};
+
+class JobStore {
+ public:
+  // Opens or creates data_dir/nnmlab.sqlite (creating data_dir); throws SqliteError.
+  explicit JobStore(const std::filesystem::path& data_dir);
+
+  // Marks every queued or running job interrupted (the process that ran them is gone); returns how many.
+  int interrupt_unfinished();
+  // The newest done job of exactly this request, if any.
+  std::optional<std::int64_t> find_done(const std::string& kind, const std::string& hash, const std::string& canonical_json);
+  // Records the request (once) and a new queued job for it; returns the job id.
+  std::int64_t create_job(const std::string& kind, const std::string& hash, const std::string& canonical_json);
+  void set_state(std::int64_t job, const std::string& state, double progress, const std::string& message,
+                 const std::string& error_json);
+  // Stores the result and marks the job done, atomically.
+  void finish(std::int64_t job, const std::string& result_json, const std::string& message);
+  std::optional<JobRecord> job(std::int64_t job);
+  std::optional<std::string> result(std::int64_t job);
+
+ private:
+  std::mutex mutex_;
+  Database db_;
+};
+
+}  // namespace nnm::store

@@ -1,0 +1,51 @@
+#pragma once
+// Requests and waits shared by the server tests.
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "tests/server/support/clients.hpp"
+
+namespace nnm::test {
+
+// A short simulation of the David-like arm: candidate 2 at rest at its equilibrium, motor PD hold.
+inline nlohmann::json quick_simulation(double duration_s = 1.0, double sample_rate_Hz = 100.0) {
+  return {{"model", "david_arm"}, {"preset", "candidate 2"}, {"initial", {{"at", "equilibrium"}}},
+          {"controller", {{"type", "pd_hold"}}}, {"duration", duration_s}, {"sample_rate", sample_rate_Hz}};
+}
+
+// The arm released on mode 1 of candidate 2 at 0.5 J (period about 0.42 s): a moving stream.
+inline nlohmann::json moving_simulation(double duration_s, double sample_rate_Hz) {
+  return {{"model", "david_arm"}, {"preset", "candidate 2"}, {"initial", {{"on_generator", 1}, {"energy", 0.5}}},
+          {"controller", {{"type", "free"}}}, {"duration", duration_s}, {"sample_rate", sample_rate_Hz}};
+}
+
+// A small modes job: candidate 1, every generator, a few points each.
+inline nlohmann::json small_modes(int max_points = 6) {
+  return {{"model", "david_arm"}, {"preset", "candidate 1"}, {"max_points", max_points}};
+}
+
+// A simulation long enough to be cancelled, killed or timed out mid-way (thousands of simulated seconds at 1 Hz
+// output; the server must be started with a --max-duration that allows it).
+inline nlohmann::json long_simulation(double duration_s = 20000.0) { return quick_simulation(duration_s, 1.0); }
+
+inline bool is_final_state(const std::string& state) {
+  return state == "done" || state == "failed" || state == "cancelled" || state == "interrupted";
+}
+
+// GET /api/jobs/{job} until its state is final (or `state` when given); the last answer.
+inline nlohmann::json wait_for_job(HttpClient& http, std::int64_t job, const std::string& state = "",
+                                   std::chrono::seconds timeout = std::chrono::seconds(120)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  nlohmann::json status;
+  while (std::chrono::steady_clock::now() < deadline) {
+    status = http.get("/api/jobs/" + std::to_string(job)).json();
+    const std::string now = status.value("state", "");
+    if (state.empty() ? is_final_state(now) : now == state) return status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return status;
+}
+
+}  // namespace nnm::test

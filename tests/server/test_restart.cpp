@@ -1,0 +1,76 @@
+// Persistence across processes: kill -9 mid-job keeps every finished result and leaves the killed job interrupted (it
+// runs again when asked again); SIGTERM lets a short job finish, interrupts a long one and exits 0.
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "tests/server/support/api_helpers.hpp"
+#include "tests/server/support/server_process.hpp"
+
+namespace nnm::test {
+namespace {
+
+const std::vector<std::string> kArgs = {"--max-duration", "30000"};
+
+TEST(Restart, KillNineKeepsResultsAndTheKilledJobReadsInterrupted) {
+  const std::filesystem::path data = scratch_dir("restart_kill");
+  std::int64_t done_job = 0, killed_job = 0;
+  std::string done_result;
+  {
+    ServerProcess server(data, kArgs);
+    HttpClient http(server.port());
+    done_job = http.post("/api/simulations", quick_simulation(0.5, 50.0)).json()["job"];
+    ASSERT_EQ(wait_for_job(http, done_job)["state"], "done");
+    done_result = http.get("/api/results/" + std::to_string(done_job)).body;
+    killed_job = http.post("/api/simulations", long_simulation(27000.0)).json()["job"];
+    ASSERT_EQ(wait_for_job(http, killed_job, "running")["state"], "running");
+    EXPECT_EQ(server.stop(SIGKILL), 128 + SIGKILL);
+  }
+  ServerProcess server(data, kArgs);
+  HttpClient http(server.port());
+  EXPECT_EQ(http.get("/api/results/" + std::to_string(done_job)).body, done_result);
+  const nlohmann::json killed = http.get("/api/jobs/" + std::to_string(killed_job)).json();
+  EXPECT_EQ(killed["state"], "interrupted");
+  EXPECT_EQ(killed["kind"], "simulation");
+  EXPECT_EQ(http.get("/api/results/" + std::to_string(killed_job)).status, 404);
+  // The finished request is a cache hit in the new process.
+  const HttpAnswer cached = http.post("/api/simulations", quick_simulation(0.5, 50.0));
+  ASSERT_EQ(cached.status, 200);
+  EXPECT_EQ(cached.json()["job"], done_job);
+  // The interrupted one runs again, as a new job.
+  const HttpAnswer again = http.post("/api/simulations", long_simulation(27000.0));
+  ASSERT_EQ(again.status, 202);
+  const std::int64_t rerun = again.json()["job"];
+  EXPECT_GT(rerun, killed_job);
+  EXPECT_EQ(wait_for_job(http, rerun, "running")["state"], "running");
+  EXPECT_EQ(http.del("/api/jobs/" + std::to_string(rerun)).json()["state"], "cancelled");
+}
+
+TEST(Restart, SigtermFinishesShortJobsInterruptsLongOnesAndExitsZero) {
+  const std::filesystem::path data = scratch_dir("restart_term");
+  std::int64_t short_job = 0, long_job = 0;
+  {
+    std::vector<std::string> args = kArgs;
+    args.insert(args.end(), {"--shutdown-grace", "10", "--workers", "2"});
+    ServerProcess server(data, args);
+    HttpClient http(server.port());
+    long_job = http.post("/api/simulations", long_simulation(28000.0)).json()["job"];
+    ASSERT_EQ(wait_for_job(http, long_job, "running")["state"], "running");
+    // A quarter of a second of computing (a few seconds with sanitizers): finishes within the grace time.
+    short_job = http.post("/api/simulations", moving_simulation(20.0, 10.0)).json()["job"];
+    while (http.get("/api/jobs/" + std::to_string(short_job)).json()["state"] == "queued")
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const auto before = std::chrono::steady_clock::now();
+    EXPECT_EQ(server.stop(SIGTERM, std::chrono::seconds(40)), 0);
+    // It let the short job finish, then stopped the long one at the end of the 10 s grace.
+    EXPECT_GT(std::chrono::steady_clock::now() - before, std::chrono::seconds(9));
+    EXPECT_NE(server.output().find("nnm serve: stopped"), std::string::npos) << server.output();
+  }
+  ServerProcess server(data, kArgs);
+  HttpClient http(server.port());
+  EXPECT_EQ(http.get("/api/jobs/" + std::to_string(short_job)).json()["state"], "done");
+  EXPECT_EQ(http.get("/api/jobs/" + std::to_string(long_job)).json()["state"], "interrupted");
+}
+
+}  // namespace
+}  // namespace nnm::test

@@ -1,0 +1,61 @@
+// Routing: patterns with "{}" and "{*}", 404 for unknown routes and unsafe paths, 405 with Allow, errors as JSON.
+#include <gtest/gtest.h>
+
+#include "engine/common/errors.hpp"
+#include "server/http/router.hpp"
+
+namespace nnm::http {
+namespace {
+
+using boost::beast::http::verb;
+
+Request request(verb method, const std::string& target) { return Request(method, target, 11); }
+
+nlohmann::json body(const Response& response) { return nlohmann::json::parse(response.body()); }
+
+Router make_router() {
+  Router router;
+  router.add(verb::get, "/api/jobs/{}", [](const Request&, const PathParams& p) { return json_response(Status::ok, {{"job", p[0]}}); });
+  router.add(verb::delete_, "/api/jobs/{}", [](const Request&, const PathParams&) { return json_response(Status::ok, {}); });
+  router.add(verb::get, "/api/models/{}/meshes/{*}",
+             [](const Request&, const PathParams& p) { return json_response(Status::ok, {{"model", p[0]}, {"mesh", p[1]}}); });
+  router.add(verb::get, "/api/fail", [](const Request&, const PathParams&) -> Response { throw InputError("sigma_deg", "must be a number"); });
+  router.add(verb::get, "/api/bug", [](const Request&, const PathParams&) -> Response { throw std::runtime_error("oops"); });
+  router.set_fallback([](const Request&, const PathParams& p) { return json_response(Status::ok, {{"static", p}}); });
+  return router;
+}
+
+TEST(Router, MatchesPatternsAndDecodesParameters) {
+  const Router router = make_router();
+  EXPECT_EQ(body(router.handle(request(verb::get, "/api/jobs/17")))["job"], "17");
+  const nlohmann::json mesh = body(router.handle(request(verb::get, "/api/models/david%5Farm/meshes/sub/upper_arm.glb")));
+  EXPECT_EQ(mesh["model"], "david_arm");
+  EXPECT_EQ(mesh["mesh"], "sub/upper_arm.glb");
+  EXPECT_EQ(body(router.handle(request(verb::get, "/index.html")))["static"], nlohmann::json::array({"index.html"}));
+}
+
+TEST(Router, AnswersErrorsAsJson) {
+  const Router router = make_router();
+  const Response missing = router.handle(request(verb::get, "/api/nothing"));
+  EXPECT_EQ(missing.result(), Status::not_found);
+  EXPECT_EQ(body(missing)["error"]["code"], "not_found");
+  EXPECT_EQ(router.handle(request(verb::get, "/api/jobs/1/extra")).result(), Status::not_found);
+  EXPECT_EQ(router.handle(request(verb::get, "/api/jobs/..")).result(), Status::not_found);
+  EXPECT_EQ(router.handle(request(verb::get, "/api/models/x/meshes/..%2F..%2Fetc%2Fpasswd")).result(), Status::not_found);
+  EXPECT_EQ(router.handle(request(verb::post, "/index.html")).result(), Status::not_found);  // the fallback is GET only
+
+  const Response wrong_method = router.handle(request(verb::put, "/api/jobs/3"));
+  EXPECT_EQ(wrong_method.result(), Status::method_not_allowed);
+  EXPECT_EQ(std::string(wrong_method[boost::beast::http::field::allow]), "GET, DELETE");
+
+  const Response input = router.handle(request(verb::get, "/api/fail"));
+  EXPECT_EQ(input.result(), Status::bad_request);
+  EXPECT_EQ(body(input)["error"]["code"], "wrong_type");
+  EXPECT_EQ(body(input)["error"]["field"], "sigma_deg");
+  const Response bug = router.handle(request(verb::get, "/api/bug"));
+  EXPECT_EQ(bug.result(), Status::internal_server_error);
+  EXPECT_TRUE(body(bug)["error"]["field"].is_null());
+}
+
+}  // namespace
+}  // namespace nnm::http
