@@ -119,10 +119,10 @@ struct MetricWindows {
 };
 
 // CVODE BDF tolerances (every state component: rad, rad/s, J) and step bound. The defaults keep the energy balance
-// to about 1e-5 J over 10 s on the David-like arm.
+// to about 2e-5 J over 10 s on the David-like arm (1e-8 / 1e-10: 1e-7 J, at 2.5 times the steps).
 struct IntegratorSettings {
-  double relative_tolerance = 1e-7;
-  double absolute_tolerance = 1e-8;
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-7;
   double max_step_s = 0.01;
 };
 

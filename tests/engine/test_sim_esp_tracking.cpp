@@ -31,6 +31,7 @@ Tracked track(InitialState::Kind start, const FrictionOverride& friction, double
   request.duration_s = duration_s;
   request.sample_rate_Hz = 100.0;
   request.metric_windows = {duration_s / 2, duration_s / 2, duration_s};
+  request.integrator = {1e-8, 1e-10, 0.01};  // tighter than the defaults: the exactness below is to 1e-6
   const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request));
   PreparedScenario scenario = prepare_scenario(robot, request, modes);
   Tracked tracked{{}, scenario.target->fourier};
