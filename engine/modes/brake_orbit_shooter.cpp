@@ -99,7 +99,6 @@ const BrakeOrbitShot& BrakeOrbitShooter::shoot(const Eigen::VectorXd& q0_rad, do
   } else {
     shot_.flow_jacobian.resize(0, 0);
   }
-  shot_.steps = cvode_->steps();
   return shot_;
 }
 

@@ -16,7 +16,6 @@ struct BrakeOrbitShot {
   Eigen::MatrixXd flow_jacobian;          // d(q, v)(tau) / d(q, v)(0), 2n x 2n (when asked for, else 0 x 0)
   Eigen::VectorXd t_s;                    // samples at t = j tau / N, j = 0..N (N = sample_intervals)
   Eigen::MatrixXd q_rad, v_rad_s;         // n x (N + 1)
-  long steps = 0;                         // CVODES steps
 };
 
 class BrakeOrbitShooter {

@@ -28,13 +28,28 @@ std::vector<std::complex<double>> brake_orbit_floquet_multipliers(const Eigen::M
   return mu;
 }
 
-bool floquet_stable(const std::vector<std::complex<double>>& multipliers) {
-  std::vector<std::complex<double>> mu = multipliers;
+namespace {
+
+// The multipliers without the trivial pair: the two closest to +1.
+std::vector<std::complex<double>> nontrivial(std::vector<std::complex<double>> mu) {
   for (int trivial = 0; trivial < 2 && !mu.empty(); ++trivial)
     mu.erase(std::min_element(mu.begin(), mu.end(), [](const auto& a, const auto& b) {
       return std::abs(a - 1.0) < std::abs(b - 1.0);
     }));
+  return mu;
+}
+
+}  // namespace
+
+bool floquet_stable(const std::vector<std::complex<double>>& multipliers) {
+  const std::vector<std::complex<double>> mu = nontrivial(multipliers);
   return std::all_of(mu.begin(), mu.end(), [](const auto& m) { return std::abs(m) <= 1.0 + 1e-6; });
+}
+
+double floquet_branch_test(const std::vector<std::complex<double>>& multipliers) {
+  std::complex<double> product = 1.0;
+  for (const std::complex<double>& m : nontrivial(multipliers)) product *= m - 1.0;
+  return product.real();
 }
 
 namespace {
@@ -344,6 +359,7 @@ GeneratorResult GeneratorTracer::run() {
   t = tangent(jacobian, t);
   double test = branch_test(c->jacobian, t);
   Candidate first = make_candidate(*c);
+  double floquet_test = floquet_branch_test(first.point.floquet);
   EventValues current_events = first.events;
   accept(std::move(first.point));
   if (current_events.energy > 0.0 || current_events.joint > 0.0 || current_events.deflection > 0.0) {
@@ -420,7 +436,9 @@ GeneratorResult GeneratorTracer::run() {
     }
     const double test_new = branch_test(c->jacobian, t_new);
     GeneratorPoint& p = candidate.point;
-    p.branch_point = (test_new > 0.0) != (test > 0.0);
+    const double floquet_test_new = floquet_branch_test(p.floquet);
+    // A singular tangent system, or a multiplier pair through +1 (to or from the positive real axis).
+    p.branch_point = (test_new > 0.0) != (test > 0.0) || (floquet_test_new > 0.0) != (floquet_test > 0.0);
     const bool stop_here = p.branch_point && options_.stop_at_branch_point;
     if (stop_here) {
       std::ostringstream detail;
@@ -441,6 +459,7 @@ GeneratorResult GeneratorTracer::run() {
     jacobian = c->jacobian;
     t = t_new;
     test = test_new;
+    floquet_test = floquet_test_new;
     current_events = ev;
   }
   return result_;

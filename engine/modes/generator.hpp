@@ -43,4 +43,8 @@ std::vector<std::complex<double>> brake_orbit_floquet_multipliers(const Eigen::M
 // Linear stability (physics.md 2): every |mu| <= 1 + 1e-6 apart from the two multipliers closest to +1.
 bool floquet_stable(const std::vector<std::complex<double>>& multipliers);
 
+// Re prod (mu - 1) over the multipliers but the trivial pair: a pair on the unit circle adds |mu - 1|^2 > 0, a positive
+// real pair (mu, 1/mu) -(mu - 1)^2 / mu < 0, so the sign changes where a pair passes through +1 (a branch point).
+double floquet_branch_test(const std::vector<std::complex<double>>& multipliers);
+
 }  // namespace nnm

@@ -24,7 +24,7 @@ struct EquilibriumRequest {
 // Numerical settings of shooting and continuation; the defaults meet physics.md's tolerances on the David-like arm.
 struct ContinuationOptions {
   double seed_energy_J = 1e-4;           // energy of the first orbit (physics.md 2: about 1e-4 J)
-  double residual_tol_rad_s = 1e-9;      // Newton stops when |q'(T/2)| is below this
+  double residual_tol_rad_s = 5e-10;     // Newton stops below this; half the spec's 1e-9 leaves room for integration error
   int max_newton_iterations = 8;         // exact Newton iterations per point; more: the step is halved
   int target_newton_iterations = 5;      // integrations per point: at most this, the step grows; 2 more, it shrinks
   double max_step_rad = 0.03;            // arclength step cap in (q, omega_k tau) [rad]
@@ -33,7 +33,7 @@ struct ContinuationOptions {
   double max_turn_deg = 30.0;            // branch-jump guard: largest tangent turn per step
   double max_period_jump = 0.1;          // branch-jump guard: largest relative corrector change of tau per step
   bool stop_at_branch_point = true;      // false: flag branch points and continue through them
-  double rtol = 1e-11;                   // CVODES relative tolerance; absolute ones scale with the amplitude
+  double rtol = 1e-12;                   // CVODES relative tolerance; absolute ones scale with the amplitude
 };
 
 // A modes computation: equilibrium, which generators, and the budget of each.

@@ -80,7 +80,6 @@ class Cvode {
   const Eigen::VectorXd& state() const { return y_; }
   // S at time() (sensitivities must be on).
   void sensitivities(Eigen::Ref<Eigen::MatrixXd> S) const;
-  bool sensitivities_on() const { return sensitivities_on_; }
   // d^k y / dt^k at t within the last step (dense output).
   void interpolate(double t, int k, VectorRef out) const;
   // Per root function: +1 / -1 when it crossed rising / falling at the last Stop::root, else 0.

@@ -51,7 +51,7 @@ TEST(DuffingGenerator, PeriodMatchesTheExactCnSolution) {
     const double A = p.q_plus_rad(0);
     const double W = std::sqrt((k + k3 * A * A) / m), kappa = std::sqrt(k3 * A * A / (2.0 * m * W * W));
     const double T = 4.0 * boost::math::ellint_1(kappa) / W;
-    // Newton leaves |q'(T/2)| < 1e-9 and CVODES (rtol 1e-11) errs ~1e-10 relative: 1e-8 keeps two digits of margin.
+    // Newton leaves |q'(T/2)| < 5e-10 and CVODES (rtol 1e-12) errs ~1e-11 relative: 1e-8 keeps two digits of margin.
     EXPECT_NEAR(p.period_s / T - 1.0, 0.0, 1e-8) << "A = " << A;
     EXPECT_NEAR(p.q_minus_rad(0), -A, 1e-8 * A);  // symmetric potential
     EXPECT_NEAR(p.energy_J, 0.5 * k * A * A + 0.25 * k3 * std::pow(A, 4), 1e-12 * p.energy_J);
@@ -109,10 +109,35 @@ TEST(KerschenTwoDof, BackbonesHardenAndPassThroughThePublishedPoints) {
       EXPECT_EQ(q(0) * q(1) > 0.0, mode == 1);  // in-phase: same signs; out-of-phase: opposite
     }
     EXPECT_NEAR(g.points.front().frequency_hz, modes[mode - 1].frequency_hz, 1e-4 * modes[mode - 1].frequency_hz);
+    // The in-phase backbone loses stability once, where its non-trivial multiplier pair passes through +1 onto the
+    // real axis (a branch point near 40 J); the out-of-phase one has none up to 2000 J.
+    int branch_points = 0;
+    for (std::size_t i = 1; i < g.points.size(); ++i) {
+      if (!g.points[i].branch_point) continue;
+      ++branch_points;
+      EXPECT_TRUE(g.points[i - 1].stable);
+      EXPECT_FALSE(g.points[i].stable);
+    }
+    EXPECT_EQ(branch_points, mode == 1 ? 1 : 0);
     // Published to 3 decimals: rounding moves the point up to 7.1e-4 off the curve; 1e-3.
     EXPECT_LT(distance_to_generator(g, Eigen::Vector2d(published[mode - 1][0], published[mode - 1][1])), 1e-3)
         << "mode " << mode;
   }
+}
+
+TEST(KerschenTwoDof, InPhaseGeneratorStopsAtItsBranchPoint) {
+  ConstantMassSystem system = kerschen_two_dof();
+  GeneratorSetup setup = setup_for(system, 1, 200.0, 200);
+  setup.options.max_step_rad = 0.25;
+  const GeneratorResult g = trace_generator(system, setup);
+  EXPECT_EQ(g.stop_reason, StopReason::branch_point) << g.stop_detail;
+  ASSERT_GE(g.points.size(), 2u);
+  EXPECT_TRUE(g.points.back().branch_point);
+  // Between the last stable orbit and the first unstable one the non-trivial pair passes through +1.
+  const GeneratorPoint& before = g.points[g.points.size() - 2];
+  EXPECT_TRUE(before.stable);
+  EXPECT_GT(before.energy_J, 20.0);
+  EXPECT_LT(g.points.back().energy_J, 60.0);
 }
 
 TEST(LinearSystem, GeneratorsAreStraightWithConstantPeriodAndExactMultipliers) {

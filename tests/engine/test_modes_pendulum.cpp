@@ -111,11 +111,11 @@ TEST(DoublePendulum, LinearFrequenciesAndReintegratedBrakeOrbits) {
       };
       odeint::integrate_adaptive(odeint::make_controlled<odeint::runge_kutta_fehlberg78<std::vector<double>>>(1e-13, 1e-13),
                                  pendulum, x, 0.0, 0.5 * p.period_s, 1e-3, observe);
-      // At T/2 the independent integration is at rest at q-. Newton left |q'| < 1e-9, the two integrators differ by
-      // their errors (CVODES rtol 1e-11 relative to the amplitude, RKF78 1e-13): 1e-8 rad/s and 1e-8 rad.
-      EXPECT_LT(std::hypot(x[2], x[3]), 1e-8) << "E = " << p.energy_J;
-      EXPECT_LT(std::hypot(x[0] - p.q_minus_rad(0), x[1] - p.q_minus_rad(1)), 1e-8);
-      EXPECT_LT(max_drift, 1e-8);       // independent energy conservation along the orbit
+      // At T/2 the independent integration is at rest at q- within the spec's 1e-9 rad/s: Newton leaves |q'| < 5e-10
+      // and CVODES (rtol 1e-12 of the amplitude) and RKF78 (1e-13) err by ~1e-10. q- agrees to 1e-10 rad (measured 2e-11).
+      EXPECT_LT(std::hypot(x[2], x[3]), 1e-9) << "E = " << p.energy_J;
+      EXPECT_LT(std::hypot(x[0] - p.q_minus_rad(0), x[1] - p.q_minus_rad(1)), 1e-10);
+      EXPECT_LT(max_drift, 1e-8);       // independent energy conservation along the orbit (measured 3e-13)
       EXPECT_LT(p.energy_drift, 1e-8);  // the engine's own, on its samples
     }
   }
