@@ -3,7 +3,10 @@
 // unknown controller, unknown key, negative duration, NaN, wrong type, an energy above the generator's reach.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -130,6 +133,17 @@ TEST(Scenario, EnergyAboveTheGeneratorsReachIsAnInputError) {
     EXPECT_NE(e.reason().find("above the reach of generator 3"), std::string::npos) << e.reason();
     EXPECT_NE(e.reason().find("deflection"), std::string::npos) << e.reason();
   }
+}
+
+TEST(Scenario, ExampleScenarioFilesAreValid) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::david_dir() / "scenarios")) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream file(entry.path());
+    EXPECT_NO_THROW(api::simulation_request_from_json(json::parse(file), david())) << entry.path();
+    ++files;
+  }
+  EXPECT_GE(files, 8);
 }
 
 TEST(Scenario, ResultJsonAndCsv) {
