@@ -17,9 +17,4 @@ struct ControlContext {
       : q(n), qd(n), theta(n), thetad(n), psi_Nm(n), qdd(n), qddd(Eigen::VectorXd::Zero(n)) {}
 };
 
-// The double value of a double or AdScalar.
-inline double value_of(double x) { return x; }
-template <class S>
-double value_of(const S& x) { return x.value(); }
-
 }  // namespace nnm

@@ -86,7 +86,6 @@ class ClosedLoop {
 
   const StateLayout& layout() const { return layout_; }
   const ElasticArm& arm() const { return arm_; }
-  const PlantParameters& plant() const { return plant_; }
 
   void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot);
   void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dfdx);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 
@@ -164,7 +165,8 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
     try {
       reached = cvode.step_towards(duration);
       emit_until(cvode.time());
-    } catch (const CvodeError& e) {
+    } catch (const std::exception& e) {
+      // CVODE's failures, and a law that cannot be evaluated on the way (a spring inverse out of reach).
       result.stop_reason = SimulationStopReason::integrator_failure;
       result.stop_message = std::string(e.what()) + at_time(cvode.time());
       break;

@@ -65,10 +65,11 @@ Eigen::MatrixXd orbit_vertices(const GeneratorPoint& point) {
   return vertices;
 }
 
+// ESP and the baseline invert the springs: every joint needs one.
 void require_springs(const ElasticArm& arm, const std::string& field) {
   for (int i = 0; i < arm.dof(); ++i)
     if (std::holds_alternative<NoSpringElement>(arm.elements[i]))
-      throw InputError(field, "ESP needs an elastic element on every joint; joint '" +
+      throw InputError(field, "needs an elastic element on every joint to invert; joint '" +
                                   arm.model().bodies[i].joint_name + "' has none");
 }
 
@@ -271,6 +272,7 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
           return EspTracking(model, params.gains, target.fourier);
         } else {
           const GeneratorPoint& target = require_target("non_modal");
+          require_springs(arm, "controller.type");
           return NonModal(&arm, target.q_plus_rad, target.q_minus_rad, target.period_s, pd,
                           s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad, s.plant.link_friction_Nms_rad);
         }

@@ -26,9 +26,10 @@ inline nlohmann::json small_modes(int max_points = 6) {
   return {{"model", "david_arm"}, {"preset", "candidate 1"}, {"max_points", max_points}};
 }
 
-// A simulation long enough to be cancelled, killed or timed out mid-way (thousands of simulated seconds at 1 Hz
-// output; the server must be started with a --max-duration that allows it).
-inline nlohmann::json long_simulation(double duration_s = 20000.0) { return quick_simulation(duration_s, 1.0); }
+// A simulation long enough to be cancelled, killed or timed out mid-way on any machine: the arm keeps moving, so the
+// integrator's steps stay short (minutes of computing for thousands of simulated seconds at 1 Hz output; an arm at
+// rest let CVODE take steps so long that a fast machine finished it). The server needs a --max-duration that allows it.
+inline nlohmann::json long_simulation(double duration_s = 20000.0) { return moving_simulation(duration_s, 1.0); }
 
 inline bool is_final_state(const std::string& state) {
   return state == "done" || state == "failed" || state == "cancelled" || state == "interrupted";

@@ -6,7 +6,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <regex>
 #include <stdexcept>
 
 namespace nnm::test {
@@ -17,6 +16,22 @@ std::filesystem::path scratch_dir(const std::string& name) {
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+namespace {
+
+// The port of the "listening on http://HOST:PORT/" line, 0 until the whole line is there.
+unsigned short port_in(const std::string& output) {
+  const std::string marker = "listening on http://";
+  const std::size_t start = output.find(marker);
+  if (start == std::string::npos) return 0;
+  const std::size_t end = output.find("/\n", start + marker.size());
+  if (end == std::string::npos) return 0;
+  const std::size_t colon = output.rfind(':', end);
+  if (colon == std::string::npos || colon < start) return 0;
+  return static_cast<unsigned short>(std::stoi(output.substr(colon + 1, end - colon - 1)));
+}
+
+}  // namespace
 
 ServerProcess::ServerProcess(const std::filesystem::path& data_dir, const std::vector<std::string>& extra_args) {
   std::vector<std::string> args = {NNM_BINARY, "serve", "--port", "0", "--data", data_dir.string()};
@@ -38,7 +53,6 @@ ServerProcess::ServerProcess(const std::filesystem::path& data_dir, const std::v
   close(pipe_fds[1]);
   stdout_fd_ = pipe_fds[0];
   // Read the first lines here until the URL appears, then hand the pipe to a thread that keeps draining it.
-  const std::regex url(R"(listening on http://[^ ]*:([0-9]+)/)");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   std::string seen;
   while (port_ == 0) {
@@ -49,8 +63,7 @@ ServerProcess::ServerProcess(const std::filesystem::path& data_dir, const std::v
     const ssize_t got = read(stdout_fd_, buffer, sizeof buffer);
     if (got <= 0) break;
     seen.append(buffer, static_cast<std::size_t>(got));
-    std::smatch match;
-    if (std::regex_search(seen, match, url)) port_ = static_cast<unsigned short>(std::stoi(match[1]));
+    port_ = port_in(seen);
   }
   output_ = seen;
   if (port_ == 0) {
