@@ -10,20 +10,16 @@ add_library(nnm_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/kdl_from
 target_link_libraries(nnm_test_support PUBLIC nnm_engine PkgConfig::OROCOS_KDL)
 target_include_directories(nnm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-# Every tests/engine/test_*.cpp is one GoogleTest executable.
+# Every tests/engine/test_*.cpp goes into one GoogleTest executable: one link instead of one per file (each link of
+# the engine with ASan and debug info took about 20 s), and ctest still runs each test in its own process.
 file(GLOB NNM_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_*.cpp)
-foreach(test_source ${NNM_ENGINE_TESTS})
-  get_filename_component(test_name ${test_source} NAME_WE)
-  add_executable(${test_name} ${test_source} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
-  target_link_libraries(${test_name} PRIVATE nnm_engine nnm_test_support GTest::gtest PkgConfig::OROCOS_KDL)
-  if(test_name STREQUAL "test_sim_scenarios")
-    target_link_libraries(${test_name} PRIVATE nnm_api)  # scenario files go through server/api/simulation_json
-  endif()
-  target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${test_name} PRIVATE
-    NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NNM_SHARED_FIXTURES="${NNM_SHARED_FIXTURES}")
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS engine)
-endforeach()
+add_executable(engine_tests ${NNM_ENGINE_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
+# nnm_api: scenario files go through server/api/simulation_json (test_sim_scenarios).
+target_link_libraries(engine_tests PRIVATE nnm_engine nnm_api nnm_test_support GTest::gtest PkgConfig::OROCOS_KDL)
+target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(engine_tests PRIVATE
+  NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NNM_SHARED_FIXTURES="${NNM_SHARED_FIXTURES}")
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS engine)
 
 # The dashboard in a real browser: Debian's chromium driven by playwright-core (web/node_modules, `npm ci` in web/)
 # against `nnm serve` on a free port; screenshots of each state in web-screenshots/.
@@ -32,4 +28,7 @@ add_test(NAME web_dashboard COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboa
 set_tests_properties(web_dashboard PROPERTIES LABELS browser TIMEOUT 900 RUN_SERIAL TRUE)
 
 add_subdirectory(server)
-add_subdirectory(bench)
+# Benchmarks measure the optimised build only.
+if(NOT NNM_SANITIZE)
+  add_subdirectory(bench)
+endif()

@@ -71,6 +71,7 @@ ModesResult compute_modes(const Robot& robot, const ModesRequest& request, const
   ModesResult result;
   result.equilibrium = request.equilibrium.q_eq_rad ? equilibrium_from_link(*arm, *request.equilibrium.q_eq_rad)
                                                     : equilibrium_from_motors(*arm, *request.equilibrium.theta_rad);
+  result.deflection_bounds = arm->deflection_bounds;
   LockedMotorArm system(arm, result.equilibrium.theta_rad);
   result.linear_modes = linear_modes(system, result.equilibrium.q_rad);
 

@@ -106,6 +106,7 @@ struct GeneratorResult {
 
 struct ModesResult {
   Equilibrium equilibrium;
+  std::vector<DeflectionBound> deflection_bounds;  // of each joint's element, on phi = theta - q (+-inf: unbounded)
   std::vector<LinearMode> linear_modes;
   std::vector<GeneratorResult> generators;  // in the order requested
   double seconds = 0.0;                  // wall time of compute_modes

@@ -25,11 +25,12 @@ ComparisonResult compare(const Robot& robot, const ComparisonRequest& request, c
   base.metric_windows = request.metric_windows;
 
   // One modes computation serves the three runs.
-  const ModesResult modes = compute_needed_modes(robot, base, modes_needed(robot, base));
+  const ModesResult modes = compute_needed_modes(robot, base, modes_needed(robot, base), callbacks.cancelled);
   const ControllerParams controllers[] = {EnergyPumpingParams{}, EspTrackingParams{}, NonModalParams{}};
   ComparisonResult result;
   result.friction = request.friction;
   result.metric_windows = request.metric_windows;
+  if (modes.cancelled) return result;  // no rows: stopped before the first run
   for (std::size_t k = 0; k < std::size(controllers); ++k) {
     SimulationRequest run = base;
     run.controller.params = controllers[k];

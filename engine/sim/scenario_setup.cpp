@@ -1,6 +1,7 @@
 #include "engine/sim/scenario_setup.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -116,8 +117,13 @@ std::vector<ModeTarget> modes_needed(const Robot& robot, const SimulationRequest
 }
 
 ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& request,
-                                 const std::vector<ModeTarget>& needed) {
+                                 const std::vector<ModeTarget>& needed, const std::function<bool()>& cancelled) {
   check_equilibrium_fields(robot, request);
+  // The continuation polls an atomic; the caller's predicate is asked after each point found.
+  std::atomic<bool> stop{false};
+  ModesCallbacks callbacks;
+  callbacks.cancel = &stop;
+  if (cancelled) callbacks.on_point = [&](int, const GeneratorPoint&) { stop = stop || cancelled(); };
   // One continuation per distinct energy: each ends on its energy limit, so the last point is the orbit asked for.
   std::map<double, std::vector<int>> generators_by_energy;
   for (const ModeTarget& target : needed) generators_by_energy[target.energy_J].push_back(target.generator);
@@ -131,9 +137,13 @@ ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& re
     modes.max_energy_J = energy_J;
     modes.max_points = kModePointBudget;
     modes.threads = 1;
-    ModesResult result = compute_modes(robot, modes);
+    ModesResult result = compute_modes(robot, modes, callbacks);
     if (all.generators.empty()) all = std::move(result);
     else for (GeneratorResult& generator : result.generators) all.generators.push_back(std::move(generator));
+    if (stop) {
+      all.cancelled = true;
+      break;
+    }
   }
   return all;
 }
@@ -207,7 +217,8 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
     }
   }
   s.reference_mode = s.target ? s.target : initial_mode;
-  s.energy_target_J = s.target ? s.target->energy_J : kNoEnergyTarget;
+  // E_d is the energy asked for; the orbit found for it lies within the continuation's energy tolerance (0.1 %).
+  s.energy_target_J = s.target ? spec.target->energy_J : kNoEnergyTarget;
   const auto require_target = [&](const char* type) -> const GeneratorPoint& {
     if (!s.target) throw InputError("controller.target", std::string("required by controller type '") + type + "'");
     return *s.target;
@@ -248,8 +259,8 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
           return FreeRelease(params.link_damping_Nms_rad, motor_hold(params.motor_hold));
         } else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>) {
           require_positive(params.gain_K_E_Nms_rad, "controller.K_E");
-          return LinkDampingRegulation(params.gain_K_E_Nms_rad, require_target("link_damping_regulation").energy_J,
-                                       motor_hold(params.motor_hold));
+          require_target("link_damping_regulation");
+          return LinkDampingRegulation(params.gain_K_E_Nms_rad, s.energy_target_J, motor_hold(params.motor_hold));
         } else if constexpr (std::is_same_v<P, PdHoldParams>) {
           if (spec.hold_theta_d_rad.empty()) return PdHold(hold_at_equilibrium(arm, eq, pd));
           if (static_cast<int>(spec.hold_theta_d_rad.size()) != n)
@@ -260,9 +271,12 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
         } else if constexpr (std::is_same_v<P, EnergyPumpingParams>) {
           const GeneratorPoint& target = require_target("energy_pumping");
           require_positive(params.eps, "controller.eps");
-          require_positive(params.velocity_scale_rad2_s, "controller.v_s");
-          return EnergyPumping(params.eps, params.velocity_scale_rad2_s, target.energy_J,
-                               0.5 * (target.q_plus_rad - target.q_minus_rad), eq.theta_rad,
+          const Eigen::VectorXd dq_rad = 0.5 * (target.q_plus_rad - target.q_minus_rad);
+          const double v_s = params.velocity_scale_rad2_s
+                                 ? *params.velocity_scale_rad2_s
+                                 : (dq_rad.transpose() * target.orbit.qd_rad_s).cwiseAbs().maxCoeff();
+          require_positive(v_s, "controller.v_s");
+          return EnergyPumping(params.eps, v_s, s.energy_target_J, dq_rad, eq.theta_rad,
                                static_torque_about(arm, eq.q_rad, eq.theta_rad), pd);
         } else if constexpr (std::is_same_v<P, EspTrackingParams>) {
           const GeneratorPoint& target = require_target("esp_tracking");

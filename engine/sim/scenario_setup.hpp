@@ -3,6 +3,7 @@
 // initial orbits from the modes, the plant, the controller schedule and the initial state. All checks of the request
 // against the model happen here, as InputErrors naming the scenario field.
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,8 +46,9 @@ std::vector<ModeTarget> modes_needed(const Robot& robot, const SimulationRequest
 
 // Checks the request's stiffness and equilibrium fields, then one compute_modes per distinct energy (its generators
 // continued up to it, so that each branch ends on the orbit asked for); an empty result when none is needed.
+// `cancelled`, polled after every generator point, stops it early with the result's `cancelled` set.
 ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& request,
-                                 const std::vector<ModeTarget>& needed);
+                                 const std::vector<ModeTarget>& needed, const std::function<bool()>& cancelled = {});
 
 // Validates the request and builds the scenario; modes must hold every generator of modes_needed(request).
 PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes);

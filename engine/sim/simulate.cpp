@@ -10,7 +10,13 @@ namespace nnm {
 
 SimulationResult simulate(const Robot& robot, const SimulationRequest& request, const SimulationCallbacks& callbacks) {
   const auto start = std::chrono::steady_clock::now();
-  const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request));
+  const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request), callbacks.cancelled);
+  if (modes.cancelled) {
+    SimulationResult cancelled;
+    cancelled.stop_reason = SimulationStopReason::cancelled;
+    cancelled.stop_message = "cancelled while computing the target mode";
+    return cancelled;
+  }
   PreparedScenario scenario = prepare_scenario(robot, request, modes);
   SimulationResult result = run_scenario(scenario, request, callbacks);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -137,9 +137,15 @@ json modes_result_to_json(const ModesResult& result, const Robot& robot) {
   json joints = json::array();
   for (const Body& body : robot.rigid.bodies) joints.push_back(body.joint_name);
   out["joints"] = joints;
+  // Per joint [lower, upper] on phi = theta - q; an unbounded side (a linear spring) is null.
+  json deflection_bound = json::array();
+  const auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  for (const DeflectionBound& b : result.deflection_bounds)
+    deflection_bound.push_back({finite_or_null(b.lower_rad), finite_or_null(b.upper_rad)});
   out["equilibrium"] = {{"q", vector_json(result.equilibrium.q_rad)},
                         {"theta", vector_json(result.equilibrium.theta_rad)},
-                        {"V", result.equilibrium.potential_J}};
+                        {"V", result.equilibrium.potential_J},
+                        {"deflection_bound", deflection_bound}};
   json modes = json::array();
   for (const LinearMode& m : result.linear_modes)
     modes.push_back({{"index", m.index}, {"omega", m.omega_rad_s}, {"frequency_hz", m.frequency_hz},

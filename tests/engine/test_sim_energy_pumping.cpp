@@ -11,10 +11,14 @@
 namespace nnm {
 namespace {
 
-TEST(EnergyPumping, HoldsTheModeWhereTheFreeArmDecays) {
+// The parameter: E_d [J].
+class EnergyPumpingOnMode1 : public ::testing::TestWithParam<double> {};
+
+TEST_P(EnergyPumpingOnMode1, HoldsTheModeWhereTheFreeArmDecays) {
+  const double target_energy_J = GetParam();
   const Robot robot = load_robot(test::david_dir() / "david_arm.json");
   const Preset& preset = robot.preset("candidate 2");
-  const ModeTarget mode{1, 2.0};
+  const ModeTarget mode{1, target_energy_J};
   SimulationRequest request;
   request.sigma_rad = preset.sigma_rad;
   request.q_eq_rad = preset.q_eq_rad;
@@ -37,19 +41,25 @@ TEST(EnergyPumping, HoldsTheModeWhereTheFreeArmDecays) {
   const SimulationResult free = run_scenario(free_scenario, free_request, {});
 
   const double E_d = pumped.frames.front().energy_target_J;
-  // Free: the friction takes about 80 % of the energy in 10 s (measured 2.0 -> 0.39 J).
+  EXPECT_EQ(E_d, target_energy_J);  // the energy asked for, not the nearest orbit's
+  // Free: the friction takes about 80 % of the energy in 10 s (measured 2.0 -> 0.39 J, 0.5 -> 0.074 J).
   EXPECT_LT(free.metrics.final_energy_J, 0.3 * E_d);
-  // Pumped: the steady state (t >= 5 s) stays in a band below E_d (measured -0.19 .. -0.04 J, mean -0.09 J): energy
-  // enters when the motors step at the turns, and the band is the study's kind of oscillating error (0.15 J there).
+  // Pumped: the steady state (t >= 5 s) stays in a band just below E_d, inside the study's 0.15 J band of oscillating
+  // error. Measured with the default eps and v_s: mean -0.049 J, band -0.059 .. -0.043 J at 0.5 J; mean -0.065 J,
+  // band -0.129 .. -0.029 J at 2 J (the former fixed v_s = 0.2 rad^2/s and eps = 0.1 left -0.17 J at 0.5 J).
   const SimulationMetrics& m = pumped.metrics;
-  EXPECT_LT(std::abs(m.energy_error_ss_mean_J), 0.15);
-  EXPECT_GT(m.energy_error_ss_min_J, -0.3);
-  EXPECT_LT(m.energy_error_ss_max_J, 0.1);
-  // And on the mode: RMS distance to the orbit below 0.02 rad (measured 0.004 rad; the study's EP: 0.18 rad).
+  EXPECT_LT(std::abs(m.energy_error_ss_mean_J), 0.1);
+  EXPECT_GT(m.energy_error_ss_min_J, -0.15);
+  EXPECT_LT(m.energy_error_ss_max_J, 0.15);
+  // And on the mode: RMS distance to the orbit below 0.02 rad (measured 0.001-0.004 rad; the study's EP: 0.18 rad).
   EXPECT_LT(m.distance_to_mode_rad, 0.02);
   EXPECT_GT(m.palm_samples, 8);
   EXPECT_GT(m.mechanical_power_W, 0.0);
 }
+
+// A low and a high energy: the default v_s (the target orbit's peak modal velocity) scales with the energy.
+INSTANTIATE_TEST_SUITE_P(Candidate2, EnergyPumpingOnMode1, ::testing::Values(0.5, 2.0),
+                         [](const auto& info) { return info.index == 0 ? "half_joule" : "two_joules"; });
 
 }  // namespace
 }  // namespace nnm

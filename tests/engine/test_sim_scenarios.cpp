@@ -53,8 +53,7 @@ TEST(Scenario, MapsToTheRequestItNames) {
   EXPECT_EQ(r.initial.mode.generator, 1);
   ASSERT_TRUE(std::holds_alternative<EnergyPumpingParams>(r.controller.params));
   EXPECT_EQ(std::get<EnergyPumpingParams>(r.controller.params).eps, 0.1);
-  EXPECT_EQ(std::get<EnergyPumpingParams>(r.controller.params).velocity_scale_rad2_s,
-            EnergyPumpingParams{}.velocity_scale_rad2_s);
+  EXPECT_FALSE(std::get<EnergyPumpingParams>(r.controller.params).velocity_scale_rad2_s.has_value());
   ASSERT_TRUE(r.controller.target.has_value());
   EXPECT_EQ(r.controller.target->energy_J, 2.0);
   EXPECT_EQ(r.friction.motor_Nms_rad, 2.0 * david().motor_friction_Nms_rad);  // "doubled" (study 4.21)

@@ -164,7 +164,8 @@ TEST(Load, FiftyStreamsTwentyGetLoopsAndOneStalledClient) {
   // Meanwhile: when does the server drop the stalled client?
   double stalled_dropped_after_s = -1.0;
   HttpClient monitor(server.port());
-  while (Clock::now() - start < std::chrono::duration<double>(kDurationS + 5.0)) {
+  // The job computes its mode before it streams (seconds under sanitizers): the deadline leaves room for that.
+  while (Clock::now() - start < std::chrono::duration<double>(kDurationS + 30.0)) {
     if (stalled_dropped_after_s < 0 && monitor.get("/api/health").json()["ws"]["slow_disconnects"].get<int>() >= 1)
       stalled_dropped_after_s = std::chrono::duration<double>(Clock::now() - start).count();
     const bool all_ended = std::all_of(streams.begin(), streams.end(), [](const auto& s) { return s->ended || s->failed; });
@@ -211,7 +212,8 @@ TEST(Load, FiftyStreamsTwentyGetLoopsAndOneStalledClient) {
       {"http", {{"clients", kHttpClients}, {"result_bytes", cached_bytes}, {"requests", get_ms.size()}, {"errors", get_errors},
                 {"requests_per_s", static_cast<double>(get_ms.size()) / kDurationS},
                 {"latency_ms", {{"p50", percentile(get_ms, 50)}, {"p99", percentile(get_ms, 99)}, {"max", percentile(get_ms, 100)}}}}},
-      {"stalled_client", {{"disconnected", stalled_dropped_after_s >= 0}, {"after_s", stalled_dropped_after_s}}}};
+      {"stalled_client", {{"disconnected", stalled_dropped_after_s >= 0},
+                          {"after_stream_start_s", stalled_dropped_after_s - base_s}}}};
   std::ofstream(std::filesystem::path(NNM_BUILD_DIR) / "server_load.json") << figures.dump(2) << "\n";
   std::cout << figures.dump(2) << "\n";
 
@@ -226,9 +228,10 @@ TEST(Load, FiftyStreamsTwentyGetLoopsAndOneStalledClient) {
   EXPECT_GE(summary(received)["min"].get<double>(), 9.5 * kRateHz);
   EXPECT_EQ(get_errors, 0);
   EXPECT_GT(get_ms.size(), 100u);
-  // The stalled client is dropped (stall timeout 5 s after its buffers fill) while the stream runs.
+  // The stalled client is dropped (stall timeout 5 s after its buffers fill) while the stream runs, counted from the
+  // stream's start (the job's mode computation before it is not streaming).
   EXPECT_GE(stalled_dropped_after_s, 0.0);
-  EXPECT_LT(stalled_dropped_after_s, kDurationS + 1.0);
+  EXPECT_LT(stalled_dropped_after_s - base_s, kDurationS);
 }
 
 }  // namespace

@@ -91,6 +91,12 @@ TEST(ModesJson, ResultHasTheFieldsOfIssue3) {
   const ModesResult result = compute_modes(david(), request);
   const json out = modes_result_to_json(result, david());
   for (const char* key : {"q", "theta", "V"}) EXPECT_TRUE(out["equilibrium"].contains(key)) << key;
+  // The FSJ at sigma = 5 deg saturates at +-11.8 deg of deflection (david_arm.md, given to 0.1 deg).
+  ASSERT_EQ(out["equilibrium"]["deflection_bound"].size(), 4u);
+  for (const json& bound : out["equilibrium"]["deflection_bound"]) {
+    EXPECT_NEAR(bound[0].get<double>() * 180.0 / std::numbers::pi, -11.8, 0.05);
+    EXPECT_NEAR(bound[1].get<double>() * 180.0 / std::numbers::pi, 11.8, 0.05);
+  }
   ASSERT_EQ(out["linear_modes"].size(), 4u);
   for (const char* key : {"index", "omega", "frequency_hz", "shape", "dominant_joint"})
     EXPECT_TRUE(out["linear_modes"][0].contains(key)) << key;

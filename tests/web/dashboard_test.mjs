@@ -115,6 +115,9 @@ try {
   const generatorPoints = await points(page, 'plot-generator'), frequencyPoints = await points(page, 'plot-frequency');
   check('generator plot has points', generatorPoints > 0, `${generatorPoints} points`);
   check('frequency plot has points', frequencyPoints > 0, `${frequencyPoints} points`);
+  const boxes = await page.$eval('#plot-generator', (el) => el.dataset.boxes);
+  check('generator plot draws the joint-limit and deflection-bound boxes',
+    boxes.includes('joint limits') && boxes.includes('deflection bounds'), `boxes: ${boxes}`);
   check('no console errors while computing modes', consoleErrors.length === 0, consoleErrors.join(' | '));
   await page.waitForTimeout(500);
   await shot(page, '2_modes_candidate_1');

@@ -7,12 +7,14 @@ import { generatorColor } from './colors.js';
 
 const DEG = 180 / Math.PI;
 
-// The link deflection bounds theta_0 -+ phi_max per joint (physics.md 1.1), or null when the result lacks them.
+// The link range the elastic deflection bounds allow per joint, theta_0 - upper <= q <= theta_0 - lower on
+// phi = theta - q (physics.md 1.1); an unbounded side is null, and so is the whole box when the result lacks it.
 export function deflectionBox(result) {
   const eq = result?.equilibrium;
-  const phi = eq?.deflection_bound;
-  if (!eq?.theta || !phi) return null;
-  return eq.theta.map((theta, i) => [theta - phi[i], theta + phi[i]]);
+  const bounds = eq?.deflection_bound;
+  if (!eq?.theta || !bounds) return null;
+  return eq.theta.map((theta, i) => [bounds[i][1] === null ? null : theta - bounds[i][1],
+    bounds[i][0] === null ? null : theta - bounds[i][0]]);
 }
 
 export class ModePlots {
@@ -72,7 +74,7 @@ export class ModePlots {
     const limits = model.joints.map((jt) => [jt.lower * DEG, jt.upper * DEG]);
     series.push({ type: 'rect', x: limits[i], y: limits[j], color: '#8a97a8', dash: [5, 4], label: 'joint limits', ignoreExtent: true });
     const box = deflectionBox(result);
-    if (box) series.push({ type: 'rect', x: box[i].map((v) => v * DEG), y: box[j].map((v) => v * DEG),
+    if (box && [...box[i], ...box[j]].every((v) => v !== null)) series.push({ type: 'rect', x: box[i].map((v) => v * DEG), y: box[j].map((v) => v * DEG),
       color: '#ffb347', dash: [3, 3], label: 'deflection bounds' });
     for (const g of generators) {
       if (g === chosen) continue;

@@ -54,7 +54,7 @@ export class Plot {
     this.canvas.style.cursor = 'crosshair';
   }
 
-  // Number of drawable data points (what the browser test reads through data-points).
+  // Number of drawable data points (what the browser test reads through data-points; the boxes through data-boxes).
   pointCount() {
     return this.series.filter((s) => s.type !== 'rect').reduce((n, s) => n + s.x.length, 0);
   }
@@ -94,6 +94,7 @@ export class Plot {
     g.setTransform(ratio, 0, 0, ratio, 0, 0);
     g.clearRect(0, 0, L.width, L.height);
     canvas.dataset.points = String(this.pointCount());
+    canvas.dataset.boxes = this.series.filter((s) => s.type === 'rect').map((s) => s.label).join(',');
     const style = getComputedStyle(canvas);
     const ink = style.getPropertyValue('--plot-ink').trim() || '#ddd';
     const faint = style.getPropertyValue('--plot-grid').trim() || '#333';

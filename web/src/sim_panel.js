@@ -10,7 +10,7 @@ const PARAMETERS = {
   free: [['d', 'link damping d [N m s/rad]', 0.1]],
   link_damping_regulation: [['K_E', 'gain K_E', 0.2]],
   pd_hold: [['kp', 'Kp [N m/rad]', 8000], ['kd', 'Kd [N m s/rad]', 100]],
-  energy_pumping: [['eps', 'eps', ''], ['v_s', 'v_s [rad/s]', '']],
+  energy_pumping: [['eps', 'eps', ''], ['v_s', 'v_s [rad²/s] (empty: the orbit\'s peak)', '']],
   esp_tracking: [['K_theta', 'K_theta [N m/rad]', ''], ['D_theta', 'D_theta [N m s/rad]', ''], ['D', 'link D [N m s/rad]', '']],
   non_modal: [],
 };
