@@ -270,13 +270,14 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
           return PdHold(MotorHold{pd, theta_d, spring_torques(arm, theta_d - held.q_rad)});
         } else if constexpr (std::is_same_v<P, EnergyPumpingParams>) {
           const GeneratorPoint& target = require_target("energy_pumping");
-          require_positive(params.eps, "controller.eps");
+          const double eps = params.eps ? *params.eps : 0.2 / std::min(s.energy_target_J, 1.0);
+          require_positive(eps, "controller.eps");
           const Eigen::VectorXd dq_rad = 0.5 * (target.q_plus_rad - target.q_minus_rad);
           const double v_s = params.velocity_scale_rad2_s
                                  ? *params.velocity_scale_rad2_s
                                  : (dq_rad.transpose() * target.orbit.qd_rad_s).cwiseAbs().maxCoeff();
           require_positive(v_s, "controller.v_s");
-          return EnergyPumping(params.eps, v_s, s.energy_target_J, dq_rad, eq.theta_rad,
+          return EnergyPumping(eps, v_s, s.energy_target_J, dq_rad, eq.theta_rad,
                                static_torque_about(arm, eq.q_rad, eq.theta_rad), pd);
         } else if constexpr (std::is_same_v<P, EspTrackingParams>) {
           const GeneratorPoint& target = require_target("esp_tracking");

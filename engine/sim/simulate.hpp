@@ -52,9 +52,10 @@ struct PdHoldParams {};
 
 // 5. Energy Pumping (study 4.1.2): theta_d = theta_0 - eps tanh(2 (E - E_d)) tanh(Dq^T q' / v_s) Dq, by the PD (3).
 struct EnergyPumpingParams {
-  // Motor offset per unit Dq = (q+ - q-)/2 at full energy error. 0.2 holds candidate 2's modes 0.05-0.3 J below E_d
-  // from 0.2 to 4 J; larger values narrow that gap at low energy and make the band oscillate at high energy.
-  double eps = 0.2;
+  // Motor offset per unit Dq = (q+ - q-)/2 at full energy error. Unset: 0.2 from E_d = 1 J up, 0.2 J / E_d below.
+  // The pumped power goes as eps tanh(2 (E - E_d)) E against a loss that goes as E, so a fixed eps leaves the same
+  // gap in joules at every energy, a large one relative to a small E_d; a large eps at high energy makes the band swing.
+  std::optional<double> eps;
   // v_s [rad^2/s]. Unset: the target orbit's peak of Dq^T q', which scales with the energy (a fixed v_s pumps weakly
   // at low energy, where s(t) never leaves its linear range, and bang-bangs at high energy).
   std::optional<double> velocity_scale_rad2_s;

@@ -114,7 +114,7 @@ ControllerSpec controller_spec(const json& c, const Robot& robot) {
   } else if (type == "energy_pumping") {
     jf::require_keys_within(c, path, {"type", "eps", "v_s", "kp", "kd", "target"});
     EnergyPumpingParams params;
-    params.eps = positive_or(c, path, "eps", params.eps);
+    if (c.contains("eps")) params.eps = jf::positive_number(c["eps"], join(path, "eps"));
     if (c.contains("v_s")) params.velocity_scale_rad2_s = jf::positive_number(c["v_s"], join(path, "v_s"));
     spec.params = params;
   } else if (type == "esp_tracking") {
@@ -217,7 +217,8 @@ json controller_json(const ControllerSpec& spec) {
         else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>)
           return {{"K_E", p.gain_K_E_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
         else if constexpr (std::is_same_v<P, EnergyPumpingParams>)
-          return {{"eps", p.eps}, {"v_s", p.velocity_scale_rad2_s ? json(*p.velocity_scale_rad2_s) : json(nullptr)}};
+          return {{"eps", p.eps ? json(*p.eps) : json(nullptr)},
+                  {"v_s", p.velocity_scale_rad2_s ? json(*p.velocity_scale_rad2_s) : json(nullptr)}};
         else if constexpr (std::is_same_v<P, EspTrackingParams>)
           return esp_gains_json(p.gains);
         else

@@ -45,7 +45,7 @@ TEST_P(EnergyPumpingOnMode1, HoldsTheModeWhereTheFreeArmDecays) {
   // Free: the friction takes about 80 % of the energy in 10 s (measured 2.0 -> 0.39 J, 0.5 -> 0.074 J).
   EXPECT_LT(free.metrics.final_energy_J, 0.3 * E_d);
   // Pumped: the steady state (t >= 5 s) stays in a band just below E_d, inside the study's 0.15 J band of oscillating
-  // error. Measured with the default eps and v_s: mean -0.049 J, band -0.059 .. -0.043 J at 0.5 J; mean -0.065 J,
+  // error. Measured with the default eps and v_s: mean -0.026 J, band -0.037 .. -0.019 J at 0.5 J; mean -0.065 J,
   // band -0.129 .. -0.029 J at 2 J (the former fixed v_s = 0.2 rad^2/s and eps = 0.1 left -0.17 J at 0.5 J).
   const SimulationMetrics& m = pumped.metrics;
   EXPECT_LT(std::abs(m.energy_error_ss_mean_J), 0.1);
@@ -57,7 +57,7 @@ TEST_P(EnergyPumpingOnMode1, HoldsTheModeWhereTheFreeArmDecays) {
   EXPECT_GT(m.mechanical_power_W, 0.0);
 }
 
-// A low and a high energy: the default v_s (the target orbit's peak modal velocity) scales with the energy.
+// A low and a high energy: the default eps and v_s (the target orbit's peak modal velocity) scale with the energy.
 INSTANTIATE_TEST_SUITE_P(Candidate2, EnergyPumpingOnMode1, ::testing::Values(0.5, 2.0),
                          [](const auto& info) { return info.index == 0 ? "half_joule" : "two_joules"; });
 
