@@ -1,6 +1,7 @@
 #pragma once
 // What a controller sees at one instant; S = double, or AdScalar for the closed loop's exact Jacobian.
 #include <Eigen/Core>
+#include <optional>
 
 namespace nnm {
 
@@ -15,6 +16,18 @@ struct ControlContext {
 
   explicit ControlContext(int n = 0)
       : q(n), qd(n), theta(n), thetad(n), psi_Nm(n), qdd(n), qddd(Eigen::VectorXd::Zero(n)) {}
+};
+
+// The controller interface's defaults, which a controller hides where it differs (resolved statically through
+// std::visit, no virtual calls): motors driven by motor_input, no energy or link jerk needed, the plant's link damping.
+struct ControllerDefaults {
+  bool motors_locked() const { return false; }
+  bool needs_energy() const { return false; }
+  bool needs_link_jerk() const { return false; }
+  template <class S>
+  std::optional<S> link_damping(const ControlContext<S>&) const {
+    return std::nullopt;
+  }
 };
 
 }  // namespace nnm

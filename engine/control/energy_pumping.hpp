@@ -11,7 +11,7 @@
 
 namespace nnm {
 
-class EnergyPumping {
+class EnergyPumping : public ControllerDefaults {
  public:
   // theta_0 and its static torque model (exact at theta_0, first order in Dtheta) come with the pd.
   EnergyPumping(double eps, double velocity_scale_rad2_s, double target_energy_J, Eigen::VectorXd dq_rad,
@@ -20,14 +20,8 @@ class EnergyPumping {
         dq_rad_(std::move(dq_rad)), theta_0_rad_(std::move(theta_0_rad)), static_torque_(std::move(static_torque)),
         pd_(std::move(pd)) {}
 
-  bool motors_locked() const { return false; }
   bool needs_energy() const { return true; }
-  bool needs_link_jerk() const { return false; }
 
-  template <class S>
-  std::optional<S> link_damping(const ControlContext<S>&) const {
-    return std::nullopt;
-  }
   template <class S>
   Eigen::VectorX<S> motor_input(const ControlContext<S>& c) const {
     using std::tanh;

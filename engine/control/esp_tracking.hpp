@@ -9,19 +9,13 @@
 
 namespace nnm {
 
-class EspTracking {
+class EspTracking : public ControllerDefaults {
  public:
   EspTracking(EspModel model, const EspGains& gains, FourierReference reference)
       : law_(std::move(model), gains), reference_(std::move(reference)), desired_(reference_.dof(), 5) {}
 
-  bool motors_locked() const { return false; }
-  bool needs_energy() const { return false; }
   bool needs_link_jerk() const { return true; }
 
-  template <class S>
-  std::optional<S> link_damping(const ControlContext<S>&) const {
-    return std::nullopt;
-  }
   template <class S>
   Eigen::VectorX<S> motor_input(const ControlContext<S>& c) {
     reference_.evaluate(c.t_s, 4, desired_);

@@ -7,15 +7,13 @@
 
 namespace nnm {
 
-class FreeRelease {
+class FreeRelease : public ControllerDefaults {
  public:
   // d > 0 dissipates, d < 0 injects energy; hold = nullopt locks the motors at theta_0 exactly.
   FreeRelease(double link_damping_Nms_rad, std::optional<MotorHold> hold)
       : link_damping_Nms_rad_(link_damping_Nms_rad), hold_(std::move(hold)) {}
 
   bool motors_locked() const { return !hold_; }
-  bool needs_energy() const { return false; }
-  bool needs_link_jerk() const { return false; }
 
   template <class S>
   std::optional<S> link_damping(const ControlContext<S>&) const {

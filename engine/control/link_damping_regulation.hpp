@@ -9,7 +9,7 @@
 
 namespace nnm {
 
-class LinkDampingRegulation {
+class LinkDampingRegulation : public ControllerDefaults {
  public:
   // hold = nullopt locks the motors at theta_0 exactly.
   LinkDampingRegulation(double gain_K_E_Nms_rad, double target_energy_J, std::optional<MotorHold> hold)
@@ -17,7 +17,6 @@ class LinkDampingRegulation {
 
   bool motors_locked() const { return !hold_; }
   bool needs_energy() const { return true; }
-  bool needs_link_jerk() const { return false; }
 
   template <class S>
   std::optional<S> link_damping(const ControlContext<S>& c) const {

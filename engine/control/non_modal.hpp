@@ -18,20 +18,13 @@ struct NonModalReference {
   Eigen::VectorXd q_r_rad, theta_d_rad, theta_d_d1_rad_s, feedforward_Nm;
 };
 
-class NonModal {
+class NonModal : public ControllerDefaults {
  public:
   NonModal(const ElasticArm* arm, Eigen::VectorXd q_plus_rad, Eigen::VectorXd q_minus_rad, double period_s, MotorPd pd,
            Eigen::VectorXd motor_inertia_kgm2, Eigen::VectorXd motor_friction_Nms_rad,
            Eigen::VectorXd link_friction_Nms_rad);
 
-  bool motors_locked() const { return false; }
-  bool needs_energy() const { return false; }
-  bool needs_link_jerk() const { return false; }
 
-  template <class S>
-  std::optional<S> link_damping(const ControlContext<S>&) const {
-    return std::nullopt;
-  }
   template <class S>
   Eigen::VectorX<S> motor_input(const ControlContext<S>& c) {
     const NonModalReference& r = reference(c.t_s);

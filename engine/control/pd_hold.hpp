@@ -7,18 +7,11 @@
 
 namespace nnm {
 
-class PdHold {
+class PdHold : public ControllerDefaults {
  public:
   explicit PdHold(MotorHold hold) : hold_(std::move(hold)) {}
 
-  bool motors_locked() const { return false; }
-  bool needs_energy() const { return false; }
-  bool needs_link_jerk() const { return false; }
 
-  template <class S>
-  std::optional<S> link_damping(const ControlContext<S>&) const {
-    return std::nullopt;
-  }
   template <class S>
   Eigen::VectorX<S> motor_input(const ControlContext<S>& c) const {
     return hold_.input<S>(c);

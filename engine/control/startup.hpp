@@ -19,19 +19,13 @@ struct SmoothRamp {
   void evaluate(double t_s, Eigen::Ref<Eigen::MatrixXd> out) const;
 };
 
-class Startup {
+class Startup : public ControllerDefaults {
  public:
   Startup(EspModel model, const EspGains& gains, SmoothRamp ramp)
       : law_(std::move(model), gains), ramp_(std::move(ramp)), desired_(ramp_.q_from_rad.size(), 5) {}
 
-  bool motors_locked() const { return false; }
-  bool needs_energy() const { return false; }
   bool needs_link_jerk() const { return true; }
 
-  template <class S>
-  std::optional<S> link_damping(const ControlContext<S>&) const {
-    return std::nullopt;
-  }
   template <class S>
   Eigen::VectorX<S> motor_input(const ControlContext<S>& c) {
     ramp_.evaluate(c.t_s, desired_);
