@@ -21,8 +21,7 @@ namespace {
 
 // tests/fixtures/pendulum.urdf (I_o = 0.32 kg m^2, m g d = 1.2 * 9.81 * 0.5 N m) with the given elastic element.
 Robot pendulum_with_spring(const std::string& elastic_json) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "nnm_test_control_esp";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = test::process_scratch_dir("control_esp");
   const std::filesystem::path model = dir / "elastic_pendulum.json";
   std::ofstream(model) << R"({"name": "elastic pendulum", "urdf": ")"
                        << (test::source_dir() / "tests" / "fixtures" / "pendulum.urdf").string()

@@ -24,8 +24,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 Robot linear_spring_pendulum() {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "nnm_test_control_laws";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = test::process_scratch_dir("control_laws");
   const std::filesystem::path model = dir / "linear_pendulum.json";
   std::ofstream(model) << R"({"name": "linear pendulum", "urdf": ")"
                        << (test::source_dir() / "tests" / "fixtures" / "pendulum.urdf").string()

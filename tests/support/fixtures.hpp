@@ -1,5 +1,7 @@
 #pragma once
 // Paths to the project's own data and to the optional ../shared fixtures.
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
@@ -12,6 +14,15 @@ inline std::filesystem::path david_dir() { return source_dir() / "meshes" / "dav
 inline std::filesystem::path shared_fixture(const std::string& relative) {
   const std::filesystem::path path = std::filesystem::path(NNM_SHARED_FIXTURES) / relative;
   return std::filesystem::exists(path) ? path : std::filesystem::path();
+}
+
+// A scratch directory of this test process: ctest runs the tests of one file in parallel processes, which must not
+// write each other's files.
+inline std::filesystem::path process_scratch_dir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("nnm_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 }  // namespace nnm::test

@@ -11,7 +11,9 @@
 namespace nnm::test {
 
 std::filesystem::path scratch_dir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(NNM_BUILD_DIR) / "server-test-data" / name;
+  // Per process: ctest runs the tests of one suite in parallel processes, each with its own server and store.
+  const std::filesystem::path dir =
+      std::filesystem::path(NNM_BUILD_DIR) / "server-test-data" / (name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -11,7 +11,7 @@
 
 namespace nnm::test {
 
-// A fresh directory under the build tree for one test's data (removed first if it exists).
+// A fresh directory under the build tree for one test process's data (removed first if it exists).
 std::filesystem::path scratch_dir(const std::string& name);
 
 class ServerProcess {
