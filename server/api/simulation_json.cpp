@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "engine/common/errors.hpp"
@@ -34,6 +35,14 @@ double positive_or(const json& object, const std::string& path, const char* key,
   return optional_member(object, path, key,
                          [](const json& v, const std::string& p) { return jf::positive_number(v, p); }, fallback);
 }
+
+// A positive number at key, or nullopt when the key is absent (the engine then derives a default).
+std::optional<double> optional_positive(const json& object, const std::string& path, const char* key) {
+  const auto read = [](const json& v, const std::string& p) { return std::optional<double>(jf::positive_number(v, p)); };
+  return optional_member(object, path, key, read, std::optional<double>());
+}
+
+json value_or_null(const std::optional<double>& x) { return x ? json(*x) : json(nullptr); }
 
 double non_negative_or(const json& object, const std::string& path, const char* key, double fallback) {
   const double x = number_or(object, path, key, fallback);
@@ -114,8 +123,8 @@ ControllerSpec controller_spec(const json& c, const Robot& robot) {
   } else if (type == "energy_pumping") {
     jf::require_keys_within(c, path, {"type", "eps", "v_s", "kp", "kd", "target"});
     EnergyPumpingParams params;
-    if (c.contains("eps")) params.eps = jf::positive_number(c["eps"], join(path, "eps"));
-    if (c.contains("v_s")) params.velocity_scale_rad2_s = jf::positive_number(c["v_s"], join(path, "v_s"));
+    params.eps = optional_positive(c, path, "eps");
+    params.velocity_scale_rad2_s = optional_positive(c, path, "v_s");
     spec.params = params;
   } else if (type == "esp_tracking") {
     jf::require_keys_within(c, path, {"type", "D", "K_theta", "D_theta", "compensate_friction", "target"});
@@ -217,8 +226,7 @@ json controller_json(const ControllerSpec& spec) {
         else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>)
           return {{"K_E", p.gain_K_E_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
         else if constexpr (std::is_same_v<P, EnergyPumpingParams>)
-          return {{"eps", p.eps ? json(*p.eps) : json(nullptr)},
-                  {"v_s", p.velocity_scale_rad2_s ? json(*p.velocity_scale_rad2_s) : json(nullptr)}};
+          return {{"eps", value_or_null(p.eps)}, {"v_s", value_or_null(p.velocity_scale_rad2_s)}};
         else if constexpr (std::is_same_v<P, EspTrackingParams>)
           return esp_gains_json(p.gains);
         else
