@@ -5,7 +5,8 @@
 
 namespace nnm {
 
-BrakeOrbitShooter::BrakeOrbitShooter(ConservativeSystem& system, const Eigen::VectorXd& q_ref_rad, double rtol)
+BrakeOrbitShooter::BrakeOrbitShooter(ConservativeSystem& system, const Eigen::VectorXd& q_ref_rad, double rtol,
+                                     const std::atomic<bool>* cancel)
     : system_(system),
       q_ref_(q_ref_rad),
       rtol_(rtol),
@@ -33,6 +34,7 @@ BrakeOrbitShooter::BrakeOrbitShooter(ConservativeSystem& system, const Eigen::Ve
   options.method = CvodeMethod::adams;
   options.rtol = rtol;
   cvode_ = std::make_unique<Cvode>(context_.get(), 2 * n, rhs, options, jacobian);
+  if (cancel) cvode_->set_interrupt([cancel] { return cancel->load(std::memory_order_relaxed); });
   // S' = J S for S = dy/dy0: the variational equations.
   auto sensitivity_rhs = [this, n](double, Cvode::ConstVectorRef y, Cvode::ConstVectorRef,
                                    const Eigen::Ref<const Eigen::MatrixXd>& S, Eigen::Ref<Eigen::MatrixXd> Sdot) {

@@ -3,6 +3,7 @@
 // CVODES, and the 2n x 2n flow Jacobian from the variational equations (forward sensitivities whose right-hand side is
 // the exact Jacobian of the dynamics, never differences of trajectories).
 #include <Eigen/Core>
+#include <atomic>
 #include <memory>
 
 #include "engine/modes/conservative_system.hpp"
@@ -21,12 +22,14 @@ struct BrakeOrbitShot {
 class BrakeOrbitShooter {
  public:
   // q_ref (the equilibrium) is the origin of the integrated coordinates, so that the tolerances, relative to the
-  // amplitude |q0 - q_ref|, hold at every energy. rtol is CVODES' relative tolerance.
-  BrakeOrbitShooter(ConservativeSystem& system, const Eigen::VectorXd& q_ref_rad, double rtol);
+  // amplitude |q0 - q_ref|, hold at every energy. rtol is CVODES' relative tolerance. Once *cancel is set, a running
+  // shot ends with CvodeInterrupted.
+  BrakeOrbitShooter(ConservativeSystem& system, const Eigen::VectorXd& q_ref_rad, double rtol,
+                    const std::atomic<bool>* cancel = nullptr);
   ~BrakeOrbitShooter();
 
   // From rest at q0 for tau [s], with N = sample_intervals >= 1 uniform samples, and the flow Jacobian when asked for
-  // (sensitivities cost about ten plain integrations). Throws CvodeError on failure.
+  // (sensitivities cost about ten plain integrations). Throws CvodeError on failure or cancellation.
   const BrakeOrbitShot& shoot(const Eigen::VectorXd& q0_rad, double tau_s, int sample_intervals, bool flow_jacobian);
 
  private:

@@ -92,7 +92,7 @@ class GeneratorTracer {
         cancel_(cancel),
         n_(system.dof()),
         omega_(setup.mode.omega_rad_s),
-        shooter_(system, setup.q_eq_rad, setup.options.rtol) {}
+        shooter_(system, setup.q_eq_rad, setup.options.rtol, cancel) {}
 
   GeneratorResult run();
 

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "engine/common/errors.hpp"
+#include "engine/sim/request_checks.hpp"
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
 
@@ -10,6 +11,7 @@ namespace nnm {
 
 ComparisonResult compare(const Robot& robot, const ComparisonRequest& request, const SimulationCallbacks& callbacks) {
   const auto start = std::chrono::steady_clock::now();
+  check_comparison_request(robot, request);
   SimulationRequest base;
   base.sigma_rad = request.sigma_rad;
   base.q_eq_rad = request.q_eq_rad;

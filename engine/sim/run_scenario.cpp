@@ -118,6 +118,8 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       context.get(), size, [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef xdot) { loop.rhs(t, x, xdot); },
       options,
       [&](double t, Cvode::ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J) { loop.jacobian(t, x, J); });
+  // Cancellation and the time limit hold inside one CVODE call too (a call can take long on a stiff or exploding loop).
+  if (callbacks.cancelled) cvode.set_interrupt(callbacks.cancelled);
   cvode.set_roots(static_cast<int>(loop.roots().size()),
                   [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef g) { loop.root_values(t, x, g); });
   cvode.reset(0.0, scenario.x0);
@@ -165,6 +167,10 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
     try {
       reached = cvode.step_towards(duration);
       emit_until(cvode.time());
+    } catch (const CvodeInterrupted&) {
+      result.stop_reason = SimulationStopReason::cancelled;
+      result.stop_message = "cancelled" + at_time(cvode.time());
+      break;
     } catch (const std::exception& e) {
       // CVODE's failures, and a law that cannot be evaluated on the way (a spring inverse out of reach).
       result.stop_reason = SimulationStopReason::integrator_failure;

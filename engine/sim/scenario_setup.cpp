@@ -9,6 +9,7 @@
 #include "engine/common/errors.hpp"
 #include "engine/control/motor_pd.hpp"
 #include "engine/modes/equilibrium.hpp"
+#include "engine/sim/request_checks.hpp"
 
 namespace nnm {
 namespace {
@@ -175,11 +176,7 @@ const GeneratorPoint& mode_point(const ModesResult& modes, const NamedModeTarget
 
 PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
   const int n = robot.dof();
-  check_equilibrium_fields(robot, request);
-  require_positive(request.duration_s, "duration");
-  require_positive(request.sample_rate_Hz, "sample_rate");
-  if (request.duration_s * request.sample_rate_Hz > 1e7)
-    throw InputError("sample_rate", "more than 10 million frames: lower the rate or the duration");
+  check_simulation_request(robot, request);
 
   PreparedScenario s;
   s.arm = std::make_unique<ElasticArm>(make_elastic_arm(robot, request.sigma_rad));
@@ -194,15 +191,7 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
                                                    "friction.motor");
   s.plant.link_friction_Nms_rad = non_negative_or(request.friction.link_Nms_rad, robot.link_friction_Nms_rad, n,
                                                   "friction.link");
-  if (request.impacts) {
-    const ImpactParams& plate = *request.impacts;
-    if (!std::isfinite(plate.plate_height_m)) throw InputError("impacts.z", "must be finite");
-    require_positive(plate.stiffness_N_m, "impacts.K");
-    if (!std::isfinite(plate.damping_Ns_m) || plate.damping_Ns_m < 0.0)
-      throw InputError("impacts.d", "must be finite and not negative");
-    if (robot.tcp_frame < 0) throw InputError("impacts", "the model has no TCP frame for the plate to touch");
-    s.plant.plate = plate;
-  }
+  s.plant.plate = request.impacts;
   s.plant.potential_at_equilibrium_J = eq.potential_J;
 
   // Orbits: the controller's target and the initial one.
@@ -229,8 +218,6 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
   double clock_start_s = 0.0;
   if (has_startup) {
     const StartupParams& startup = *request.startup;
-    require_positive(startup.ramp_time_s, "startup.ramp_time");
-    require_positive(startup.switch_time_s, "startup.switch_time");
     if (startup.switch_time_s < startup.ramp_time_s)
       throw InputError("startup.switch_time", "must not come before the end of the ramp (startup.ramp_time)");
     if (request.initial.kind != InitialState::Kind::equilibrium)

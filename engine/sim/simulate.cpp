@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "engine/common/errors.hpp"
+#include "engine/sim/request_checks.hpp"
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
 
@@ -10,6 +11,7 @@ namespace nnm {
 
 SimulationResult simulate(const Robot& robot, const SimulationRequest& request, const SimulationCallbacks& callbacks) {
   const auto start = std::chrono::steady_clock::now();
+  check_simulation_request(robot, request);  // before the modes, which take seconds
   const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request), callbacks.cancelled);
   if (modes.cancelled) {
     SimulationResult cancelled;

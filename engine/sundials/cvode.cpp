@@ -17,6 +17,9 @@ struct Cvode::Callbacks {
   SensitivityRhs sensitivity_rhs;
   RootFunctions roots;
   std::exception_ptr error;
+  std::function<bool()> interrupted;
+  long evaluations = 0, evaluation_budget = 0;  // in the running CVode call
+  std::string stalled;                          // CVODES' "t + h = t" warning: the next step would not advance t
   std::string* last_message = nullptr;
   std::unique_ptr<NVector> y, atol, dky;
   std::unique_ptr<NVectorArray> sensitivities;
@@ -25,25 +28,37 @@ struct Cvode::Callbacks {
   SUNLinearSolver linear_solver = nullptr;
   int root_count = 0;
 
-  // Runs a user function; an exception becomes CVODES' unrecoverable failure (-1) and is rethrown after CVode returns.
+  // Runs a user function at time t; an exception becomes CVODES' unrecoverable failure (-1) and is rethrown after CVode
+  // returns. So do the caller's interrupt and an evaluation count beyond the call's budget (a call making no progress).
   template <class F>
-  int guarded(F&& f) {
+  int guarded(double t, F&& f) {
+    if (interrupted && interrupted()) return fail(std::make_exception_ptr(CvodeInterrupted()));
+    if (!stalled.empty())
+      return fail(std::make_exception_ptr(CvodeError("the step size fell below rounding (" + stalled +
+                                                     "): the dynamics explode or are not finite")));
+    if (++evaluations > evaluation_budget)
+      return fail(std::make_exception_ptr(CvodeError(
+          "no progress: " + std::to_string(evaluation_budget) + " callback evaluations in one call near t = " +
+          std::to_string(t) + " s (non-finite or exploding values in the dynamics?)")));
     try {
       f();
       return 0;
     } catch (...) {
-      if (!error) error = std::current_exception();
-      return -1;
+      return fail(std::current_exception());
     }
+  }
+  int fail(std::exception_ptr e) {
+    if (!error) error = std::move(e);
+    return -1;
   }
 
   static int rhs_fn(realtype t, N_Vector y, N_Vector ydot, void* self) {
     auto* c = static_cast<Callbacks*>(self);
-    return c->guarded([&] { c->rhs(t, as_eigen(y), as_eigen(ydot)); });
+    return c->guarded(t, [&] { c->rhs(t, as_eigen(y), as_eigen(ydot)); });
   }
   static int jacobian_fn(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* self, N_Vector, N_Vector, N_Vector) {
     auto* c = static_cast<Callbacks*>(self);
-    return c->guarded([&] {
+    return c->guarded(t, [&] {
       c->jacobian(t, as_eigen(y), c->dfdy);
       const Eigen::Index n = c->dfdy.rows();
       Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(J), n, n) = c->dfdy;  // both column-major
@@ -52,7 +67,7 @@ struct Cvode::Callbacks {
   static int sensitivity_fn(int count, realtype t, N_Vector y, N_Vector ydot, N_Vector* yS, N_Vector* ySdot, void* self,
                             N_Vector, N_Vector) {
     auto* c = static_cast<Callbacks*>(self);
-    return c->guarded([&] {
+    return c->guarded(t, [&] {
       for (int j = 0; j < count; ++j) c->S.col(j) = as_eigen(yS[j]);
       c->sensitivity_rhs(t, as_eigen(y), as_eigen(ydot), c->S, c->Sdot);
       for (int j = 0; j < count; ++j) as_eigen(ySdot[j]) = c->Sdot.col(j);
@@ -60,7 +75,7 @@ struct Cvode::Callbacks {
   }
   static int root_fn(realtype t, N_Vector y, realtype* g, void* self) {
     auto* c = static_cast<Callbacks*>(self);
-    return c->guarded([&] {
+    return c->guarded(t, [&] {
       Eigen::Map<Eigen::VectorXd> g_map(g, c->root_count);
       c->roots(t, as_eigen(y), g_map);
     });
@@ -68,7 +83,10 @@ struct Cvode::Callbacks {
   static void error_fn(int code, const char* module, const char* function, char* message, void* self) {
     auto* c = static_cast<Callbacks*>(self);
     const std::string text = std::string(module) + "." + function + ": " + message;
-    if (code == CV_WARNING)
+    // CVODES only warns that t + h = t and goes on stepping without advancing t, inside the one call: a failure here.
+    if (code == CV_WARNING && std::string(message).find("t + h = t") != std::string::npos)
+      c->stalled = message;
+    else if (code == CV_WARNING)
       warn(text);
     else
       *c->last_message = text;
@@ -76,7 +94,12 @@ struct Cvode::Callbacks {
 };
 
 Cvode::Cvode(SUNContext context, int size, Rhs rhs, const CvodeOptions& options, Jacobian jacobian)
-    : size_(size), context_(context), callbacks_(std::make_unique<Callbacks>()), y_(Eigen::VectorXd::Zero(size)) {
+    : size_(size),
+      max_steps_(options.max_steps),
+      max_evaluations_per_step_(options.max_evaluations_per_step),
+      context_(context),
+      callbacks_(std::make_unique<Callbacks>()),
+      y_(Eigen::VectorXd::Zero(size)) {
   Callbacks& c = *callbacks_;
   c.rhs = std::move(rhs);
   c.jacobian = std::move(jacobian);
@@ -176,23 +199,24 @@ void Cvode::set_roots(int count, RootFunctions g, const std::vector<int>& direct
 
 void Cvode::set_stop_time(double t_stop) { check(CVodeSetStopTime(memory_, t_stop), "CVodeSetStopTime"); }
 
-Cvode::Stop Cvode::advance_to(double t_out) {
+Cvode::Stop Cvode::run(double t_out, int task) {
+  Callbacks& c = *callbacks_;
+  c.evaluations = 0;
+  c.stalled.clear();
+  c.evaluation_budget = max_evaluations_per_step_ * (task == CV_ONE_STEP ? 1 : max_steps_);
   realtype t_reached = t_;
-  const int flag = CVode(memory_, t_out, callbacks_->y->get(), &t_reached, CV_NORMAL);
+  const int flag = CVode(memory_, t_out, c.y->get(), &t_reached, task);
   check(flag, "CVode");
   t_ = t_reached;
-  y_ = callbacks_->y->values();
+  y_ = c.y->values();
   return flag == CV_ROOT_RETURN ? Stop::root : Stop::reached;
 }
 
-Cvode::Stop Cvode::step_towards(double t_out) {
-  realtype t_reached = t_;
-  const int flag = CVode(memory_, t_out, callbacks_->y->get(), &t_reached, CV_ONE_STEP);
-  check(flag, "CVode");
-  t_ = t_reached;
-  y_ = callbacks_->y->values();
-  return flag == CV_ROOT_RETURN ? Stop::root : Stop::reached;
-}
+Cvode::Stop Cvode::advance_to(double t_out) { return run(t_out, CV_NORMAL); }
+
+Cvode::Stop Cvode::step_towards(double t_out) { return run(t_out, CV_ONE_STEP); }
+
+void Cvode::set_interrupt(std::function<bool()> interrupted) { callbacks_->interrupted = std::move(interrupted); }
 
 void Cvode::sensitivities(Eigen::Ref<Eigen::MatrixXd> S) const {
   if (!sensitivities_on_) throw CvodeError("Cvode::sensitivities: sensitivities are off");

@@ -18,6 +18,12 @@ class CvodeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The interrupt predicate (Cvode::set_interrupt) held inside a CVODES call: the caller asked to stop.
+class CvodeInterrupted : public CvodeError {
+ public:
+  CvodeInterrupted() : CvodeError("interrupted") {}
+};
+
 enum class CvodeMethod { adams, bdf };
 
 struct CvodeOptions {
@@ -26,6 +32,9 @@ struct CvodeOptions {
   double atol = 1e-10;                    // absolute tolerance of every component, unless atol_vector is given
   Eigen::VectorXd atol_vector;            // per component (size n) or empty
   long max_steps = 100000;                // per advance_to call
+  // Callback evaluations (right-hand side, Jacobian, roots, sensitivities) one internal step may use before the call
+  // fails as making no progress: a step needs tens, root finding on non-finite values would loop for ever.
+  long max_evaluations_per_step = 10000;
   double max_step = 0.0;                  // 0: no limit
   double initial_step = 0.0;              // 0: CVODES' estimate
   long jacobian_reuse_steps = 0;          // most steps between Jacobian evaluations (msbj); 0: CVODES' 51
@@ -69,6 +78,9 @@ class Cvode {
   // Forbids stepping past t_stop (CVODES tstop) until the next reset or call; without it CVODES may step beyond an
   // output time and interpolate back.
   void set_stop_time(double t_stop);
+  // Polled at every callback: once it answers true the running call ends with CvodeInterrupted (CVODES sees an
+  // unrecoverable callback failure), and so does every later call until it answers false. Empty: never.
+  void set_interrupt(std::function<bool()> interrupted);
   enum class Stop { reached, root };
   // Integrates to t_out (interpolated when a step passed it), or to the first root before it.
   Stop advance_to(double t_out);
@@ -91,8 +103,12 @@ class Cvode {
  private:
   struct Callbacks;
   void check(int flag, const char* call) const;
+  // One CVode call (CV_NORMAL or CV_ONE_STEP) with its evaluation budget.
+  Stop run(double t_out, int task);
 
   int size_;
+  long max_steps_;
+  long max_evaluations_per_step_;
   void* memory_ = nullptr;
   SUNContext context_;
   std::unique_ptr<Callbacks> callbacks_;

@@ -1,0 +1,172 @@
+#include "engine/sim/request_checks.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "engine/common/errors.hpp"
+#include "engine/modes/equilibrium.hpp"
+#include "engine/plant/elastic_arm.hpp"
+#include "engine/sim/scenario_setup.hpp"
+
+namespace nnm {
+namespace {
+
+using B = ScenarioBounds;
+
+std::string number_text(double x) {
+  std::ostringstream out;
+  out.precision(6);
+  out << x;
+  return out.str();
+}
+
+// lowest <= value <= highest.
+void check_within(double value, double lowest, double highest, const std::string& field, const std::string& unit) {
+  if (!std::isfinite(value)) throw InputError(field, "must be finite");
+  if (!(value >= lowest && value <= highest))
+    throw InputError(field, "must be within " + number_text(lowest) + " .. " + number_text(highest) + unit + ", not " +
+                                number_text(value));
+}
+
+// 0 < value <= highest.
+void check_positive_up_to(double value, double highest, const std::string& field, const std::string& unit) {
+  if (!std::isfinite(value)) throw InputError(field, "must be finite");
+  if (!(value > 0.0 && value <= highest))
+    throw InputError(field, "must be positive and at most " + number_text(highest) + unit + ", not " + number_text(value));
+}
+
+// Empty (the model's values) or n entries within 0 .. highest.
+void check_joint_values(const Eigen::Ref<const Eigen::VectorXd>& values, int n, double highest, const std::string& field,
+                        const std::string& unit) {
+  if (values.size() == 0) return;
+  if (values.size() != n) throw InputError(field, "must have " + std::to_string(n) + " entries");
+  for (Eigen::Index i = 0; i < n; ++i) check_within(values(i), 0.0, highest, field, unit);
+}
+
+void check_joint_values(const std::vector<double>& values, int n, double highest, const std::string& field,
+                        const std::string& unit) {
+  check_joint_values(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())), n,
+                     highest, field, unit);
+}
+
+void check_timing(double duration_s, double sample_rate_Hz) {
+  check_positive_up_to(duration_s, B::max_duration_s, "duration", " s");
+  check_within(sample_rate_Hz, B::min_sample_rate_Hz, B::max_sample_rate_Hz, "sample_rate", " Hz");
+  if (duration_s * sample_rate_Hz > B::max_frames)
+    throw InputError("sample_rate", "more than " + number_text(B::max_frames) +
+                                        " frames (duration times sample_rate): lower the rate or the duration");
+}
+
+void check_esp_gains(const EspGains& gains, const std::string& path) {
+  check_within(gains.link_damping_Nms_rad, 0.0, B::max_damping_gain_Nms_rad, path + ".D", " N m s/rad");
+  check_within(gains.motor_stiffness_Nm_rad, 0.0, B::max_stiffness_gain_Nm_rad, path + ".K_theta", " N m/rad");
+  check_within(gains.motor_damping_Nms_rad, 0.0, B::max_damping_gain_Nms_rad, path + ".D_theta", " N m s/rad");
+}
+
+// One overload per controller: a new controller without its checks does not compile.
+struct ControllerParameterChecks {
+  void operator()(const FreeReleaseParams& p) const {
+    check_within(p.link_damping_Nms_rad, -B::max_link_damping_Nms_rad, B::max_link_damping_Nms_rad, "controller.d",
+                 " N m s/rad");
+  }
+  void operator()(const LinkDampingRegulationParams& p) const {
+    check_positive_up_to(p.gain_K_E_Nms_rad, B::max_link_damping_Nms_rad, "controller.K_E", " N m s/rad");
+  }
+  void operator()(const PdHoldParams&) const {}
+  void operator()(const EnergyPumpingParams& p) const {
+    if (p.eps) check_positive_up_to(*p.eps, B::max_eps, "controller.eps", "");
+    if (p.velocity_scale_rad2_s)
+      check_positive_up_to(*p.velocity_scale_rad2_s, B::max_velocity_scale_rad2_s, "controller.v_s", " rad^2/s");
+  }
+  void operator()(const EspTrackingParams& p) const { check_esp_gains(p.gains, "controller"); }
+  void operator()(const NonModalParams&) const {}
+};
+
+void check_controller(const ControllerSpec& spec, int n) {
+  std::visit(ControllerParameterChecks{}, spec.params);
+  check_joint_values(spec.motor_kp_Nm_rad, n, B::max_stiffness_gain_Nm_rad, "controller.kp", " N m/rad");
+  check_joint_values(spec.motor_kd_Nms_rad, n, B::max_damping_gain_Nms_rad, "controller.kd", " N m s/rad");
+}
+
+void check_startup(const StartupParams& startup) {
+  check_positive_up_to(startup.ramp_time_s, B::max_duration_s, "startup.ramp_time", " s");
+  check_positive_up_to(startup.switch_time_s, B::max_duration_s, "startup.switch_time", " s");
+  check_esp_gains(startup.gains, "startup");
+}
+
+void check_metric_windows(const MetricWindows& windows) {
+  check_within(windows.settle_time_s, 0.0, B::max_duration_s, "metrics.settle_time", " s");
+  check_within(windows.power_start_s, 0.0, B::max_duration_s, "metrics.power_window", " s");
+  check_within(windows.power_end_s, 0.0, B::max_duration_s, "metrics.power_window", " s");
+  if (!(windows.power_start_s < windows.power_end_s))
+    throw InputError("metrics.power_window", "must be [t0, t1] with 0 <= t0 < t1");
+}
+
+void check_integrator(const IntegratorSettings& integrator) {
+  check_within(integrator.relative_tolerance, B::min_rtol, B::max_rtol, "integrator.rtol", "");
+  check_within(integrator.absolute_tolerance, B::min_atol, B::max_atol, "integrator.atol", "");
+  check_within(integrator.max_step_s, B::min_max_step_s, B::max_max_step_s, "integrator.max_step", " s");
+}
+
+// An upper bound on |p_WF| over every configuration: the joint offsets from the base to the frame and the travel of
+// the prismatic joints on the way.
+double reach_bound_m(const Model& model, int frame) {
+  const Frame& f = model.frames[frame];
+  double reach_m = f.X_BF.translation().norm();
+  for (int b = f.body; b >= 0; b = model.bodies[b].parent) {
+    const Body& body = model.bodies[b];
+    reach_m += body.X_PJ.translation().norm();
+    if (body.kind == JointKind::prismatic) reach_m += std::max(std::abs(body.lower), std::abs(body.upper));
+  }
+  return reach_m;
+}
+
+void check_plate(const Robot& robot, const ImpactParams& plate) {
+  if (robot.tcp_frame < 0) throw InputError("impacts", "the model has no TCP frame for the plate to touch");
+  const double reach_m = reach_bound_m(robot.rigid, robot.tcp_frame);
+  const double farthest_m = reach_m + B::plate_reach_margin_m;
+  if (!std::isfinite(plate.plate_height_m)) throw InputError("impacts.z", "must be finite");
+  if (std::abs(plate.plate_height_m) > farthest_m)
+    throw InputError("impacts.z", "a plate at " + number_text(plate.plate_height_m) +
+                                      " m is beyond the arm's reach: the TCP stays within " + number_text(reach_m) +
+                                      " m of the base, so |z| must be at most " + number_text(farthest_m) + " m");
+  check_positive_up_to(plate.stiffness_N_m, B::max_plate_stiffness_N_m, "impacts.K", " N/m");
+  check_within(plate.damping_Ns_m, 0.0, B::max_plate_damping_Ns_m, "impacts.d", " N s/m");
+}
+
+}  // namespace
+
+Equilibrium checked_equilibrium(const Robot& robot, const Eigen::VectorXd& sigma_rad, const Eigen::VectorXd& q_eq_rad,
+                                const Eigen::VectorXd& theta_0_rad) {
+  const bool link = q_eq_rad.size() > 0;
+  if (link == (theta_0_rad.size() > 0)) throw InputError("q_eq_deg", "give exactly one of preset, q_eq_deg and theta_deg");
+  const ElasticArm arm = make_elastic_arm(robot, sigma_rad);
+  return link ? equilibrium_from_link(arm, q_eq_rad, "q_eq_deg") : equilibrium_from_motors(arm, theta_0_rad, "theta_deg");
+}
+
+void check_simulation_request(const Robot& robot, const SimulationRequest& request) {
+  const int n = robot.dof();
+  check_timing(request.duration_s, request.sample_rate_Hz);
+  checked_equilibrium(robot, request.sigma_rad, request.q_eq_rad, request.theta_0_rad);
+  for (const NamedModeTarget& named : named_mode_targets(robot, request))
+    check_positive_up_to(named.target.energy_J, B::max_energy_J, named.energy_field, " J");
+  check_controller(request.controller, n);
+  if (request.startup) check_startup(*request.startup);
+  check_joint_values(request.friction.motor_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.motor", " N m s/rad");
+  check_joint_values(request.friction.link_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.link", " N m s/rad");
+  if (request.impacts) check_plate(robot, *request.impacts);
+  check_metric_windows(request.metric_windows);
+  check_integrator(request.integrator);
+}
+
+void check_comparison_request(const Robot& robot, const ComparisonRequest& request) {
+  check_timing(request.duration_s, request.sample_rate_Hz);
+  checked_equilibrium(robot, request.sigma_rad, request.q_eq_rad, request.theta_0_rad);
+  if (request.target.generator < 1 || request.target.generator > robot.dof())
+    throw InputError("generator", "mode " + std::to_string(request.target.generator) +
+                                      " does not exist: the model has modes 1.." + std::to_string(robot.dof()));
+  check_positive_up_to(request.target.energy_J, B::max_energy_J, "energy", " J");
+  check_metric_windows(request.metric_windows);
+}
+
+}  // namespace nnm
