@@ -39,12 +39,15 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml) {
   return parsed;
 }
 
-Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+// A finite pose as an isometry; InputError(field) for a non-finite position or a zero or non-finite rotation.
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose, const std::string& field) {
+  const Eigen::Quaterniond rotation(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  const Eigen::Vector3d position(pose.position.x, pose.position.y, pose.position.z);
+  if (!position.allFinite() || !rotation.coeffs().allFinite() || !(rotation.norm() > 0.0))
+    throw InputError(field, "origin must be finite");
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
-  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  X.linear() = rotation.normalized().toRotationMatrix();
+  X.translation() = position;
   return X;
 }
 
@@ -55,10 +58,18 @@ bool is_movable(const urdf::Joint& joint) {
          joint.type == urdf::Joint::PRISMATIC;
 }
 
+// The unit axis of a movable joint; InputError naming the joint for a zero or non-finite one.
+Eigen::Vector3d joint_axis(const urdf::Joint& joint) {
+  const Eigen::Vector3d axis = to_vector(joint.axis);
+  if (!axis.allFinite() || !(axis.norm() > 0.0))
+    throw InputError("joint '" + joint.name + "' axis", "axis must be a non-zero finite vector");
+  return axis.normalized();
+}
+
 // Rigid motion of a 1-DOF joint at position value, in its joint frame.
 Eigen::Isometry3d joint_motion(const urdf::Joint& joint, double value) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d axis = to_vector(joint.axis).normalized();
+  const Eigen::Vector3d axis = joint_axis(joint);
   if (joint.type == urdf::Joint::PRISMATIC)
     X.translation() = value * axis;
   else
@@ -66,15 +77,17 @@ Eigen::Isometry3d joint_motion(const urdf::Joint& joint, double value) {
   return X;
 }
 
-// A link's own inertial element in its link frame, validated; zero for a link without one.
+// A link's own inertial element in its link frame, validated; zero for a link without one or with mass and inertia 0.
 BodyInertia link_inertia(const urdf::Link& link) {
   if (!link.inertial) return BodyInertia{};
   const urdf::Inertial& in = *link.inertial;
   BodyInertia inertia_C;  // in the inertial frame C, then moved to the link frame
   inertia_C.mass_kg = in.mass;
   inertia_C.I_Bcm_B << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  validate_inertia(inertia_C, "link '" + link.name + "' inertial");
-  return transform_inertia(inertia_C, to_isometry(in.origin));
+  if (inertia_C.mass_kg == 0.0 && inertia_C.I_Bcm_B.isZero(0.0)) return BodyInertia{};
+  const std::string field = "link '" + link.name + "' inertial";
+  validate_inertia(inertia_C, field);
+  return transform_inertia(inertia_C, to_isometry(in.origin, field));
 }
 
 bool has_mesh_at(const std::filesystem::path& candidate) { return std::filesystem::is_regular_file(candidate); }
@@ -111,7 +124,7 @@ Visual make_visual(const urdf::Visual& visual, const std::string& link_name, int
   Visual out;
   out.link_name = link_name;
   out.body = body;
-  out.X_BV = X_BL * to_isometry(visual.origin);
+  out.X_BV = X_BL * to_isometry(visual.origin, "link '" + link_name + "' visual");
   if (visual.material) {
     const urdf::Color& c = visual.material->color;
     out.rgba = Eigen::Vector4d(c.r, c.g, c.b, c.a);
@@ -156,7 +169,11 @@ class ModelBuilder {
     check_joint_names();
     model_.name = urdf_.getName();
     model_.gravity_W = options_.gravity_W;
-    visit(*urdf_.getRoot(), -1, Eigen::Isometry3d::Identity());
+    const urdf::LinkConstSharedPtr root = urdf_.getRoot();
+    if (!root) throw InputError("urdf", "no root link");
+    visit(*root, -1, Eigen::Isometry3d::Identity());
+    check_tree(root->name);
+    check_masses();
     if (!options_.dynamic_joints.empty()) reorder_bodies();
     return std::move(model_);
   }
@@ -181,6 +198,32 @@ class ModelBuilder {
     }
   }
 
+  // Every link and listed joint was reached from the root: urdfdom leaves a cycle or a second tree unconnected.
+  void check_tree(const std::string& root) const {
+    for (std::size_t i = 0; i < options_.dynamic_joints.size(); ++i)
+      if (model_.body_index_of_joint(options_.dynamic_joints[i]) < 0)
+        throw InputError("joints[" + std::to_string(i) + "]",
+                         "joint '" + options_.dynamic_joints[i] + "' is not reachable from the root link '" + root +
+                             "' (a cycle or a part of the URDF not connected to the root)");
+    for (const auto& [name, link] : urdf_.links_)
+      if (!visited_.count(name))
+        throw InputError("link '" + name + "'", "not reachable from the root link '" + root +
+                                                    "' (a cycle or a part of the URDF not connected to the root)");
+  }
+
+  // A body that carries no mass, not even through its children, makes the mass matrix singular.
+  void check_masses() const {
+    std::vector<double> subtree_mass_kg(model_.bodies.size(), 0.0);
+    for (std::size_t i = model_.bodies.size(); i-- > 0;) {  // children come after their parents
+      subtree_mass_kg[i] += model_.bodies[i].inertia.mass_kg;
+      if (model_.bodies[i].parent >= 0) subtree_mass_kg[model_.bodies[i].parent] += subtree_mass_kg[i];
+    }
+    for (std::size_t i = 0; i < model_.bodies.size(); ++i)
+      if (!(subtree_mass_kg[i] > 0.0))
+        throw InputError("joint '" + model_.bodies[i].joint_name + "'",
+                         "moves no mass (its link and every link after it have no inertial): a singular mass matrix");
+  }
+
   bool is_dynamic(const urdf::Joint& joint) const {
     if (!is_movable(joint)) return false;
     return options_.dynamic_joints.empty() ? !options_.locked.count(joint.name) : dynamic_.count(joint.name) > 0;
@@ -188,6 +231,7 @@ class ModelBuilder {
 
   // Adds `link`, rigidly attached to `body` at X_BL, and its subtree.
   void visit(const urdf::Link& link, int body, const Eigen::Isometry3d& X_BL) {
+    if (!visited_.insert(link.name).second) throw InputError("link '" + link.name + "'", "reached twice: a cycle");
     model_.frames.push_back(Frame{link.name, body, X_BL});
     const BodyInertia inertia_L = link_inertia(link);
     if (body >= 0 && inertia_L.mass_kg > 0.0) {
@@ -198,7 +242,8 @@ class ModelBuilder {
       if (visual && visual->geometry) model_.visuals.push_back(make_visual(*visual, link.name, body, X_BL, base_dir_, options_));
     for (const urdf::JointSharedPtr& joint : link.child_joints) {
       const urdf::LinkConstSharedPtr child = urdf_.getLink(joint->child_link_name);
-      const Eigen::Isometry3d X_BJ = X_BL * to_isometry(joint->parent_to_joint_origin_transform);
+      if (!child) throw InputError("joint '" + joint->name + "'", "no child link '" + joint->child_link_name + "'");
+      const Eigen::Isometry3d X_BJ = X_BL * to_isometry(joint->parent_to_joint_origin_transform, "joint '" + joint->name + "'");
       if (joint->type == urdf::Joint::FLOATING || joint->type == urdf::Joint::PLANAR || joint->type == urdf::Joint::UNKNOWN)
         throw InputError("joint '" + joint->name + "'", "floating, planar and unknown joints are not supported");
       if (is_dynamic(*joint)) {
@@ -219,16 +264,15 @@ class ModelBuilder {
     body.parent = parent;
     body.X_PJ = X_PJ;
     body.kind = joint.type == urdf::Joint::PRISMATIC ? JointKind::prismatic : JointKind::revolute;
-    const Eigen::Vector3d axis = to_vector(joint.axis);
-    if (!(axis.norm() > 0.0) || !axis.allFinite())
-      throw InputError("joint '" + joint.name + "' axis", "axis must be a non-zero finite vector");
-    body.axis_J = axis.normalized();
+    body.axis_J = joint_axis(joint);
     const double inf = std::numeric_limits<double>::infinity();
     body.lower = -inf;
     body.upper = inf;
     if (joint.type != urdf::Joint::CONTINUOUS && joint.limits) {
       body.lower = joint.limits->lower;
       body.upper = joint.limits->upper;
+      if (!std::isfinite(body.lower) || !std::isfinite(body.upper))
+        throw InputError("joint '" + joint.name + "' limit", "limits must be finite (a continuous joint has none)");
       if (!(body.lower < body.upper))
         throw InputError("joint '" + joint.name + "' limit", "lower limit must be below the upper limit");
     }
@@ -261,6 +305,7 @@ class ModelBuilder {
   std::filesystem::path base_dir_;
   const UrdfOptions& options_;
   std::set<std::string> dynamic_;
+  std::set<std::string> visited_;  // links
   Model model_;
 };
 

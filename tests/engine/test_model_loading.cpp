@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "engine/common/errors.hpp"
@@ -192,6 +193,90 @@ TEST(ModelLoading, BadModelFilesAreRejectedNamingTheKey) {
             "presets[0].q_eq_deg | must have 4 entries, has 2");
   EXPECT_EQ(load_variant([](nlohmann::json& f) { f["locked"] = {{"elbow", 0.1}}; }),
             "locked.elbow | joint 'elbow' is also an elastic joint");
+}
+
+// The David-like arm's model file over an edited copy of its URDF: the InputError, or "no error".
+std::string load_david_with_urdf(const ScratchDir& dir, const std::function<std::string(std::string)>& edit) {
+  std::ifstream model_source(test::david_dir() / "david_arm.json"), urdf_source(test::david_dir() / "david_arm.urdf");
+  std::stringstream model_text, urdf_text;
+  model_text << model_source.rdbuf();
+  urdf_text << urdf_source.rdbuf();
+  nlohmann::json model = nlohmann::json::parse(model_text.str());
+  model["urdf"] = dir.write("edited.urdf", edit(urdf_text.str())).string();
+  const fs::path path = dir.write("model.json", model.dump());
+  return InputErrorField([&] { load_robot(path); });
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(ModelLoading, AJointOffTheTreeIsAnInputErrorNotAHeapCorruption) {
+  ScratchDir dir;
+  // upper_arm hung below the forearm: upper_arm -> elbow -> upper_arm is a cycle urdfdom leaves unconnected to the root.
+  EXPECT_EQ(load_david_with_urdf(dir, [](std::string urdf) {
+              return replaced(urdf, "<parent link=\"shoulder_2_link\"/>\n    <child link=\"upper_arm_link\"/>",
+                              "<parent link=\"forearm_link\"/>\n    <child link=\"upper_arm_link\"/>");
+            }),
+            "joints[2] | joint 'upper_arm' is not reachable from the root link 'base_link' (a cycle or a part of the "
+            "URDF not connected to the root)");
+}
+
+TEST(ModelLoading, BadUrdfValuesNameTheirJointOrLink) {
+  ScratchDir dir;
+  const auto with = [&](const std::string& from, const std::string& to) {
+    return load_david_with_urdf(dir, [&](std::string urdf) { return replaced(urdf, from, to); });
+  };
+  EXPECT_EQ(with("<joint name=\"elbow\" type=\"revolute\">", "<joint name=\"elbow\" type=\"continuous\">"),
+            "no error");
+  EXPECT_EQ(InputErrorField([] { load_urdf_string(one_link_urdf(""), "."); }),
+            "joint 'j' | moves no mass (its link and every link after it have no inertial): a singular mass matrix");
+  // urdfdom refuses non-finite numbers in the text itself.
+  EXPECT_EQ(with("<limit lower=\"-1.50098315672\"", "<limit lower=\"-inf\"").substr(0, 7), "urdf | ");
+  EXPECT_EQ(with("<limit lower=\"-1.50098315672\"", "<limit lower=\"3\""),
+            "joint 'shoulder_1' limit | lower limit must be below the upper limit");
+  EXPECT_EQ(with("<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"0 0 0\"/>"),
+            "joint 'shoulder_1' axis | axis must be a non-zero finite vector");
+  EXPECT_EQ(with("<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"nan 0 0\" rpy=\"0 0 0\"/>").substr(0, 7),
+            "urdf | ");
+}
+
+// Byte-wise mutations of the URDF and the model file (seeded, so every run tries the same inputs): each loads or throws
+// InputError; under ASan a memory error fails the test.
+TEST(ModelLoading, MutatedUrdfAndModelFilesLoadOrThrowInputError) {
+  ScratchDir dir;
+  std::ifstream model_source(test::david_dir() / "david_arm.json"), urdf_source(test::david_dir() / "david_arm.urdf");
+  std::stringstream model_text, urdf_text;
+  model_text << model_source.rdbuf();
+  urdf_text << urdf_source.rdbuf();
+  std::mt19937 random(9);
+  const auto mutate = [&](std::string text) {
+    const char bytes[] = "<>/\"= 0123456789.-e_ab{}[],:";
+    for (int k = 0, count = 1 + static_cast<int>(random() % 4); k < count; ++k) {
+      const std::size_t at = random() % text.size();
+      switch (random() % 3) {
+        case 0: text[at] = bytes[random() % (sizeof(bytes) - 1)]; break;
+        case 1: text.erase(at, 1 + random() % 16); break;
+        case 2: text.insert(at, text.substr(random() % text.size(), 1 + random() % 32)); break;
+      }
+    }
+    return text;
+  };
+  int loaded = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const bool urdf = trial % 2 == 0;
+    nlohmann::json model = nlohmann::json::parse(model_text.str());
+    model["urdf"] = dir.write("mutated.urdf", urdf ? mutate(urdf_text.str()) : urdf_text.str()).string();
+    const fs::path path = dir.write("model.json", urdf ? model.dump(1) : mutate(model.dump(1)));
+    try {
+      load_robot(path);
+      ++loaded;
+    } catch (const InputError&) {
+    }
+  }
+  EXPECT_LT(loaded, 60);  // the mutations do break files
 }
 
 }  // namespace
