@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "engine/common/errors.hpp"
 
@@ -34,6 +35,15 @@ double number(const nlohmann::json& value, const std::string& path) {
   const double x = value.get<double>();
   if (!std::isfinite(x)) throw InputError(path, "must be finite");
   return x;
+}
+
+int integer(const nlohmann::json& value, const std::string& path) {
+  constexpr double kLowest = std::numeric_limits<int>::min(), kHighest = std::numeric_limits<int>::max();
+  const double x = value.is_number() ? value.get<double>() : 0.5;
+  if (!(std::floor(x) == x && x >= kLowest && x <= kHighest))
+    throw InputError(path, "must be an integer (" + std::to_string(std::numeric_limits<int>::min()) + " .. " +
+                               std::to_string(std::numeric_limits<int>::max()) + ")");
+  return static_cast<int>(x);
 }
 
 double positive_number(const nlohmann::json& value, const std::string& path) {

@@ -15,6 +15,8 @@ const nlohmann::json& member(const nlohmann::json& object, const std::string& pa
 
 // A finite number.
 double number(const nlohmann::json& value, const std::string& path);
+// A whole number within int's range (3 and 3.0 alike); "must be an integer" otherwise.
+int integer(const nlohmann::json& value, const std::string& path);
 // A finite number > 0.
 double positive_number(const nlohmann::json& value, const std::string& path);
 // A string.

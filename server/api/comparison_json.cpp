@@ -41,10 +41,7 @@ ComparisonRequest comparison_request_from_json(const json& body, const Robot& ro
   request.sigma_rad = equilibrium.sigma_rad;
   request.q_eq_rad = equilibrium.q_eq_rad;
   request.theta_0_rad = equilibrium.theta_0_rad;
-  const json& generator = jf::member(body, "", "generator");
-  const double k = jf::number(generator, "generator");
-  if (k < 1.0 || std::floor(k) != k) throw InputError("generator", "must be a mode number (an integer >= 1)");
-  request.target.generator = static_cast<int>(k);
+  request.target.generator = mode_number(jf::member(body, "", "generator"), "generator");
   request.target.energy_J = jf::positive_number(jf::member(body, "", "energy"), "energy");
   if (body.contains("friction")) {
     const std::string level = jf::text(body["friction"], "friction");

@@ -24,12 +24,6 @@ json columns_json(const Eigen::MatrixXd& m) {
   return out;
 }
 
-int whole_number(const json& value, const std::string& path) {
-  const double x = jf::number(value, path);
-  if (std::floor(x) != x) throw InputError(path, "must be an integer");
-  return static_cast<int>(std::clamp(x, -1e9, 1e9));
-}
-
 std::vector<int> generators_from_json(const json& value, int n) {
   if (value.is_string()) {
     if (value.get<std::string>() != "all") throw InputError("generators", "must be \"all\" or a list of mode numbers");
@@ -40,7 +34,7 @@ std::vector<int> generators_from_json(const json& value, int n) {
   std::vector<int> modes;
   for (std::size_t i = 0; i < value.size(); ++i) {
     const std::string path = "generators[" + std::to_string(i) + "]";
-    const int k = whole_number(value[i], path);
+    const int k = jf::integer(value[i], path);
     if (k < 1 || k > n) throw InputError(path, "mode " + std::to_string(k) + " does not exist (1.." + std::to_string(n) + ")");
     if (std::find(modes.begin(), modes.end(), k) != modes.end())
       throw InputError(path, "mode " + std::to_string(k) + " is listed twice");
@@ -88,7 +82,7 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
       throw InputError("max_energy", "at most " + std::to_string(static_cast<int>(kMaxModesEnergyJ)) + " J");
   }
   if (body.contains("max_points")) {
-    request.max_points = whole_number(body["max_points"], "max_points");
+    request.max_points = jf::integer(body["max_points"], "max_points");
     if (request.max_points < 1 || request.max_points > kMaxModesPoints)
       throw InputError("max_points", "must be 1.." + std::to_string(kMaxModesPoints));
   }

@@ -68,13 +68,15 @@ std::vector<double> joint_gains_or_empty(const json& object, const std::string& 
   return std::vector<double>(gains.data(), gains.data() + n);
 }
 
+}  // namespace
+
 int mode_number(const json& value, const std::string& path) {
-  if (!value.is_number_integer() && !(value.is_number() && std::floor(value.get<double>()) == value.get<double>()))
-    throw InputError(path, "must be an integer (a mode number, 1-based)");
-  const double k = jf::number(value, path);
-  if (k < 1.0) throw InputError(path, "must be a mode number >= 1");
-  return static_cast<int>(k);
+  const int k = jf::integer(value, path);
+  if (k < 1) throw InputError(path, "must be a mode number >= 1");
+  return k;
 }
+
+namespace {
 
 ModeTarget mode_target(const json& value, const std::string& path) {
   jf::require_keys_within(value, path, {"generator", "energy"});
@@ -147,7 +149,8 @@ ControllerSpec controller_spec(const json& c, const Robot& robot) {
 InitialState initial_state(const json& value) {
   const std::string path = "initial";
   InitialState initial;
-  if (!value.is_object()) throw InputError(path, "must be {\"at\": \"equilibrium\"} or {\"on_generator\": k, \"energy\": J}");
+  if (!value.is_object())
+    throw InputError(path, "must be a JSON object: {\"at\": \"equilibrium\"} or {\"on_generator\": k, \"energy\": J}");
   if (value.contains("at")) {
     jf::require_keys_within(value, path, {"at"});
     const std::string at = jf::text(value["at"], "initial.at");

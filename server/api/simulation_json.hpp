@@ -18,6 +18,10 @@ struct EquilibriumFields {
 };
 EquilibriumFields equilibrium_fields_from_json(const nlohmann::json& body, const Robot& robot);
 
+// A 1-based mode number: an integer within int's range (else "must be an integer", 400) and >= 1 (else 422); whether
+// the model has that mode is the engine's request check.
+int mode_number(const nlohmann::json& value, const std::string& path);
+
 // The scenario for robot ("model" may be present: the caller resolved it). Strict: an unknown key, a wrong type, a
 // non-finite number, a negative duration, an unknown controller or preset throw InputError naming the JSON path.
 // An energy beyond a generator's reach is found by simulate(), which throws InputError naming the energy field.

@@ -1,5 +1,6 @@
 // POST /api/comparisons: the study's comparison of `nnm compare` (EP, ESP tracking, non-modal baseline).
 #include "engine/sim/compare.hpp"
+#include "engine/sim/request_checks.hpp"
 #include "server/api/comparison_json.hpp"
 #include "server/app/job_kind.hpp"
 #include "server/app/request_limits.hpp"
@@ -12,10 +13,10 @@ JobKind comparison_job_kind() {
   kind.path = "/api/comparisons";
   kind.prepare = [](const nlohmann::json& body, const ModelEntry& model, const RequestLimits& limits) {
     const ComparisonRequest request = api::comparison_request_from_json(body, *model.robot);
-    check_sigma(*model.robot, request.sigma_rad);
     check_energy(request.target.energy_J, "energy", limits);
     // Three simulations of this duration: each within the limit.
     check_duration(request.duration_s, request.sample_rate_Hz, limits);
+    check_comparison_request(*model.robot, request);  // 422 now rather than a failed job later
     std::shared_ptr<const Robot> robot = model.robot;
     return jobs::JobSpec{"comparison", cache_key(api::canonical_comparison_json(request, model.id), model),
                          [robot, request](jobs::JobContext& context) {

@@ -27,8 +27,6 @@ void check_duration(double duration_s, double sample_rate_Hz, const RequestLimit
                                         number_text(limits.max_frames) + " frames");
 }
 
-void check_sigma(const Robot& robot, const Eigen::VectorXd& sigma_rad) { elastic_elements_at(robot, sigma_rad); }
-
 std::string cache_key(const nlohmann::json& canonical_request, const ModelEntry& model) {
   return nlohmann::json({{"model_fingerprint", model.fingerprint}, {"request", canonical_request}}).dump();
 }

@@ -11,9 +11,6 @@ void check_energy(double energy_J, const std::string& field, const RequestLimits
 // 0 < duration_s <= limits.max_duration_s and duration_s * sample_rate_Hz <= limits.max_frames.
 void check_duration(double duration_s, double sample_rate_Hz, const RequestLimits& limits);
 
-// Every joint's sigma inside its elastic element's range (InputError "sigma_deg" otherwise).
-void check_sigma(const Robot& robot, const Eigen::VectorXd& sigma_rad);
-
 // The cache key of a request: its canonical JSON and the model's fingerprint (an edited model file is a new request).
 std::string cache_key(const nlohmann::json& canonical_request, const ModelEntry& model);
 

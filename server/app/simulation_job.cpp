@@ -1,6 +1,7 @@
 // POST /api/simulations: the scenario of `nnm simulate`, streamed as pose frames while it computes.
 #include <algorithm>
 
+#include "engine/sim/request_checks.hpp"
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
 #include "server/app/request_limits.hpp"
@@ -45,8 +46,8 @@ JobKind simulation_job_kind() {
   kind.path = "/api/simulations";
   kind.prepare = [](const nlohmann::json& body, const ModelEntry& model, const RequestLimits& limits) {
     const SimulationRequest request = api::simulation_request_from_json(body, *model.robot);
-    check_sigma(*model.robot, request.sigma_rad);
     check_limits(request, limits);
+    check_simulation_request(*model.robot, request);  // 422 now rather than a failed job later
     std::shared_ptr<const Robot> robot = model.robot;
     return jobs::JobSpec{"simulation", cache_key(api::canonical_simulation_json(request, model.id), model),
                          [robot, request](jobs::JobContext& context) { return run_simulation(*robot, request, context); }};

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "server/app/model_registry.hpp"
 #include "tests/server/support/api_helpers.hpp"
 #include "tests/server/support/server_process.hpp"
 
@@ -353,7 +354,7 @@ TEST_F(Api, ModesRequestErrorsNameTheirField) {
   expect_error(http.post("/api/modes", explicit_equilibrium), 422, "out_of_range", "sigma_deg");
 }
 
-TEST_F(Api, ModesJobResultCsvCacheHitAndAFailureNamingTheField) {
+TEST_F(Api, ModesJobResultCsvAndCacheHit) {
   HttpClient http(port());
   const HttpAnswer posted = http.post("/api/modes", small_modes(4));
   ASSERT_EQ(posted.status, 202) << posted.body;
@@ -374,14 +375,6 @@ TEST_F(Api, ModesJobResultCsvCacheHitAndAFailureNamingTheField) {
   EXPECT_EQ(cached.json()["job"], job);
   EXPECT_EQ(cached.json()["result"], json);
 
-  // Accepted (well-formed) but the engine refuses it: outside shoulder_1's joint limit (upper 2.37 rad = 136 deg).
-  const nlohmann::json outside = {{"model", "david_arm"}, {"sigma_deg", 5}, {"q_eq_deg", {170, 9, 7.5, 79}}, {"max_points", 2}};
-  const HttpAnswer refused = http.post("/api/modes", outside);
-  ASSERT_EQ(refused.status, 202) << refused.body;
-  const nlohmann::json failed = wait_for_job(http, refused.json()["job"]);
-  EXPECT_EQ(failed["state"], "failed");
-  EXPECT_EQ(failed["error"]["code"], "invalid");
-  EXPECT_EQ(failed["error"]["field"], "q_eq_deg");
 }
 
 TEST_F(Api, ComparisonJobAndItsErrors) {
@@ -407,6 +400,110 @@ TEST_F(Api, ComparisonJobAndItsErrors) {
   ASSERT_EQ(result["rows"].size(), 3u);  // energy pumping, ESP tracking, non-modal
   const std::string csv = http.get("/api/results/" + std::to_string(job) + ".csv").body;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 rows
+}
+
+// Issue 9, finding 5: every kind checks its request against the model before it becomes a job, and reads integers
+// with a range check.
+TEST_F(Api, EveryKindRefusesWhatTheModelCannotServeBeforeItBecomesAJob) {
+  HttpClient http(port());
+  // Outside shoulder_1's joint limit (upper 2.37 rad = 136 deg): the equilibrium check, for all three kinds.
+  const nlohmann::json outside = {170, 9, 7.5, 79};
+  nlohmann::json modes = {{"model", "david_arm"}, {"sigma_deg", 5}, {"q_eq_deg", outside}, {"max_points", 2}};
+  expect_error(http.post("/api/modes", modes), 422, "out_of_range", "q_eq_deg");
+  nlohmann::json simulation = quick_simulation();
+  simulation.erase("preset");
+  simulation["sigma_deg"] = 5;
+  simulation["q_eq_deg"] = outside;
+  expect_error(http.post("/api/simulations", simulation), 422, "out_of_range", "q_eq_deg");
+  nlohmann::json comparison = {{"model", "david_arm"}, {"sigma_deg", 5}, {"q_eq_deg", outside}, {"generator", 1},
+                               {"energy", 0.5}, {"duration", 1.0}};
+  expect_error(http.post("/api/comparisons", comparison), 422, "out_of_range", "q_eq_deg");
+  // A mode beyond the model's four.
+  simulation = quick_simulation();
+  simulation["initial"] = {{"on_generator", 5}, {"energy", 0.5}};
+  expect_error(http.post("/api/simulations", simulation), 422, "out_of_range", "initial.on_generator");
+  simulation = quick_simulation();
+  simulation["controller"] = {{"type", "energy_pumping"}, {"target", {{"generator", 7}, {"energy", 0.5}}}};
+  expect_error(http.post("/api/simulations", simulation), 422, "out_of_range", "controller.target.generator");
+  comparison = {{"model", "david_arm"}, {"preset", "candidate 2"}, {"generator", 5}, {"energy", 0.5}, {"duration", 1.0}};
+  expect_error(http.post("/api/comparisons", comparison), 422, "out_of_range", "generator");
+}
+
+TEST_F(Api, IntegersAreRangeCheckedAndWrongTypesAre400) {
+  HttpClient http(port());
+  nlohmann::json simulation = quick_simulation();
+  simulation["initial"] = {{"on_generator", 1099511627776LL}, {"energy", 0.5}};  // 2^40: beyond int
+  expect_error(http.post("/api/simulations", simulation), 400, "wrong_type", "initial.on_generator");
+  simulation["initial"] = {{"on_generator", 1.5}, {"energy", 0.5}};
+  expect_error(http.post("/api/simulations", simulation), 400, "wrong_type", "initial.on_generator");
+  simulation["initial"] = {{"on_generator", 0}, {"energy", 0.5}};
+  expect_error(http.post("/api/simulations", simulation), 422, "out_of_range", "initial.on_generator");
+  for (const nlohmann::json& initial : {nlohmann::json("equilibrium"), nlohmann::json::array({1, 2}), nlohmann::json(3)}) {
+    simulation["initial"] = initial;
+    expect_error(http.post("/api/simulations", simulation), 400, "wrong_type", "initial");
+  }
+  nlohmann::json comparison = {{"model", "david_arm"}, {"preset", "candidate 2"}, {"generator", -1099511627776LL},
+                               {"energy", 0.5}};
+  expect_error(http.post("/api/comparisons", comparison), 400, "wrong_type", "generator");
+  comparison["generator"] = 1.5;
+  expect_error(http.post("/api/comparisons", comparison), 400, "wrong_type", "generator");
+  nlohmann::json modes = small_modes();
+  modes["max_points"] = 1e12;
+  expect_error(http.post("/api/modes", modes), 400, "wrong_type", "max_points");
+  modes = small_modes();
+  modes["generators"] = {4294967297LL};  // 2^32 + 1: was cast to mode 1
+  expect_error(http.post("/api/modes", modes), 400, "wrong_type", "generators[0]");
+}
+
+TEST_F(Api, MeaninglessScenarioNumbersAre422NamingTheField) {
+  HttpClient http(port());
+  const auto with = [](const char* key, const nlohmann::json& value) {
+    nlohmann::json body = quick_simulation();
+    body[key] = value;
+    return body;
+  };
+  // The issue's job that nothing could stop: a plate 1e300 m up.
+  expect_error(http.post("/api/simulations", with("impacts", {{"z", 1e300}})), 422, "out_of_range", "impacts.z");
+  expect_error(http.post("/api/simulations", with("impacts", {{"z", -0.5}, {"K", 1e300}})), 422, "out_of_range", "impacts.K");
+  expect_error(http.post("/api/simulations", with("impacts", {{"z", -0.5}, {"d", 1e300}})), 422, "out_of_range", "impacts.d");
+  expect_error(http.post("/api/simulations", with("sample_rate", 1e300)), 422, "out_of_range", "sample_rate");
+  expect_error(http.post("/api/simulations", with("integrator", {{"rtol", 1e-300}})), 422, "out_of_range", "integrator.rtol");
+  expect_error(http.post("/api/simulations", with("integrator", {{"max_step", 1e-300}})), 422, "out_of_range",
+               "integrator.max_step");
+  expect_error(http.post("/api/simulations", with("friction", {{"link", 1e300}})), 422, "out_of_range", "friction.link");
+  EXPECT_EQ(http.post("/api/simulations", with("impacts", {{"z", -0.5}})).status, 202);
+}
+
+// A model whose URDF is not a tree (issue 9, finding 2): the server starts, says why on stderr, and offers the others.
+TEST(ApiModels, AModelThatDoesNotLoadIsLeftOutAndReported) {
+  const std::filesystem::path dir = scratch_dir("api_bad_model");
+  const std::filesystem::path models = dir / "models";
+  std::filesystem::create_directories(models / "good");
+  std::filesystem::create_directories(models / "bad");
+  for (const char* file : {"david_arm.urdf", "david_arm.json"}) std::filesystem::copy(david_dir() / file, models / "good" / file);
+  std::filesystem::copy(david_dir() / "david_arm.json", models / "bad" / "cyclic_arm.json");
+  std::ifstream source(david_dir() / "david_arm.urdf");
+  std::stringstream urdf;
+  urdf << source.rdbuf();
+  std::string text = urdf.str();
+  const std::string from = "<parent link=\"shoulder_2_link\"/>\n    <child link=\"upper_arm_link\"/>";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "<parent link=\"forearm_link\"/>\n    <child link=\"upper_arm_link\"/>");
+  std::ofstream(models / "bad" / "david_arm.urdf") << text;
+
+  std::vector<std::string> problems;
+  const app::ModelRegistry registry = app::ModelRegistry::scan(models, problems);
+  ASSERT_EQ(registry.entries().size(), 1u);
+  EXPECT_EQ(registry.entries()[0].id, "david_arm");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("cyclic_arm.json"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[0].find("joint 'upper_arm' is not reachable"), std::string::npos) << problems[0];
+
+  ServerProcess server(dir / "data", {"--models", models.string()});
+  HttpClient http(server.port());
+  const nlohmann::json list = http.get("/api/models").json()["models"];
+  ASSERT_EQ(list.size(), 1u) << list.dump();
+  EXPECT_EQ(list[0]["id"], "david_arm");
 }
 
 TEST(ApiLimits, FullQueueIs429WithRetryAfterAndTheTimeLimitFailsAJob) {
