@@ -2,6 +2,7 @@
 
 #include <cvodes/cvodes.h>
 #include <exception>
+#include <string_view>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -29,7 +30,7 @@ struct Cvode::Callbacks {
   int root_count = 0;
 
   // Runs a user function at time t; an exception becomes CVODES' unrecoverable failure (-1) and is rethrown after CVode
-  // returns. So do the caller's interrupt and an evaluation count beyond the call's budget (a call making no progress).
+  // returns. So do the caller's interrupt, a step below rounding and an evaluation count beyond the call's budget.
   template <class F>
   int guarded(double t, F&& f) {
     if (interrupted && interrupted()) return fail(std::make_exception_ptr(CvodeInterrupted()));
@@ -84,8 +85,9 @@ struct Cvode::Callbacks {
     auto* c = static_cast<Callbacks*>(self);
     const std::string text = std::string(module) + "." + function + ": " + message;
     // CVODES only warns that t + h = t and goes on stepping without advancing t, inside the one call: a failure here.
-    if (code == CV_WARNING && std::string(message).find("t + h = t") != std::string::npos)
-      c->stalled = message;
+    const std::string_view warning(message);
+    if (code == CV_WARNING && warning.find("t + h = t") != std::string_view::npos)
+      c->stalled = warning.substr(0, warning.find(" on the next step"));
     else if (code == CV_WARNING)
       warn(text);
     else
