@@ -5,6 +5,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/sim/compare.hpp"
+#include "engine/sim/request_checks.hpp"
 #include "server/api/comparison_json.hpp"
 #include "server/cli/options.hpp"
 
@@ -42,7 +43,9 @@ int run_compare_command(const std::vector<std::string>& args) {
   if (options->has("duration")) body["duration"] = options->number("duration");
   const ComparisonRequest request = [&] {
     try {
-      return api::comparison_request_from_json(body, robot);
+      ComparisonRequest checked = api::comparison_request_from_json(body, robot);
+      check_comparison_request(robot, checked);
+      return checked;
     } catch (const InputError& e) {
       throw InputError("--" + e.field(), e.reason());  // the body's keys are the options' names
     }
