@@ -4,15 +4,15 @@
 #include <boost/asio/post.hpp>
 #include <boost/beast/core/buffers_to_string.hpp>
 #include <boost/beast/websocket/error.hpp>
-#include <cmath>
+#include <variant>
+
+#include "server/ws/client_message.hpp"
 
 namespace nnm::ws {
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 
 namespace {
-constexpr double kDefaultRateHz = 60.0;
-constexpr double kMaxRateHz = 1000.0;
 constexpr auto kStallCheckInterval = std::chrono::milliseconds(250);
 }  // namespace
 
@@ -69,31 +69,19 @@ void Session::send_error(const std::string& code, const std::string& message, co
 }
 
 void Session::handle_text(const std::string& text) {
-  const nlohmann::json message = nlohmann::json::parse(text, nullptr, false);
-  if (message.is_discarded() || !message.is_object()) return send_error("malformed_json", "a message is one JSON object", "");
-  const auto type = message.find("type");
-  if (type == message.end() || !type->is_string()) return send_error("missing_field", "type: a string is required", "type");
-  if (*type == "ping") {
-    outbox_.push_text(std::make_shared<const std::string>(R"({"type":"pong"})"));
-    return write_next();
+  const std::variant<ClientMessage, api::ApiError> parsed = parse_client_message(text);
+  if (const auto* error = std::get_if<api::ApiError>(&parsed)) return send_error(error->code, error->message, error->field);
+  const ClientMessage& message = std::get<ClientMessage>(parsed);
+  switch (message.kind) {
+    case ClientMessage::Kind::ping:
+      outbox_.push_text(std::make_shared<const std::string>(R"({"type":"pong"})"));
+      return write_next();
+    case ClientMessage::Kind::unsubscribe: return hub_->unsubscribe(this, message.job);
+    case ClientMessage::Kind::subscribe:
+      if (!hub_->subscribe(shared_from_this(), message.job, message.rate_hz))
+        send_error("not_found", "job " + std::to_string(message.job) + " not found", "job");
+      return;
   }
-  if (*type != "subscribe" && *type != "unsubscribe")
-    return send_error("out_of_range", "type: subscribe, unsubscribe or ping", "type");
-  for (const auto& item : message.items())
-    if (item.key() != "type" && item.key() != "job" && !(item.key() == "rate_hz" && *type == "subscribe"))
-      return send_error("unknown_field", item.key() + ": unknown key", item.key());
-  const auto job = message.find("job");
-  if (job == message.end()) return send_error("missing_field", "job: missing", "job");
-  if (!job->is_number_integer() || job->get<std::int64_t>() < 1) return send_error("wrong_type", "job: a positive integer", "job");
-  const std::int64_t job_id = job->get<std::int64_t>();
-  if (*type == "unsubscribe") return hub_->unsubscribe(this, job_id);
-  double rate_hz = kDefaultRateHz;
-  if (const auto rate = message.find("rate_hz"); rate != message.end()) {
-    if (!rate->is_number() || !std::isfinite(rate->get<double>())) return send_error("wrong_type", "rate_hz: a number", "rate_hz");
-    rate_hz = rate->get<double>();
-    if (rate_hz < 1.0 || rate_hz > kMaxRateHz) return send_error("out_of_range", "rate_hz: 1 .. 1000", "rate_hz");
-  }
-  if (!hub_->subscribe(shared_from_this(), job_id, rate_hz)) send_error("not_found", "job " + std::to_string(job_id) + " not found", "job");
 }
 
 void Session::send_text(std::shared_ptr<const std::string> message) {
