@@ -8,10 +8,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(NNM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NNM_BUILD_TESTS "Build tests and benchmarks" ON)
+option(NNM_FUZZ "Build only the engine, server/api and the libFuzzer targets of tests/fuzz (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Werror)
 if(NNM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(NNM_FUZZ)
+  # The libraries get coverage hooks only; each fuzz target links libFuzzer's main (-fsanitize=fuzzer).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -23,7 +29,10 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(server)
-if(NNM_BUILD_TESTS)
+if(NNM_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+elseif(NNM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

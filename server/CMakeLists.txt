@@ -2,6 +2,10 @@
 file(GLOB NNM_API_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*.cpp)
 add_library(nnm_api STATIC ${NNM_API_SOURCES})
 target_link_libraries(nnm_api PUBLIC nnm_engine)
+# The fuzz build needs nothing past server/api (no Boost, SQLite or assimp).
+if(NNM_FUZZ)
+  return()
+endif()
 
 # The nnm command line: thin subcommands over server/api and the engine.
 file(GLOB NNM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

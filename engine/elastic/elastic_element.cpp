@@ -17,6 +17,9 @@ template <class... Ts>
 struct Overloaded : Ts... {
   using Ts::operator()...;
 };
+// clang 14 (the fuzz preset) has no deduction of aggregate templates from their initialisers.
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
 
 double fsj_phi_max(const FsjElement& fsj) { return std::sqrt(2.0 * (fsj.x_max - fsj.x0) / fsj.a); }
 
