@@ -19,7 +19,7 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
   if (!file) throw InputError("model", "cannot read model file '" + path.string() + "'");
   try {
     return nlohmann::json::parse(file);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw InputError("model", "'" + path.string() + "' is not valid JSON: " + e.what());
   }
 }

@@ -27,7 +27,7 @@ nlohmann::json read_scenario(const std::string& path) {
   if (!file) throw InputError("--scenario", "cannot read '" + path + "'");
   try {
     return nlohmann::json::parse(file);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw InputError("--scenario", "'" + path + "' is not valid JSON: " + e.what());
   }
 }

@@ -195,6 +195,13 @@ TEST(ModelLoading, BadModelFilesAreRejectedNamingTheKey) {
             "locked.elbow | joint 'elbow' is also an elastic joint");
 }
 
+// A number beyond double's range is valid JSON syntax; nlohmann throws out_of_range for it, which must become an InputError.
+TEST(ModelLoading, ANumberBeyondDoubleRangeIsAnInputErrorNamingTheModel) {
+  ScratchDir dir;
+  const fs::path path = dir.write("model.json", R"({"urdf": "x.urdf", "sigma_deg": 1e400})");
+  EXPECT_EQ(InputErrorField([&] { load_robot(path); }).substr(0, 8), "model | ");
+}
+
 // The David-like arm's model file over an edited copy of its URDF: the InputError, or "no error".
 std::string load_david_with_urdf(const ScratchDir& dir, const std::function<std::string(std::string)>& edit) {
   std::ifstream model_source(test::david_dir() / "david_arm.json"), urdf_source(test::david_dir() / "david_arm.urdf");
