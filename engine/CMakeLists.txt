@@ -1,13 +1,50 @@
-# Every .cpp below engine/ belongs to the one engine library.
-file(GLOB_RECURSE NNM_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(nnm_engine STATIC ${NNM_ENGINE_SOURCES})
-target_include_directories(nnm_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(nnm_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::URDFDOM Threads::Threads)
+# The engine's folders form a stack, each a static library that links only folders below it:
+#
+#   sim
+#   control
+#   modes
+#   plant, inspect
+#   dynamics
+#   model
+#   elastic, sundials, metrics
+#   common
+#
+# Each folder's headers are reachable as engine/<folder>/... only through its own include root (build/engine/layers/
+# <folder>/engine/<folder> links to the folder), which a target sees only by linking that folder: an include of a
+# folder above or beside fails to compile ("No such file"), it does not just link. tests/layering checks that it does.
 
 # SUNDIALS (CVODES with forward sensitivities, dense linear algebra) for engine/sundials.
 find_library(NNM_SUNDIALS_CVODES sundials_cvodes REQUIRED)
 find_library(NNM_SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)
 find_library(NNM_SUNDIALS_SUNMATRIXDENSE sundials_sunmatrixdense REQUIRED)
 find_library(NNM_SUNDIALS_SUNLINSOLDENSE sundials_sunlinsoldense REQUIRED)
-target_link_libraries(nnm_engine PUBLIC ${NNM_SUNDIALS_CVODES} ${NNM_SUNDIALS_NVECSERIAL}
-                      ${NNM_SUNDIALS_SUNMATRIXDENSE} ${NNM_SUNDIALS_SUNLINSOLDENSE})
+
+# nnm_engine_layer(<folder> [LINKS targets...]): the library nnm_<folder> of engine/<folder>/*.cpp.
+function(nnm_engine_layer folder)
+  cmake_parse_arguments(PARSE_ARGV 1 LAYER "" "" "LINKS")
+  set(include_root ${CMAKE_CURRENT_BINARY_DIR}/layers/${folder})
+  file(MAKE_DIRECTORY ${include_root}/engine)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder} ${include_root}/engine/${folder} SYMBOLIC)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(nnm_${folder} STATIC ${sources})
+  target_include_directories(nnm_${folder} PUBLIC ${include_root})
+  target_link_libraries(nnm_${folder} PUBLIC Eigen3::Eigen ${LAYER_LINKS})
+endfunction()
+
+nnm_engine_layer(common)
+nnm_engine_layer(elastic LINKS nnm_common)
+nnm_engine_layer(sundials LINKS nnm_common ${NNM_SUNDIALS_CVODES} ${NNM_SUNDIALS_NVECSERIAL}
+                 ${NNM_SUNDIALS_SUNMATRIXDENSE} ${NNM_SUNDIALS_SUNLINSOLDENSE})
+nnm_engine_layer(metrics LINKS nnm_common)
+nnm_engine_layer(model LINKS nnm_elastic nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
+nnm_engine_layer(dynamics LINKS nnm_model)
+nnm_engine_layer(inspect LINKS nnm_dynamics)
+nnm_engine_layer(plant LINKS nnm_dynamics)
+nnm_engine_layer(modes LINKS nnm_plant nnm_sundials Threads::Threads)
+nnm_engine_layer(control LINKS nnm_modes)
+nnm_engine_layer(sim LINKS nnm_control nnm_metrics)
+
+# The whole engine for server/ and tests/, which include their own headers by path from the project root.
+add_library(nnm_engine INTERFACE)
+target_link_libraries(nnm_engine INTERFACE nnm_sim nnm_inspect)
+target_include_directories(nnm_engine INTERFACE ${PROJECT_SOURCE_DIR})

@@ -28,6 +28,7 @@ add_test(NAME web_dashboard COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboa
 set_tests_properties(web_dashboard PROPERTIES LABELS browser TIMEOUT 900 RUN_SERIAL TRUE)
 
 add_subdirectory(server)
+add_subdirectory(layering)
 # Benchmarks measure the optimised build only.
 if(NOT NNM_SANITIZE)
   add_subdirectory(bench)

@@ -11,7 +11,7 @@
 #include "engine/dynamics/autodiff.hpp"
 #include "engine/dynamics/data.hpp"
 #include "engine/plant/elastic_arm.hpp"
-#include "engine/sim/simulate.hpp"
+#include "engine/control/esp_gains.hpp"
 
 namespace nnm {
 

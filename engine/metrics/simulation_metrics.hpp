@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "engine/sim/simulate.hpp"
+#include "engine/metrics/simulation_record.hpp"
 
 namespace nnm {
 

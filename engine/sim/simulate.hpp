@@ -3,17 +3,16 @@
 // Plain structs; JSON lives in server/api/simulation_json.
 #include <Eigen/Core>
 #include <functional>
-#include <limits>
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "engine/control/esp_gains.hpp"
+#include "engine/metrics/simulation_record.hpp"
 #include "engine/model/robot.hpp"
 
 namespace nnm {
-
-inline constexpr double kNoEnergyTarget = std::numeric_limits<double>::quiet_NaN();
 
 // A periodic orbit of the conservative arm: mode `generator` (1-based, ascending linear frequency) whose rest point
 // q+ (sub-generator k.1) has energy `energy_J` (physics.md 2).
@@ -59,14 +58,6 @@ struct EnergyPumpingParams {
   // v_s [rad^2/s]. Unset: the target orbit's peak of Dq^T q', which scales with the energy (a fixed v_s pumps weakly
   // at low energy, where s(t) never leaves its linear range, and bang-bangs at high energy).
   std::optional<double> velocity_scale_rad2_s;
-};
-
-// Gains of Elastic Structure Preserving control (Keppler et al. 2018), diagonal, one value for every joint.
-struct EspGains {
-  double link_damping_Nms_rad = 5.0;                  // D: damping of the link error q~
-  double motor_stiffness_Nm_rad = 400.0;              // K_theta
-  double motor_damping_Nms_rad = 20.0;                // D_theta
-  bool compensate_friction = true;                    // known D_l, D_m are part of the model (physics.md 3.6 a)
 };
 
 // 6. ESP tracking of the target mode's periodic Fourier reference, starting at its rest point q+ at t = 0.
@@ -116,13 +107,6 @@ struct FrictionOverride {
   Eigen::VectorXd link_Nms_rad;                       // D_l
 };
 
-// Where the steady state starts and the mechanical-power window (study 4.19: 5 .. 10 s).
-struct MetricWindows {
-  double settle_time_s = 5.0;
-  double power_start_s = 5.0;
-  double power_end_s = 10.0;
-};
-
 // CVODE BDF tolerances (every state component: rad, rad/s, J) and step bound. The defaults keep the energy balance
 // to about 2e-5 J over 10 s on the David-like arm (1e-8 / 1e-10: 1e-7 J, at 2.5 times the steps).
 struct IntegratorSettings {
@@ -146,19 +130,6 @@ struct SimulationRequest {
   IntegratorSettings integrator;
 };
 
-// The state and signals at one instant.
-struct SimulationFrame {
-  double t_s = 0.0;
-  Eigen::VectorXd q_rad, qd_rad_s, theta_rad, thetad_rad_s;
-  Eigen::VectorXd u_Nm;                               // motor input (locked motors: the holding torque)
-  double energy_J = 0.0;                              // E of (3)
-  double energy_target_J = kNoEnergyTarget;           // E_d, NaN without a target
-  double supplied_energy_J = 0.0;                     // integral of psi^T theta' - q'^T D_l q' + q'^T tau_ext from 0
-  double link_damping_Nms_rad = 0.0;                  // d of controllers 1 and 2 (else D_l of joint 1)
-  Eigen::Vector3d p_WTcp_W = Eigen::Vector3d::Zero(); // TCP position in the base frame [m]
-  double contact_force_N = 0.0;                       // F_z >= 0
-};
-
 enum class SimulationEventKind {
   contact_begin, contact_end, controller_switch, joint_limit_reached, joint_limit_left, deflection_bound
 };
@@ -177,21 +148,6 @@ enum class SimulationStopReason {
   integrator_failure
 };
 
-// physics.md 5, computed by engine/metrics from the frames (and the rest points found by root finding).
-struct SimulationMetrics {
-  double settle_time_s = 0.0;
-  double energy_error_ss_mean_J = kNoEnergyTarget;    // E - E_d over t >= settle_time_s
-  double energy_error_ss_rms_J = kNoEnergyTarget;
-  double energy_error_ss_min_J = kNoEnergyTarget;
-  double energy_error_ss_max_J = kNoEnergyTarget;
-  double distance_to_mode_rad = kNoEnergyTarget;      // RMS of the phase-free distance to the target orbit
-  Eigen::Vector2d palm_var_xy_m2 = Eigen::Vector2d::Constant(kNoEnergyTarget);  // unbiased, study 4.15
-  int palm_samples = 0;                               // rest points (or downward z* crossings) after settling
-  double mechanical_power_W = kNoEnergyTarget;        // mean of sum |u_i theta_i'| over the power window
-  double energy_balance_error_J = 0.0;                // max |E(t) - E(0) - supplied(t)|: integration accuracy
-  double final_energy_J = 0.0;
-};
-
 // The resolved set-up: equilibrium, motors and the target orbit, for displays and checks.
 struct SimulationSetup {
   Eigen::VectorXd q_eq_rad, theta_0_rad;
@@ -199,16 +155,6 @@ struct SimulationSetup {
   ModeTarget target;
   double target_period_s = 0.0;
   Eigen::VectorXd q_plus_rad, q_minus_rad;            // target orbit's rest points
-};
-
-// An instant found by root finding where the palm metric looks: a modal rest point (Dq^T q' = 0, arriving at the q+
-// or the q- side) or a downward crossing of the plate height z*.
-struct PalmMark {
-  enum class Kind { rest_plus, rest_minus, plate_crossing };
-  Kind kind = Kind::rest_plus;
-  double t_s = 0.0;
-  Eigen::Vector3d p_WTcp_W = Eigen::Vector3d::Zero();
-  Eigen::VectorXd q_rad;
 };
 
 struct SolverStatistics {
