@@ -173,8 +173,175 @@ const GeneratorPoint& mode_point(const ModesResult& modes, const NamedModeTarget
                                            " (nearest: " + joules(best->energy_J) + ")");
 }
 
-PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
+namespace {
+
+PlantParameters plant_parameters(const Robot& robot, const SimulationRequest& request, const Equilibrium& eq) {
   const int n = robot.dof();
+  PlantParameters plant;
+  plant.motor_inertia_kgm2 = robot.motor_inertia_kgm2;
+  plant.motor_friction_Nms_rad = non_negative_or(request.friction.motor_Nms_rad, robot.motor_friction_Nms_rad, n,
+                                                 "friction.motor");
+  plant.link_friction_Nms_rad = non_negative_or(request.friction.link_Nms_rad, robot.link_friction_Nms_rad, n,
+                                                "friction.link");
+  if (request.impacts) {
+    const ImpactParams& plate = *request.impacts;
+    if (!std::isfinite(plate.plate_height_m)) throw InputError("impacts.z", "must be finite");
+    require_positive(plate.stiffness_N_m, "impacts.K");
+    if (!std::isfinite(plate.damping_Ns_m) || plate.damping_Ns_m < 0.0)
+      throw InputError("impacts.d", "must be finite and not negative");
+    if (robot.tcp_frame < 0) throw InputError("impacts", "the model has no TCP frame for the plate to touch");
+    plant.plate = plate;
+  }
+  plant.potential_at_equilibrium_J = eq.potential_J;
+  return plant;
+}
+
+// The orbits the request names: the controller's target (into the scenario), the initial and the start-up one.
+struct NamedOrbits {
+  std::optional<GeneratorPoint> initial, startup;
+};
+
+NamedOrbits resolve_orbits(const Robot& robot, const SimulationRequest& request, const ModesResult& modes,
+                           PreparedScenario& s) {
+  NamedOrbits orbits;
+  for (const NamedModeTarget& named : named_mode_targets(robot, request)) {
+    const GeneratorPoint& point = mode_point(modes, named);
+    switch (named.role) {
+      case NamedModeTarget::Role::initial: orbits.initial = point; break;
+      case NamedModeTarget::Role::controller_target: s.target = point; break;
+      case NamedModeTarget::Role::startup_target: orbits.startup = point; break;
+    }
+  }
+  s.reference_mode = s.target ? s.target : orbits.initial;
+  // E_d is the energy asked for; the orbit found for it lies within the continuation's energy tolerance (0.1 %).
+  s.energy_target_J = s.target ? request.controller.target->energy_J : kNoEnergyTarget;
+  return orbits;
+}
+
+const GeneratorPoint& required_target(const PreparedScenario& s, const char* type) {
+  if (!s.target) throw InputError("controller.target", std::string("required by controller type '") + type + "'");
+  return *s.target;
+}
+
+EspModel esp_model(const PreparedScenario& s) {
+  return {s.arm.get(), s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad, s.plant.link_friction_Nms_rad};
+}
+
+// Start-up: ESP regulation from rest at the equilibrium to q+ of its orbit (the target's unless given).
+void add_startup_phase(const SimulationRequest& request, const std::optional<GeneratorPoint>& startup_orbit,
+                       PreparedScenario& s) {
+  const StartupParams& startup = *request.startup;
+  require_positive(startup.ramp_time_s, "startup.ramp_time");
+  require_positive(startup.switch_time_s, "startup.switch_time");
+  if (startup.switch_time_s < startup.ramp_time_s)
+    throw InputError("startup.switch_time", "must not come before the end of the ramp (startup.ramp_time)");
+  if (request.initial.kind != InitialState::Kind::equilibrium)
+    throw InputError("initial", "a start-up begins at rest at the equilibrium: use {\"at\": \"equilibrium\"}");
+  const GeneratorPoint& start = startup_orbit ? *startup_orbit : required_target(s, "startup");
+  require_springs(*s.arm, "startup");
+  s.phases.push_back(
+      {Startup(esp_model(s), startup.gains, SmoothRamp{s.equilibrium.q_rad, start.q_plus_rad, startup.ramp_time_s}),
+       0.0, "startup"});
+}
+
+// The controller of each ControllerParams alternative: one overload each, so std::visit fails to compile without one.
+class ControllerBuilder {
+ public:
+  ControllerBuilder(const ControllerSpec& spec, const PreparedScenario& s, MotorPd pd, bool after_startup)
+      : spec_(spec), s_(s), arm_(*s.arm), eq_(s.equilibrium), pd_(std::move(pd)), after_startup_(after_startup) {}
+
+  Controller operator()(const FreeReleaseParams& params) const {
+    if (!std::isfinite(params.link_damping_Nms_rad)) throw InputError("controller.d", "must be finite");
+    return FreeRelease(params.link_damping_Nms_rad, motor_hold(params.motor_hold));
+  }
+
+  Controller operator()(const LinkDampingRegulationParams& params) const {
+    require_positive(params.gain_K_E_Nms_rad, "controller.K_E");
+    required_target(s_, params.kType);
+    return LinkDampingRegulation(params.gain_K_E_Nms_rad, s_.energy_target_J, motor_hold(params.motor_hold));
+  }
+
+  Controller operator()(const PdHoldParams&) const {
+    if (spec_.hold_theta_d_rad.empty()) return PdHold(hold_at_equilibrium(arm_, eq_, pd_));
+    const int n = arm_.dof();
+    if (static_cast<int>(spec_.hold_theta_d_rad.size()) != n)
+      throw InputError("controller.theta_d_deg", "must have " + std::to_string(n) + " entries");
+    const Eigen::VectorXd theta_d = Eigen::Map<const Eigen::VectorXd>(spec_.hold_theta_d_rad.data(), n);
+    const Equilibrium held = equilibrium_from_motors(arm_, theta_d, "controller.theta_d_deg");
+    return PdHold(MotorHold{pd_, theta_d, spring_torques(arm_, theta_d - held.q_rad)});
+  }
+
+  Controller operator()(const EnergyPumpingParams& params) const {
+    const GeneratorPoint& target = required_target(s_, params.kType);
+    const double eps = params.eps ? *params.eps : 0.2 / std::min(s_.energy_target_J, 1.0);
+    require_positive(eps, "controller.eps");
+    const Eigen::VectorXd dq_rad = 0.5 * (target.q_plus_rad - target.q_minus_rad);
+    const double v_s = params.velocity_scale_rad2_s
+                           ? *params.velocity_scale_rad2_s
+                           : (dq_rad.transpose() * target.orbit.qd_rad_s).cwiseAbs().maxCoeff();
+    require_positive(v_s, "controller.v_s");
+    return EnergyPumping(eps, v_s, s_.energy_target_J, dq_rad, eq_.theta_rad,
+                         static_torque_about(arm_, eq_.q_rad, eq_.theta_rad), pd_);
+  }
+
+  Controller operator()(const EspTrackingParams& params) const {
+    const GeneratorPoint& target = required_target(s_, params.kType);
+    require_springs(arm_, "controller.type");
+    return EspTracking(esp_model(s_), params.gains, target.fourier);
+  }
+
+  Controller operator()(const NonModalParams& params) const {
+    const GeneratorPoint& target = required_target(s_, params.kType);
+    require_springs(arm_, "controller.type");
+    return NonModal(&arm_, target.q_plus_rad, target.q_minus_rad, target.period_s, pd_, s_.plant.motor_inertia_kgm2,
+                    s_.plant.motor_friction_Nms_rad, s_.plant.link_friction_Nms_rad);
+  }
+
+ private:
+  std::optional<MotorHold> motor_hold(MotorHoldKind kind) const {
+    switch (kind) {
+      case MotorHoldKind::locked:
+        if (after_startup_)
+          throw InputError("controller.motor_hold",
+                           "must be \"pd\" after a start-up: the motors return to theta_0 by the PD");
+        return std::nullopt;
+      case MotorHoldKind::pd: return hold_at_equilibrium(arm_, eq_, pd_);
+    }
+    return std::nullopt;
+  }
+
+  const ControllerSpec& spec_;
+  const PreparedScenario& s_;
+  const ElasticArm& arm_;
+  const Equilibrium& eq_;
+  MotorPd pd_;
+  bool after_startup_;
+};
+
+// At rest, motors at theta_0, at the equilibrium or at q+ of the initial orbit; and the set-up for displays.
+void set_initial_state(const SimulationRequest& request, const std::optional<GeneratorPoint>& initial_orbit,
+                       PreparedScenario& s) {
+  const Equilibrium& eq = s.equilibrium;
+  const int n = static_cast<int>(eq.q_rad.size());
+  const StateLayout layout{n};
+  s.x0 = Eigen::VectorXd::Zero(layout.size());
+  s.x0.segment(layout.q(), n) = initial_orbit ? initial_orbit->q_plus_rad : eq.q_rad;
+  s.x0.segment(layout.theta(), n) = eq.theta_rad;
+  s.setup.q_eq_rad = eq.q_rad;
+  s.setup.theta_0_rad = eq.theta_rad;
+  if (!s.reference_mode) return;
+  s.orbit_vertices_rad = orbit_vertices(*s.reference_mode);
+  s.setup.has_target = s.target.has_value();
+  s.setup.target = {s.target ? request.controller.target->generator : request.initial.mode.generator,
+                    s.reference_mode->energy_J};
+  s.setup.target_period_s = s.reference_mode->period_s;
+  s.setup.q_plus_rad = s.reference_mode->q_plus_rad;
+  s.setup.q_minus_rad = s.reference_mode->q_minus_rad;
+}
+
+}  // namespace
+
+PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
   check_equilibrium_fields(robot, request);
   require_positive(request.duration_s, "duration");
   require_positive(request.sample_rate_Hz, "sample_rate");
@@ -183,134 +350,18 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
 
   PreparedScenario s;
   s.arm = std::make_unique<ElasticArm>(make_elastic_arm(robot, request.sigma_rad));
-  const ElasticArm& arm = *s.arm;
-  s.equilibrium = request.q_eq_rad.size() > 0 ? equilibrium_from_link(arm, request.q_eq_rad, "q_eq_deg")
-                                              : equilibrium_from_motors(arm, request.theta_0_rad, "theta_deg");
-  const Equilibrium& eq = s.equilibrium;
-
-  // Plant: drives, friction (overrides), plate.
-  s.plant.motor_inertia_kgm2 = robot.motor_inertia_kgm2;
-  s.plant.motor_friction_Nms_rad = non_negative_or(request.friction.motor_Nms_rad, robot.motor_friction_Nms_rad, n,
-                                                   "friction.motor");
-  s.plant.link_friction_Nms_rad = non_negative_or(request.friction.link_Nms_rad, robot.link_friction_Nms_rad, n,
-                                                  "friction.link");
-  if (request.impacts) {
-    const ImpactParams& plate = *request.impacts;
-    if (!std::isfinite(plate.plate_height_m)) throw InputError("impacts.z", "must be finite");
-    require_positive(plate.stiffness_N_m, "impacts.K");
-    if (!std::isfinite(plate.damping_Ns_m) || plate.damping_Ns_m < 0.0)
-      throw InputError("impacts.d", "must be finite and not negative");
-    if (robot.tcp_frame < 0) throw InputError("impacts", "the model has no TCP frame for the plate to touch");
-    s.plant.plate = plate;
-  }
-  s.plant.potential_at_equilibrium_J = eq.potential_J;
-
-  // Orbits: the controller's target and the initial one.
-  const ControllerSpec& spec = request.controller;
-  std::optional<GeneratorPoint> initial_mode, startup_mode;
-  for (const NamedModeTarget& named : named_mode_targets(robot, request)) {
-    const GeneratorPoint& point = mode_point(modes, named);
-    switch (named.role) {
-      case NamedModeTarget::Role::initial: initial_mode = point; break;
-      case NamedModeTarget::Role::controller_target: s.target = point; break;
-      case NamedModeTarget::Role::startup_target: startup_mode = point; break;
-    }
-  }
-  s.reference_mode = s.target ? s.target : initial_mode;
-  // E_d is the energy asked for; the orbit found for it lies within the continuation's energy tolerance (0.1 %).
-  s.energy_target_J = s.target ? spec.target->energy_J : kNoEnergyTarget;
-  const auto require_target = [&](const char* type) -> const GeneratorPoint& {
-    if (!s.target) throw InputError("controller.target", std::string("required by controller type '") + type + "'");
-    return *s.target;
-  };
-
-  // Start-up: ESP regulation from rest at the equilibrium to q+ of the target, then the switch.
+  s.equilibrium = request.q_eq_rad.size() > 0 ? equilibrium_from_link(*s.arm, request.q_eq_rad, "q_eq_deg")
+                                              : equilibrium_from_motors(*s.arm, request.theta_0_rad, "theta_deg");
+  s.plant = plant_parameters(robot, request, s.equilibrium);
+  const NamedOrbits orbits = resolve_orbits(robot, request, modes, s);
   const bool has_startup = request.startup.has_value();
-  double clock_start_s = 0.0;
-  if (has_startup) {
-    const StartupParams& startup = *request.startup;
-    require_positive(startup.ramp_time_s, "startup.ramp_time");
-    require_positive(startup.switch_time_s, "startup.switch_time");
-    if (startup.switch_time_s < startup.ramp_time_s)
-      throw InputError("startup.switch_time", "must not come before the end of the ramp (startup.ramp_time)");
-    if (request.initial.kind != InitialState::Kind::equilibrium)
-      throw InputError("initial", "a start-up begins at rest at the equilibrium: use {\"at\": \"equilibrium\"}");
-    const GeneratorPoint& start = startup_mode ? *startup_mode : require_target("startup");
-    require_springs(arm, "startup");
-    EspModel model{&arm, s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad, s.plant.link_friction_Nms_rad};
-    s.phases.push_back({Startup(model, startup.gains, SmoothRamp{eq.q_rad, start.q_plus_rad, startup.ramp_time_s}),
-                        0.0, "startup"});
-    clock_start_s = startup.switch_time_s;
-  }
+  if (has_startup) add_startup_phase(request, orbits.startup, s);
+  const ControllerSpec& spec = request.controller;
   const MotorPd pd = motor_pd_with_gains(robot, spec.motor_kp_Nm_rad, spec.motor_kd_Nms_rad, "controller");
-  const auto motor_hold = [&](MotorHoldKind kind) -> std::optional<MotorHold> {
-    if (has_startup && kind == MotorHoldKind::locked)
-      throw InputError("controller.motor_hold",
-                       "must be \"pd\" after a start-up: the motors return to theta_0 by the PD");
-    if (kind == MotorHoldKind::locked) return std::nullopt;
-    return hold_at_equilibrium(arm, eq, pd);
-  };
-
-  Controller controller = std::visit(
-      [&](const auto& params) -> Controller {
-        using P = std::decay_t<decltype(params)>;
-        if constexpr (std::is_same_v<P, FreeReleaseParams>) {
-          if (!std::isfinite(params.link_damping_Nms_rad)) throw InputError("controller.d", "must be finite");
-          return FreeRelease(params.link_damping_Nms_rad, motor_hold(params.motor_hold));
-        } else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>) {
-          require_positive(params.gain_K_E_Nms_rad, "controller.K_E");
-          require_target("link_damping_regulation");
-          return LinkDampingRegulation(params.gain_K_E_Nms_rad, s.energy_target_J, motor_hold(params.motor_hold));
-        } else if constexpr (std::is_same_v<P, PdHoldParams>) {
-          if (spec.hold_theta_d_rad.empty()) return PdHold(hold_at_equilibrium(arm, eq, pd));
-          if (static_cast<int>(spec.hold_theta_d_rad.size()) != n)
-            throw InputError("controller.theta_d_deg", "must have " + std::to_string(n) + " entries");
-          const Eigen::VectorXd theta_d = Eigen::Map<const Eigen::VectorXd>(spec.hold_theta_d_rad.data(), n);
-          const Equilibrium held = equilibrium_from_motors(arm, theta_d, "controller.theta_d_deg");
-          return PdHold(MotorHold{pd, theta_d, spring_torques(arm, theta_d - held.q_rad)});
-        } else if constexpr (std::is_same_v<P, EnergyPumpingParams>) {
-          const GeneratorPoint& target = require_target("energy_pumping");
-          const double eps = params.eps ? *params.eps : 0.2 / std::min(s.energy_target_J, 1.0);
-          require_positive(eps, "controller.eps");
-          const Eigen::VectorXd dq_rad = 0.5 * (target.q_plus_rad - target.q_minus_rad);
-          const double v_s = params.velocity_scale_rad2_s
-                                 ? *params.velocity_scale_rad2_s
-                                 : (dq_rad.transpose() * target.orbit.qd_rad_s).cwiseAbs().maxCoeff();
-          require_positive(v_s, "controller.v_s");
-          return EnergyPumping(eps, v_s, s.energy_target_J, dq_rad, eq.theta_rad,
-                               static_torque_about(arm, eq.q_rad, eq.theta_rad), pd);
-        } else if constexpr (std::is_same_v<P, EspTrackingParams>) {
-          const GeneratorPoint& target = require_target("esp_tracking");
-          require_springs(arm, "controller.type");
-          EspModel model{&arm, s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad,
-                         s.plant.link_friction_Nms_rad};
-          return EspTracking(model, params.gains, target.fourier);
-        } else {
-          const GeneratorPoint& target = require_target("non_modal");
-          require_springs(arm, "controller.type");
-          return NonModal(&arm, target.q_plus_rad, target.q_minus_rad, target.period_s, pd,
-                          s.plant.motor_inertia_kgm2, s.plant.motor_friction_Nms_rad, s.plant.link_friction_Nms_rad);
-        }
-      },
-      spec.params);
-  s.phases.push_back({std::move(controller), clock_start_s, controller_type_name(spec.params)});
-
-  // Initial state: at rest, motors at theta_0, at the equilibrium or at q+ of the initial orbit.
-  const StateLayout layout{n};
-  s.x0 = Eigen::VectorXd::Zero(layout.size());
-  s.x0.segment(layout.q(), n) = initial_mode ? initial_mode->q_plus_rad : eq.q_rad;
-  s.x0.segment(layout.theta(), n) = eq.theta_rad;
-
-  if (s.reference_mode) s.orbit_vertices_rad = orbit_vertices(*s.reference_mode);
-  s.setup.q_eq_rad = eq.q_rad;
-  s.setup.theta_0_rad = eq.theta_rad;
-  if (s.reference_mode) {
-    s.setup.has_target = s.target.has_value();
-    s.setup.target = {s.target ? spec.target->generator : request.initial.mode.generator, s.reference_mode->energy_J};
-    s.setup.target_period_s = s.reference_mode->period_s;
-    s.setup.q_plus_rad = s.reference_mode->q_plus_rad;
-    s.setup.q_minus_rad = s.reference_mode->q_minus_rad;
-  }
+  Controller controller = std::visit(ControllerBuilder(spec, s, pd, has_startup), spec.params);
+  s.phases.push_back({std::move(controller), has_startup ? request.startup->switch_time_s : 0.0,
+                      controller_type_name(spec.params)});
+  set_initial_state(request, orbits.initial, s);
   return s;
 }
 

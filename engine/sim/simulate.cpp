@@ -46,9 +46,7 @@ const char* event_kind_name(SimulationEventKind kind) {
 }
 
 const char* controller_type_name(const ControllerParams& params) {
-  constexpr const char* kNames[] = {"free",           "link_damping_regulation", "pd_hold",
-                                    "energy_pumping", "esp_tracking",            "non_modal"};
-  return kNames[params.index()];
+  return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kType; }, params);
 }
 
 }  // namespace nnm

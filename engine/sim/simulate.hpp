@@ -34,6 +34,7 @@ enum class MotorHoldKind { locked, pd };
 
 // 1. Free release with link-side damping D_l = d I (study 3.3): d > 0 dissipates, d < 0 injects energy.
 struct FreeReleaseParams {
+  static constexpr const char* kType = "free";
   double link_damping_Nms_rad = 0.0;
   MotorHoldKind motor_hold = MotorHoldKind::locked;
 };
@@ -41,16 +42,20 @@ struct FreeReleaseParams {
 // 2. Link-side damping energy regulation D_l = d I, d = K_E tanh(2 (E - E_d)) (study 4.1.1). A simulation-only
 // device: no real actuator can set the link damping.
 struct LinkDampingRegulationParams {
+  static constexpr const char* kType = "link_damping_regulation";
   double gain_K_E_Nms_rad = 0.2;
   MotorHoldKind motor_hold = MotorHoldKind::locked;
 };
 
 // 3. Motor PD hold u = Kp (theta_d - theta) - Kd theta' + psi(theta_d - q_s), q_s the static link position for theta_d
 // (ControllerSpec::hold_theta_d_rad, default theta_0).
-struct PdHoldParams {};
+struct PdHoldParams {
+  static constexpr const char* kType = "pd_hold";
+};
 
 // 5. Energy Pumping (study 4.1.2): theta_d = theta_0 - eps tanh(2 (E - E_d)) tanh(Dq^T q' / v_s) Dq, by the PD (3).
 struct EnergyPumpingParams {
+  static constexpr const char* kType = "energy_pumping";
   // Motor offset per unit Dq = (q+ - q-)/2 at full energy error. Unset: 0.2 from E_d = 1 J up, 0.2 J / E_d below.
   // The pumped power goes as eps tanh(2 (E - E_d)) E against a loss that goes as E, so a fixed eps leaves the same
   // gap in joules at every energy, a large one relative to a small E_d; a large eps at high energy makes the band swing.
@@ -62,15 +67,19 @@ struct EnergyPumpingParams {
 
 // 6. ESP tracking of the target mode's periodic Fourier reference, starting at its rest point q+ at t = 0.
 struct EspTrackingParams {
+  static constexpr const char* kType = "esp_tracking";
   EspGains gains;
 };
 
 // 7. Non-modal baseline: per joint a sinusoid between the mode's turning points with its period, rigid inverse dynamics
 // through psi^-1 as motor feed-forward, tracked by the motor PD.
-struct NonModalParams {};
+struct NonModalParams {
+  static constexpr const char* kType = "non_modal";
+};
 
 // Every alternative holds plain numbers only (per-joint values live in ControllerSpec), so that requests copy and
-// reassign without allocation.
+// reassign without allocation. Each names its scenario "type" (kType); the API reads and writes, and the simulation
+// builds, each alternative by an overload of its own, so that a new one fails to compile until all three exist.
 using ControllerParams = std::variant<FreeReleaseParams, LinkDampingRegulationParams, PdHoldParams,
                                       EnergyPumpingParams, EspTrackingParams, NonModalParams>;
 

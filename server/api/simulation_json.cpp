@@ -5,6 +5,9 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <type_traits>
+#include <utility>
+#include <variant>
 
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
@@ -100,44 +103,82 @@ EspGains esp_gains(const json& object, const std::string& path) {
   return gains;
 }
 
+// One reader per controller: its keys (beside "type", "target", "kp" and "kd") and its parameters. A missing overload
+// fails to compile (see read_params below).
+FreeReleaseParams read_params(std::type_identity<FreeReleaseParams>, const json& c, const std::string& path, int,
+                              ControllerSpec&) {
+  jf::require_keys_within(c, path, {"type", "d", "motor_hold", "kp", "kd", "target"});
+  return {number_or(c, path, "d", 0.0), motor_hold_or(c, path, MotorHoldKind::locked)};
+}
+
+LinkDampingRegulationParams read_params(std::type_identity<LinkDampingRegulationParams>, const json& c,
+                                        const std::string& path, int, ControllerSpec&) {
+  jf::require_keys_within(c, path, {"type", "K_E", "motor_hold", "kp", "kd", "target"});
+  return {positive_or(c, path, "K_E", LinkDampingRegulationParams{}.gain_K_E_Nms_rad),
+          motor_hold_or(c, path, MotorHoldKind::locked)};
+}
+
+PdHoldParams read_params(std::type_identity<PdHoldParams>, const json& c, const std::string& path, int n,
+                         ControllerSpec& spec) {
+  jf::require_keys_within(c, path, {"type", "theta_d_deg", "kp", "kd", "target"});
+  if (c.contains("theta_d_deg")) {
+    const Eigen::VectorXd theta_d = kRadPerDeg * jf::number_array(c["theta_d_deg"], join(path, "theta_d_deg"), n);
+    spec.hold_theta_d_rad.assign(theta_d.data(), theta_d.data() + n);
+  }
+  return {};
+}
+
+EnergyPumpingParams read_params(std::type_identity<EnergyPumpingParams>, const json& c, const std::string& path, int,
+                                ControllerSpec&) {
+  jf::require_keys_within(c, path, {"type", "eps", "v_s", "kp", "kd", "target"});
+  EnergyPumpingParams params;
+  params.eps = optional_positive(c, path, "eps");
+  params.velocity_scale_rad2_s = optional_positive(c, path, "v_s");
+  return params;
+}
+
+EspTrackingParams read_params(std::type_identity<EspTrackingParams>, const json& c, const std::string& path, int,
+                              ControllerSpec&) {
+  jf::require_keys_within(c, path, {"type", "D", "K_theta", "D_theta", "compensate_friction", "target"});
+  return {esp_gains(c, path)};
+}
+
+NonModalParams read_params(std::type_identity<NonModalParams>, const json& c, const std::string& path, int,
+                           ControllerSpec&) {
+  jf::require_keys_within(c, path, {"type", "kp", "kd", "target"});
+  return {};
+}
+
+// "free, link_damping_regulation, ...": every ControllerParams alternative's type name.
+template <std::size_t... I>
+std::string known_controller_types(std::index_sequence<I...>) {
+  std::string known;
+  ((known += (I == 0 ? "" : ", ") + std::string(std::variant_alternative_t<I, ControllerParams>::kType)), ...);
+  return known;
+}
+
+// The alternative whose kType is `type`, read by its read_params overload.
+template <std::size_t I = 0>
+ControllerParams read_params(const std::string& type, const json& c, const std::string& path, int n,
+                             ControllerSpec& spec) {
+  if constexpr (I == std::variant_size_v<ControllerParams>) {
+    const auto all = std::make_index_sequence<std::variant_size_v<ControllerParams>>();
+    throw InputError(join(path, "type"), "unknown controller \"" + type + "\" (known: " + known_controller_types(all) + ")");
+  } else {
+    using Params = std::variant_alternative_t<I, ControllerParams>;
+    if (type == Params::kType) return read_params(std::type_identity<Params>(), c, path, n, spec);
+    return read_params<I + 1>(type, c, path, n, spec);
+  }
+}
+
 ControllerSpec controller_spec(const json& c, const Robot& robot) {
   const std::string path = "controller";
   if (!c.is_object()) throw InputError(path, "must be a JSON object with a \"type\"");
-  const std::string type = jf::text(jf::member(c, path, "type"), "controller.type");
+  const std::string type = jf::text(jf::member(c, path, "type"), join(path, "type"));
   const int n = robot.dof();
   ControllerSpec spec;
-  if (type == "free") {
-    jf::require_keys_within(c, path, {"type", "d", "motor_hold", "kp", "kd", "target"});
-    spec.params = FreeReleaseParams{number_or(c, path, "d", 0.0), motor_hold_or(c, path, MotorHoldKind::locked)};
-  } else if (type == "link_damping_regulation") {
-    jf::require_keys_within(c, path, {"type", "K_E", "motor_hold", "kp", "kd", "target"});
-    spec.params = LinkDampingRegulationParams{positive_or(c, path, "K_E", LinkDampingRegulationParams{}.gain_K_E_Nms_rad),
-                                              motor_hold_or(c, path, MotorHoldKind::locked)};
-  } else if (type == "pd_hold") {
-    jf::require_keys_within(c, path, {"type", "theta_d_deg", "kp", "kd", "target"});
-    if (c.contains("theta_d_deg")) {
-      const Eigen::VectorXd theta_d = kRadPerDeg * jf::number_array(c["theta_d_deg"], "controller.theta_d_deg", n);
-      spec.hold_theta_d_rad.assign(theta_d.data(), theta_d.data() + n);
-    }
-    spec.params = PdHoldParams{};
-  } else if (type == "energy_pumping") {
-    jf::require_keys_within(c, path, {"type", "eps", "v_s", "kp", "kd", "target"});
-    EnergyPumpingParams params;
-    params.eps = optional_positive(c, path, "eps");
-    params.velocity_scale_rad2_s = optional_positive(c, path, "v_s");
-    spec.params = params;
-  } else if (type == "esp_tracking") {
-    jf::require_keys_within(c, path, {"type", "D", "K_theta", "D_theta", "compensate_friction", "target"});
-    spec.params = EspTrackingParams{esp_gains(c, path)};
-  } else if (type == "non_modal") {
-    jf::require_keys_within(c, path, {"type", "kp", "kd", "target"});
-    spec.params = NonModalParams{};
-  } else {
-    throw InputError("controller.type", "unknown controller \"" + type +
-                                            "\" (known: free, link_damping_regulation, pd_hold, energy_pumping, "
-                                            "esp_tracking, non_modal)");
-  }
-  if (c.contains("target")) spec.target = mode_target(c["target"], "controller.target");
+  spec.params = read_params(type, c, path, n, spec);
+  if (c.contains("target")) spec.target = mode_target(c["target"], join(path, "target"));
   // The motor PD of the hold and of controllers 3, 5 and 7 (ESP and the link-damping laws without a hold ignore it).
   spec.motor_kp_Nm_rad = joint_gains_or_empty(c, path, "kp", n);
   spec.motor_kd_Nms_rad = joint_gains_or_empty(c, path, "kd", n);
@@ -215,24 +256,30 @@ json esp_gains_json(const EspGains& g) {
           {"compensate_friction", g.compensate_friction}};
 }
 
-const char* hold_name(MotorHoldKind kind) { return kind == MotorHoldKind::locked ? "locked" : "pd"; }
+const char* hold_name(MotorHoldKind kind) {
+  switch (kind) {
+    case MotorHoldKind::locked: return "locked";
+    case MotorHoldKind::pd: return "pd";
+  }
+  return "unknown";
+}
+
+// One writer per controller, the keys of its reader: every parameter is part of the canonical request (the cache key).
+json params_json(const FreeReleaseParams& p) {
+  return {{"d", p.link_damping_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
+}
+json params_json(const LinkDampingRegulationParams& p) {
+  return {{"K_E", p.gain_K_E_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
+}
+json params_json(const PdHoldParams&) { return json::object(); }  // theta_d is the spec's theta_d_rad
+json params_json(const EnergyPumpingParams& p) {
+  return {{"eps", value_or_null(p.eps)}, {"v_s", value_or_null(p.velocity_scale_rad2_s)}};
+}
+json params_json(const EspTrackingParams& p) { return esp_gains_json(p.gains); }
+json params_json(const NonModalParams&) { return json::object(); }
 
 json controller_json(const ControllerSpec& spec) {
-  json c = std::visit(
-      [](const auto& p) -> json {
-        using P = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<P, FreeReleaseParams>)
-          return {{"d", p.link_damping_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
-        else if constexpr (std::is_same_v<P, LinkDampingRegulationParams>)
-          return {{"K_E", p.gain_K_E_Nms_rad}, {"motor_hold", hold_name(p.motor_hold)}};
-        else if constexpr (std::is_same_v<P, EnergyPumpingParams>)
-          return {{"eps", value_or_null(p.eps)}, {"v_s", value_or_null(p.velocity_scale_rad2_s)}};
-        else if constexpr (std::is_same_v<P, EspTrackingParams>)
-          return esp_gains_json(p.gains);
-        else
-          return json::object();
-      },
-      spec.params);
+  json c = std::visit([](const auto& params) { return params_json(params); }, spec.params);
   c["type"] = controller_type_name(spec.params);
   c["target"] = mode_target_json(spec.target);
   c["kp"] = spec.motor_kp_Nm_rad;
