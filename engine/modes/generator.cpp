@@ -1,6 +1,5 @@
 #include "engine/modes/generator.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -10,47 +9,9 @@
 #include <sstream>
 
 #include "engine/modes/brake_orbit_shooter.hpp"
+#include "engine/modes/floquet.hpp"
 
 namespace nnm {
-
-std::vector<std::complex<double>> brake_orbit_floquet_multipliers(const Eigen::MatrixXd& half_period_flow_jacobian) {
-  const Eigen::MatrixXd& A = half_period_flow_jacobian;
-  const Eigen::Index n = A.rows() / 2;
-  Eigen::VectorXd r = Eigen::VectorXd::Ones(2 * n);
-  r.tail(n).setConstant(-1.0);
-  const Eigen::MatrixXd monodromy = r.asDiagonal() * A.partialPivLu().inverse() * r.asDiagonal() * A;
-  const Eigen::EigenSolver<Eigen::MatrixXd> eig(monodromy, false);
-  std::vector<std::complex<double>> mu(eig.eigenvalues().begin(), eig.eigenvalues().end());
-  std::sort(mu.begin(), mu.end(), [](const std::complex<double>& a, const std::complex<double>& b) {
-    if (std::abs(std::abs(a) - std::abs(b)) > 1e-12) return std::abs(a) > std::abs(b);
-    return std::arg(a) > std::arg(b);
-  });
-  return mu;
-}
-
-namespace {
-
-// The multipliers without the trivial pair: the two closest to +1.
-std::vector<std::complex<double>> nontrivial(std::vector<std::complex<double>> mu) {
-  for (int trivial = 0; trivial < 2 && !mu.empty(); ++trivial)
-    mu.erase(std::min_element(mu.begin(), mu.end(), [](const auto& a, const auto& b) {
-      return std::abs(a - 1.0) < std::abs(b - 1.0);
-    }));
-  return mu;
-}
-
-}  // namespace
-
-bool floquet_stable(const std::vector<std::complex<double>>& multipliers) {
-  const std::vector<std::complex<double>> mu = nontrivial(multipliers);
-  return std::all_of(mu.begin(), mu.end(), [](const auto& m) { return std::abs(m) <= 1.0 + 1e-6; });
-}
-
-double floquet_branch_test(const std::vector<std::complex<double>>& multipliers) {
-  std::complex<double> product = 1.0;
-  for (const std::complex<double>& m : nontrivial(multipliers)) product *= m - 1.0;
-  return product.real();
-}
 
 namespace {
 
@@ -97,6 +58,15 @@ class GeneratorTracer {
   GeneratorResult run();
 
  private:
+  // The branch at the last accepted point: where it is, where it goes, and the sign of each branch-point test there.
+  struct BranchState {
+    Eigen::VectorXd zeta, tangent;
+    Eigen::MatrixXd jacobian;
+    double determinant_test = 0.0;   // det [J; t^T]
+    double floquet_test = 0.0;       // floquet_branch_test of its multipliers
+    EventValues events;
+  };
+
   bool cancelled() const { return cancel_ && cancel_->load(std::memory_order_relaxed); }
   // Second-order predictor along the branch: tangent plus the curvature seen over the last step.
   Eigen::VectorXd predict(const Eigen::VectorXd& zeta, const Eigen::VectorXd& t, double step) const {
@@ -110,10 +80,17 @@ class GeneratorTracer {
   Candidate make_candidate(const Corrected& c);
   std::string joint_name(int i) const;
   void accept(GeneratorPoint point);
+  void stop(StopReason reason, std::string detail);
+  bool start();
+  bool may_step(double h);
+  double step(double h);
+  bool jumped(const Corrected& c, const Eigen::VectorXd& predicted, const Eigen::VectorXd& t_new) const;
+  std::optional<Event> first_event_crossed(const EventValues& reached) const;
+  void finish_at_event(Event event, double h, Candidate beyond);
+  bool flag_branch_point(GeneratorPoint& p, double determinant_test, double floquet_test);
+  double next_step(double h, const Corrected& c, const Eigen::VectorXd& predicted) const;
   // Lands on the first event crossed between the current point (step 0) and step h: returns the final candidate.
-  std::optional<Candidate> land_on_event(Event event, const Eigen::VectorXd& zeta, const Eigen::VectorXd& t, double h,
-                                         const EventValues& at_start, const Eigen::MatrixXd& jacobian,
-                                         Candidate beyond);
+  std::optional<Candidate> land_on_event(Event event, double h, Candidate beyond);
   static double value_of(Event event, const EventValues& v) {
     return event == Event::energy ? v.energy : event == Event::joint ? v.joint : v.deflection;
   }
@@ -127,7 +104,9 @@ class GeneratorTracer {
   int n_;
   double omega_;
   BrakeOrbitShooter shooter_;
+  BranchState branch_;
   Eigen::VectorXd curvature_;  // dt/ds, empty until two points exist
+  bool done_ = false;          // a stop reason is set
   GeneratorResult result_;
 };
 
@@ -303,13 +282,10 @@ void GeneratorTracer::stop_for(Event event, const GeneratorPoint& p, const Event
   result_.stop_detail = detail.str();
 }
 
-std::optional<Candidate> GeneratorTracer::land_on_event(Event event, const Eigen::VectorXd& zeta,
-                                                        const Eigen::VectorXd& t, double h,
-                                                        const EventValues& at_start,
-                                                        const Eigen::MatrixXd& jacobian, Candidate beyond) {
+std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, Candidate beyond) {
   // Regula falsi (Illinois) on g(step) between the current point (g < 0) and the crossing step (g > 0). The energy
   // limit keeps the last point at or below it, limits and bounds keep the first point beyond them.
-  double lo = 0.0, g_lo = value_of(event, at_start), hi = h, g_hi = value_of(event, beyond.events);
+  double lo = 0.0, g_lo = value_of(event, branch_.events), hi = h, g_hi = value_of(event, beyond.events);
   const double tolerance = event == Event::energy ? 1e-3 : 1e-4;
   std::optional<Candidate> inside;
   int same_side = 0;
@@ -317,7 +293,8 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, const Eigen
     if (event == Event::energy ? (inside && g_lo > -tolerance) : (g_hi < tolerance)) break;
     double step = lo + (hi - lo) * g_lo / (g_lo - g_hi);
     if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);
-    const std::optional<Corrected> c = correct(predict(zeta, t, step), t, jacobian);
+    const std::optional<Corrected> c = correct(predict(branch_.zeta, branch_.tangent, step), branch_.tangent,
+                                               branch_.jacobian);
     if (!c) {
       if (cancelled()) return std::nullopt;
       hi = step;  // treat a failed correction like a crossing: search closer to the current point
@@ -337,131 +314,156 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, const Eigen
   return beyond;
 }
 
-GeneratorResult GeneratorTracer::run() {
+void GeneratorTracer::stop(StopReason reason, std::string detail) {
+  result_.stop_reason = reason;
+  result_.stop_detail = std::move(detail);
+  done_ = true;
+}
+
+// The seed orbit near the linear mode (physics.md 2) as the first point: false when the generator ends there.
+bool GeneratorTracer::start() {
   const int n = n_;
-  result_.index = setup_.mode.index;
   const Eigen::VectorXd& v = setup_.mode.shape;
-  // Seed (physics.md 2): q0 = q_eq + s v_k with E = 1/2 s^2 omega^2 v^T M0 v = seed_energy (v is M0-normalized).
+  // q0 = q_eq + s v_k with E = 1/2 s^2 omega^2 v^T M0 v = seed_energy (v is M0-normalized).
   const double s = std::sqrt(2.0 * options_.seed_energy_J) / omega_;
   Eigen::VectorXd zeta(n + 1);
   zeta.head(n) = s * v;
   zeta(n) = std::numbers::pi;
   Eigen::VectorXd t = Eigen::VectorXd::Zero(n + 1);
   t.head(n) = v.normalized();
-  std::optional<Corrected> c = correct(zeta, t, Eigen::MatrixXd());
+  const std::optional<Corrected> c = correct(zeta, t, Eigen::MatrixXd());
   if (!c) {
-    result_.stop_reason = cancelled() ? StopReason::cancelled : StopReason::min_step;
-    result_.stop_detail = cancelled() ? "cancelled" : "the seed orbit near the linear mode did not converge";
-    return result_;
+    if (cancelled()) stop(StopReason::cancelled, "cancelled");
+    else stop(StopReason::min_step, "the seed orbit near the linear mode did not converge");
+    return false;
   }
-  zeta = c->zeta;
-  Eigen::MatrixXd jacobian = c->jacobian;
-  t = tangent(jacobian, t);
-  double test = branch_test(c->jacobian, t);
+  branch_.zeta = c->zeta;
+  branch_.jacobian = c->jacobian;
+  branch_.tangent = tangent(c->jacobian, t);
+  branch_.determinant_test = branch_test(c->jacobian, branch_.tangent);
   Candidate first = make_candidate(*c);
-  double floquet_test = floquet_branch_test(first.point.floquet);
-  EventValues current_events = first.events;
+  branch_.floquet_test = floquet_branch_test(first.point.floquet);
+  branch_.events = first.events;
   accept(std::move(first.point));
-  if (current_events.energy > 0.0 || current_events.joint > 0.0 || current_events.deflection > 0.0) {
-    const EventValues& ev = current_events;
-    const Event e = ev.joint > 0.0 ? Event::joint : ev.deflection > 0.0 ? Event::deflection : Event::energy;
-    stop_for(e, result_.points.back(), ev);
-    return result_;
+  const EventValues& ev = branch_.events;
+  if (ev.energy > 0.0 || ev.joint > 0.0 || ev.deflection > 0.0) {
+    stop_for(ev.joint > 0.0 ? Event::joint : ev.deflection > 0.0 ? Event::deflection : Event::energy,
+             result_.points.back(), ev);
+    return false;
   }
-  double h = options_.max_relative_step * zeta.head(n).norm();
-  while (true) {
-    if (static_cast<int>(result_.points.size()) >= setup_.max_points) {
-      result_.stop_reason = StopReason::point_budget;
-      result_.stop_detail = "point budget of " + std::to_string(setup_.max_points) + " spent";
-      break;
-    }
-    if (cancelled()) {
-      result_.stop_reason = StopReason::cancelled;
-      result_.stop_detail = "cancelled";
-      break;
-    }
-    h = std::min({h, options_.max_step_rad, options_.max_relative_step * zeta.head(n).norm()});
-    if (h < options_.min_step_rad) {
-      result_.stop_reason = StopReason::min_step;
-      std::ostringstream detail;
-      detail.precision(4);
-      detail << "step below " << options_.min_step_rad << " rad at E = " << result_.points.back().energy_J << " J";
-      result_.stop_detail = detail.str();
-      break;
-    }
-    const Eigen::VectorXd predicted = predict(zeta, t, h);
-    c = correct(predicted, t, jacobian);
-    if (!c) {
-      h *= 0.5;
-      continue;
-    }
-    // Branch-jump guard: the tangent may not turn sharply, the period and the far turning point may not jump.
-    const Eigen::VectorXd t_new = tangent(c->jacobian, t);
-    const double turn_deg = std::acos(std::clamp(t_new.dot(t), -1.0, 1.0)) * kDegPerRad;
-    const double period_jump = std::abs(c->zeta(n) - predicted(n)) / zeta(n);
-    const double q_plus_change = (c->zeta.head(n) - zeta.head(n)).norm();
-    const double q_minus_change = (c->shot.q_end_rad - result_.points.back().q_minus_rad).norm();
-    if (turn_deg > options_.max_turn_deg || period_jump > options_.max_period_jump ||
-        q_minus_change > 5.0 * q_plus_change + 1e-9) {
-      h *= 0.5;
-      continue;
-    }
-    Candidate candidate = make_candidate(*c);
-    const EventValues ev = candidate.events;
-    // The first event crossed along the step, by linear interpolation of each event value.
-    std::optional<Event> crossed;
-    double first_fraction = kInf;
-    for (Event e : {Event::energy, Event::joint, Event::deflection}) {
-      const double g1 = value_of(e, ev), g0 = value_of(e, current_events);
-      if (g1 > 0.0) {
-        const double fraction = std::isfinite(g0) ? g0 / (g0 - g1) : 0.0;
-        if (fraction < first_fraction) first_fraction = fraction, crossed = e;
-      }
-    }
-    if (crossed) {
-      std::optional<Candidate> last =
-          land_on_event(*crossed, zeta, t, h, current_events, jacobian, std::move(candidate));
-      if (cancelled()) {
-        result_.stop_reason = StopReason::cancelled;
-        result_.stop_detail = "cancelled";
-        break;
-      }
-      if (last) {
-        stop_for(*crossed, last->point, last->events);
-        accept(std::move(last->point));
-      } else {
-        stop_for(*crossed, result_.points.back(), current_events);
-      }
-      break;
-    }
-    const double test_new = branch_test(c->jacobian, t_new);
-    GeneratorPoint& p = candidate.point;
-    const double floquet_test_new = floquet_branch_test(p.floquet);
-    // A singular tangent system, or a multiplier pair through +1 (to or from the positive real axis).
-    p.branch_point = (test_new > 0.0) != (test > 0.0) || (floquet_test_new > 0.0) != (floquet_test > 0.0);
-    const bool stop_here = p.branch_point && options_.stop_at_branch_point;
-    if (stop_here) {
-      std::ostringstream detail;
-      detail.precision(4);
-      detail << "branch point between E = " << result_.points.back().energy_J << " J and " << p.energy_J << " J";
-      result_.stop_reason = StopReason::branch_point;
-      result_.stop_detail = detail.str();
-    }
-    accept(std::move(p));
-    if (stop_here) break;
-    // Adaptive step from the corrector's effort (integrations, chord and Newton).
-    if (c->shots <= options_.target_newton_iterations)
-      h *= 1.6;
-    else if (c->shots > options_.target_newton_iterations + 2)
-      h *= 0.6;
-    curvature_ = (t_new - t) / (c->zeta - zeta).norm();
-    zeta = c->zeta;
-    jacobian = c->jacobian;
-    t = t_new;
-    test = test_new;
-    floquet_test = floquet_test_new;
-    current_events = ev;
+  return true;
+}
+
+// Whether another step of size h may be tried: not when stopped, out of points, cancelled or below the minimum step.
+bool GeneratorTracer::may_step(double h) {
+  if (done_) return false;
+  if (static_cast<int>(result_.points.size()) >= setup_.max_points) {
+    stop(StopReason::point_budget, "point budget of " + std::to_string(setup_.max_points) + " spent");
+  } else if (cancelled()) {
+    stop(StopReason::cancelled, "cancelled");
+  } else if (h < options_.min_step_rad) {
+    std::ostringstream detail;
+    detail.precision(4);
+    detail << "step below " << options_.min_step_rad << " rad at E = " << result_.points.back().energy_J << " J";
+    stop(StopReason::min_step, detail.str());
   }
+  return !done_;
+}
+
+// Branch-jump guard: the tangent may not turn sharply, the period and the far turning point may not jump.
+bool GeneratorTracer::jumped(const Corrected& c, const Eigen::VectorXd& predicted, const Eigen::VectorXd& t_new) const {
+  const int n = n_;
+  const double turn_deg = std::acos(std::clamp(t_new.dot(branch_.tangent), -1.0, 1.0)) * kDegPerRad;
+  const double period_jump = std::abs(c.zeta(n) - predicted(n)) / branch_.zeta(n);
+  const double q_plus_change = (c.zeta.head(n) - branch_.zeta.head(n)).norm();
+  const double q_minus_change = (c.shot.q_end_rad - result_.points.back().q_minus_rad).norm();
+  return turn_deg > options_.max_turn_deg || period_jump > options_.max_period_jump ||
+         q_minus_change > 5.0 * q_plus_change + 1e-9;
+}
+
+// The first event crossed along the step to an orbit with event values `reached`, by linear interpolation of each.
+std::optional<Event> GeneratorTracer::first_event_crossed(const EventValues& reached) const {
+  std::optional<Event> crossed;
+  double first_fraction = kInf;
+  for (Event e : {Event::energy, Event::joint, Event::deflection}) {
+    const double g1 = value_of(e, reached), g0 = value_of(e, branch_.events);
+    if (g1 > 0.0) {
+      const double fraction = std::isfinite(g0) ? g0 / (g0 - g1) : 0.0;
+      if (fraction < first_fraction) first_fraction = fraction, crossed = e;
+    }
+  }
+  return crossed;
+}
+
+void GeneratorTracer::finish_at_event(Event event, double h, Candidate beyond) {
+  std::optional<Candidate> last = land_on_event(event, h, std::move(beyond));
+  if (cancelled()) {
+    stop(StopReason::cancelled, "cancelled");
+  } else if (last) {
+    stop_for(event, last->point, last->events);
+    accept(std::move(last->point));
+  } else {
+    stop_for(event, result_.points.back(), branch_.events);
+  }
+  done_ = true;
+}
+
+// Flags p when a branch-point test changed sign since the last point (a singular tangent system, or a multiplier
+// pair through +1 to or from the positive real axis); true when the generator stops there.
+bool GeneratorTracer::flag_branch_point(GeneratorPoint& p, double determinant_test, double floquet_test) {
+  p.branch_point = (determinant_test > 0.0) != (branch_.determinant_test > 0.0) ||
+                   (floquet_test > 0.0) != (branch_.floquet_test > 0.0);
+  if (!p.branch_point || !options_.stop_at_branch_point) return false;
+  std::ostringstream detail;
+  detail.precision(4);
+  detail << "branch point between E = " << result_.points.back().energy_J << " J and " << p.energy_J << " J";
+  stop(StopReason::branch_point, detail.str());
+  return true;
+}
+
+// Step control by the predictor's error e = |zeta - zeta_predicted| in the continuation variables: a predictor of
+// order p errs as h^(p+1) (p = 2 with the curvature, 1 before), so h (target / e)^(1/(p+1)) puts the next error near
+// the target. Points then lie densely where the curve bends and sparsely where it is straight, evenly along what the
+// plots show instead of crowding at low energy. A corrector that needed many iterations shrinks the step anyway.
+double GeneratorTracer::next_step(double h, const Corrected& c, const Eigen::VectorXd& predicted) const {
+  const double error = (c.zeta - predicted).norm();
+  const double order = curvature_.size() > 0 ? 3.0 : 2.0;
+  double factor = error > 0.0 ? std::pow(options_.predictor_error_target_rad / error, 1.0 / order) : kInf;
+  factor = std::clamp(factor, options_.min_step_factor, options_.max_step_factor);
+  if (c.shots > options_.target_newton_iterations + 2) factor = std::min(factor, options_.min_step_factor);
+  return h * factor;
+}
+
+// One continuation step of size h: a point accepted, or an event landed on; returns the next step size.
+double GeneratorTracer::step(double h) {
+  const Eigen::VectorXd predicted = predict(branch_.zeta, branch_.tangent, h);
+  const std::optional<Corrected> c = correct(predicted, branch_.tangent, branch_.jacobian);
+  if (!c) return 0.5 * h;
+  const Eigen::VectorXd t_new = tangent(c->jacobian, branch_.tangent);
+  if (jumped(*c, predicted, t_new)) return 0.5 * h;
+  Candidate candidate = make_candidate(*c);
+  if (const std::optional<Event> crossed = first_event_crossed(candidate.events)) {
+    finish_at_event(*crossed, h, std::move(candidate));
+    return h;
+  }
+  const double determinant_test = branch_test(c->jacobian, t_new);
+  const double floquet_test = floquet_branch_test(candidate.point.floquet);
+  const bool stops = flag_branch_point(candidate.point, determinant_test, floquet_test);
+  accept(std::move(candidate.point));
+  if (stops) return h;
+  const double next = next_step(h, *c, predicted);
+  curvature_ = (t_new - branch_.tangent) / (c->zeta - branch_.zeta).norm();
+  branch_ = {c->zeta, t_new, c->jacobian, determinant_test, floquet_test, candidate.events};
+  return next;
+}
+
+GeneratorResult GeneratorTracer::run() {
+  result_.index = setup_.mode.index;
+  if (!start()) return result_;
+  const auto cap = [&](double h) {
+    return std::min({h, options_.max_step_rad, options_.max_relative_step * branch_.zeta.head(n_).norm()});
+  };
+  for (double h = cap(options_.max_relative_step * branch_.zeta.head(n_).norm()); may_step(h);) h = cap(step(h));
   return result_;
 }
 

@@ -90,6 +90,82 @@ bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, con
   return loop.contact_active() != was_active || loop.phase() != phase_before;
 }
 
+CvodeOptions integrator_options(const IntegratorSettings& settings) {
+  CvodeOptions options;
+  options.method = CvodeMethod::bdf;
+  options.rtol = settings.relative_tolerance;
+  options.atol = settings.absolute_tolerance;
+  options.max_step = settings.max_step_s;
+  options.max_steps = 1000000;
+  // The Jacobian drifts slowly over a period of hundreds of steps: refreshing it every 200 steps (not 51) costs no
+  // extra Newton iterations on the David-like arm and a quarter of the AD passes.
+  options.jacobian_reuse_steps = 200;
+  return options;
+}
+
+// The frames of every sample time (into the result) and stream time (to on_frame), interpolated within CVODE's last
+// step (dense output).
+class FrameOutput {
+ public:
+  FrameOutput(const SimulationRequest& request, const SimulationCallbacks& callbacks, int size)
+      : callbacks_(callbacks),
+        streaming_(static_cast<bool>(callbacks.on_frame) && callbacks.frame_rate_Hz > 0.0),
+        sample_dt_(1.0 / request.sample_rate_Hz),
+        stream_dt_(streaming_ ? 1.0 / callbacks.frame_rate_Hz : 0.0),
+        sample_count_(static_cast<long>(std::floor(request.duration_s / sample_dt_ + 1e-9))),
+        stream_count_(streaming_ ? static_cast<long>(std::floor(request.duration_s / stream_dt_ + 1e-9)) : 0),
+        x_out_(size) {}
+
+  // A frame outside the grid: the first one, or the last one of a hard stop.
+  void emit(SimulationFrame frame, std::vector<SimulationFrame>& frames) {
+    if (frames.empty()) frames.reserve(static_cast<std::size_t>(sample_count_ + 2));
+    frames.push_back(std::move(frame));
+    if (streaming_) callbacks_.on_frame(frames.back());
+  }
+
+  void emit_until(double t, const Cvode& cvode, ClosedLoop& loop, std::vector<SimulationFrame>& frames) {
+    const double slack = 1e-12 * std::max(1.0, t);
+    while (true) {
+      const double t_sample = next_sample_ <= sample_count_ ? next_sample_ * sample_dt_ : kNever;
+      const double t_stream = next_stream_ <= stream_count_ ? next_stream_ * stream_dt_ : kNever;
+      const double t_out = std::min(t_sample, t_stream);
+      if (t_out > t + slack) return;
+      cvode.interpolate(std::min(t_out, t), 0, x_out_);
+      SimulationFrame f = loop.frame(t_out, x_out_);
+      if (t_out == t_stream) {
+        callbacks_.on_frame(f);
+        ++next_stream_;
+      }
+      if (t_out == t_sample) {
+        frames.push_back(std::move(f));
+        ++next_sample_;
+      }
+    }
+  }
+
+ private:
+  const SimulationCallbacks& callbacks_;
+  bool streaming_;
+  double sample_dt_, stream_dt_;
+  long sample_count_, stream_count_;
+  long next_sample_ = 1, next_stream_ = 1;
+  Eigen::VectorXd x_out_;
+};
+
+// Solver statistics, timing and the metrics of a finished run.
+void finish(const PreparedScenario& scenario, const SimulationRequest& request, const ClosedLoop& loop,
+            long steps, Clock::time_point start, SimulationResult& result) {
+  result.end_time_s = result.frames.back().t_s;
+  result.integration_time_s = seconds_since(start);  // the metrics below are not part of the integration
+  result.realtime_factor = result.integration_time_s > 0.0 ? result.end_time_s / result.integration_time_s : 0.0;
+  result.solver.steps = steps;
+  result.solver.rhs_evaluations = loop.rhs_evaluations();
+  result.solver.jacobian_evaluations = loop.jacobian_evaluations();
+  result.metrics = simulation_metrics(result.frames, result.palm_marks, request.metric_windows,
+                                      scenario.energy_target_J, scenario.orbit_vertices_rad,
+                                      scenario.plant.plate.has_value());
+}
+
 }  // namespace
 
 SimulationResult run_scenario(PreparedScenario& scenario, const SimulationRequest& request,
@@ -103,20 +179,10 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
                                           : Eigen::VectorXd(),
                   scenario.energy_target_J);
   const int size = loop.layout().size();
-
   SundialsContext context;
-  CvodeOptions options;
-  options.method = CvodeMethod::bdf;
-  options.rtol = request.integrator.relative_tolerance;
-  options.atol = request.integrator.absolute_tolerance;
-  options.max_step = request.integrator.max_step_s;
-  options.max_steps = 1000000;
-  // The Jacobian drifts slowly over a period of hundreds of steps: refreshing it every 200 steps (not 51) costs no
-  // extra Newton iterations on the David-like arm and a quarter of the AD passes.
-  options.jacobian_reuse_steps = 200;
   Cvode cvode(
       context.get(), size, [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef xdot) { loop.rhs(t, x, xdot); },
-      options,
+      integrator_options(request.integrator),
       [&](double t, Cvode::ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J) { loop.jacobian(t, x, J); });
   cvode.set_roots(static_cast<int>(loop.roots().size()),
                   [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef g) { loop.root_values(t, x, g); });
@@ -124,47 +190,17 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   loop.init_plate_flags(scenario.x0);
 
   const double duration = request.duration_s;
-  const double sample_dt = 1.0 / request.sample_rate_Hz;
-  const bool streaming = static_cast<bool>(callbacks.on_frame) && callbacks.frame_rate_Hz > 0.0;
-  const double stream_dt = streaming ? 1.0 / callbacks.frame_rate_Hz : 0.0;
-  const long sample_count = static_cast<long>(std::floor(duration / sample_dt + 1e-9));
-  const long stream_count = streaming ? static_cast<long>(std::floor(duration / stream_dt + 1e-9)) : 0;
-  result.frames.reserve(static_cast<std::size_t>(sample_count + 2));
-
-  const SimulationFrame first = loop.frame(0.0, scenario.x0);
-  result.frames.push_back(first);
-  if (streaming) callbacks.on_frame(first);
-  long next_sample = 1, next_stream = 1;
+  FrameOutput output(request, callbacks, size);
+  output.emit(loop.frame(0.0, scenario.x0), result.frames);
   double next_progress = 0.0;
   long steps_before_reset = 0;
   bool stop = false;
-  Eigen::VectorXd x_out(size);
-  // The frames of every output time up to t, interpolated within the last step (CVODE's dense output).
-  const auto emit_until = [&](double t) {
-    const double slack = 1e-12 * std::max(1.0, t);
-    while (true) {
-      const double t_sample = next_sample <= sample_count ? next_sample * sample_dt : kNever;
-      const double t_stream = next_stream <= stream_count ? next_stream * stream_dt : kNever;
-      const double t_out = std::min(t_sample, t_stream);
-      if (t_out > t + slack) return;
-      cvode.interpolate(std::min(t_out, t), 0, x_out);
-      SimulationFrame f = loop.frame(t_out, x_out);
-      if (t_out == t_stream) {
-        callbacks.on_frame(f);
-        ++next_stream;
-      }
-      if (t_out == t_sample) {
-        result.frames.push_back(std::move(f));
-        ++next_sample;
-      }
-    }
-  };
   cvode.set_stop_time(duration);
   while (!stop) {
     Cvode::Stop reached = Cvode::Stop::reached;
     try {
       reached = cvode.step_towards(duration);
-      emit_until(cvode.time());
+      output.emit_until(cvode.time(), cvode, loop, result.frames);
     } catch (const std::exception& e) {
       // CVODE's failures, and a law that cannot be evaluated on the way (a spring inverse out of reach).
       result.stop_reason = SimulationStopReason::integrator_failure;
@@ -182,8 +218,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       if (stop) {
         result.stop_reason = SimulationStopReason::deflection_bound;
         result.stop_message = result.events.back().message;
-        result.frames.push_back(loop.frame(t, x));
-        if (streaming) callbacks.on_frame(result.frames.back());
+        output.emit(loop.frame(t, x), result.frames);
         break;
       }
     }
@@ -198,15 +233,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       next_progress += 0.01 * duration;
     }
   }
-  result.end_time_s = result.frames.back().t_s;
-  result.integration_time_s = seconds_since(start);  // the metrics below are not part of the integration
-  result.realtime_factor = result.integration_time_s > 0.0 ? result.end_time_s / result.integration_time_s : 0.0;
-  result.solver.steps = steps_before_reset + cvode.steps();
-  result.solver.rhs_evaluations = loop.rhs_evaluations();
-  result.solver.jacobian_evaluations = loop.jacobian_evaluations();
-  result.metrics = simulation_metrics(result.frames, result.palm_marks, request.metric_windows,
-                                      scenario.energy_target_J, scenario.orbit_vertices_rad,
-                                      scenario.plant.plate.has_value());
+  finish(scenario, request, loop, steps_before_reset + cvode.steps(), start, result);
   return result;
 }
 

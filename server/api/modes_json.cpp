@@ -74,7 +74,8 @@ void csv_header(std::ostream& out, const json& joints, std::initializer_list<con
 
 ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
   jf::require_keys_within(body, "",
-                          {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg", "generators", "max_energy", "max_points"});
+                          {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg", "generators", "max_energy", "max_points",
+                           "stop_at_branch_point"});
   ModesRequest request;
   const EquilibriumFields fields = equilibrium_fields_from_json(body, robot);
   request.equilibrium.sigma_rad = fields.sigma_rad;
@@ -91,6 +92,11 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
     request.max_points = whole_number(body["max_points"], "max_points");
     if (request.max_points < 1 || request.max_points > kMaxModesPoints)
       throw InputError("max_points", "must be 1.." + std::to_string(kMaxModesPoints));
+  }
+  if (body.contains("stop_at_branch_point")) {
+    const json& stop = body["stop_at_branch_point"];
+    if (!stop.is_boolean()) throw InputError("stop_at_branch_point", "must be true or false");
+    request.continuation.stop_at_branch_point = stop.get<bool>();
   }
   return request;
 }
@@ -111,7 +117,9 @@ json canonical_modes_json(const ModesRequest& r, const std::string& model_id) {
           {"continuation",
            {{"seed_energy_J", c.seed_energy_J}, {"residual_tol_rad_s", c.residual_tol_rad_s},
             {"max_newton_iterations", c.max_newton_iterations}, {"target_newton_iterations", c.target_newton_iterations},
-            {"max_step_rad", c.max_step_rad}, {"max_relative_step", c.max_relative_step}, {"min_step_rad", c.min_step_rad},
+            {"predictor_error_target_rad", c.predictor_error_target_rad}, {"min_step_factor", c.min_step_factor},
+            {"max_step_factor", c.max_step_factor}, {"max_step_rad", c.max_step_rad},
+            {"max_relative_step", c.max_relative_step}, {"min_step_rad", c.min_step_rad},
             {"max_turn_deg", c.max_turn_deg}, {"max_period_jump", c.max_period_jump},
             {"stop_at_branch_point", c.stop_at_branch_point}, {"rtol", c.rtol}}}};
 }

@@ -14,7 +14,8 @@ inline constexpr double kMaxModesEnergyJ = 1000.0;
 inline constexpr int kMaxModesPoints = 500;
 
 // The request for robot ("model" may be present: the caller resolved it): preset | sigma_deg + q_eq_deg |
-// sigma_deg + theta_deg, generators ("all" or 1-based mode numbers, listed once each), max_energy [J], max_points.
+// sigma_deg + theta_deg, generators ("all" or 1-based mode numbers, listed once each), max_energy [J], max_points,
+// stop_at_branch_point (default false: branch points are flagged and continued through).
 // Strict: an unknown key, a wrong type, a non-finite number or a value out of range throws InputError naming the JSON
 // path. Generators come out sorted.
 ModesRequest modes_request_from_json(const nlohmann::json& body, const Robot& robot);

@@ -129,6 +129,7 @@ TEST(KerschenTwoDof, InPhaseGeneratorStopsAtItsBranchPoint) {
   ConstantMassSystem system = kerschen_two_dof();
   GeneratorSetup setup = setup_for(system, 1, 200.0, 200);
   setup.options.max_step_rad = 0.25;
+  setup.options.stop_at_branch_point = true;
   const GeneratorResult g = trace_generator(system, setup);
   EXPECT_EQ(g.stop_reason, StopReason::branch_point) << g.stop_detail;
   ASSERT_GE(g.points.size(), 2u);

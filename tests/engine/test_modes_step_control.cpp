@@ -1,0 +1,89 @@
+// Step control by the predictor's error and continuation through branch points on the David-like arm: every generator
+// of the study's presets and of a soft set-up (sigma 0, elbow at 60 deg) reaches its physical end (a joint limit, a
+// deflection bound or the energy limit) within 30 points, where a fixed growth of the step spent 40 points below 0.6 J.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "engine/modes/modes.hpp"
+#include "support/fixtures.hpp"
+
+namespace nnm {
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180.0;
+
+struct DavidSetup {
+  const char* name;
+  const char* preset;                    // or nullptr: sigma 0 and q_eq (-26, 9, 7.5, 60) deg
+};
+
+const Robot& david() {
+  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
+  return robot;
+}
+
+ModesRequest request_for(const DavidSetup& setup) {
+  ModesRequest request;
+  if (setup.preset) {
+    request.equilibrium.sigma_rad = david().preset(setup.preset).sigma_rad;
+    request.equilibrium.q_eq_rad = david().preset(setup.preset).q_eq_rad;
+  } else {
+    request.equilibrium.sigma_rad = Eigen::VectorXd::Zero(4);
+    request.equilibrium.q_eq_rad = Eigen::Vector4d(-26.0, 9.0, 7.5, 60.0) * kRad;
+  }
+  return request;
+}
+
+bool physical_stop(StopReason reason) {
+  return reason == StopReason::joint_limit || reason == StopReason::deflection_bound ||
+         reason == StopReason::energy_limit;
+}
+
+class DavidStepControl : public testing::TestWithParam<DavidSetup> {};
+
+TEST_P(DavidStepControl, EveryGeneratorReachesItsPhysicalEndWithin30Points) {
+  ModesRequest request = request_for(GetParam());
+  request.max_points = 30;
+  const ModesResult result = compute_modes(david(), request);
+  ASSERT_EQ(result.generators.size(), 4u);
+  for (const GeneratorResult& g : result.generators) {
+    SCOPED_TRACE("generator " + std::to_string(g.index) + ": " + g.stop_detail);
+    EXPECT_TRUE(physical_stop(g.stop_reason)) << stop_reason_name(g.stop_reason);
+    for (const GeneratorPoint& p : g.points) {
+      EXPECT_LT(p.residual_rad_s, 1e-9);
+      EXPECT_LT(p.energy_drift, 1e-8);
+    }
+    std::printf("[ %s ] generator %d: %zu points, %s, E max %.4g J\n", GetParam().name, g.index, g.points.size(),
+                stop_reason_name(g.stop_reason), g.points.back().energy_J);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(David, DavidStepControl,
+                         testing::Values(DavidSetup{"Candidate1", "candidate 1"}, DavidSetup{"Candidate2", "candidate 2"},
+                                         DavidSetup{"Sigma0Elbow60", nullptr}),
+                         [](const testing::TestParamInfo<DavidSetup>& info) { return std::string(info.param.name); });
+
+// Generator 2 of the soft set-up meets a branch point near 0.012 J: flagged and passed by default, the end on request.
+TEST(DavidBranchPoints, FlaggedAndContinuedThroughUnlessAskedToStop) {
+  ModesRequest request = request_for({"Sigma0Elbow60", nullptr});
+  request.generators = {2};
+  request.max_points = 30;
+  const GeneratorResult through = compute_modes(david(), request).generators.at(0);
+  EXPECT_TRUE(physical_stop(through.stop_reason)) << through.stop_detail;
+  std::size_t first_branch = through.points.size();
+  for (std::size_t i = 0; i < through.points.size() && first_branch == through.points.size(); ++i)
+    if (through.points[i].branch_point) first_branch = i;
+  ASSERT_LT(first_branch + 1, through.points.size()) << "a flagged branch point, and points beyond it";
+  EXPECT_GT(through.points.back().energy_J, 10.0 * through.points[first_branch].energy_J);
+
+  request.continuation.stop_at_branch_point = true;
+  const GeneratorResult stopped = compute_modes(david(), request).generators.at(0);
+  EXPECT_EQ(stopped.stop_reason, StopReason::branch_point) << stopped.stop_detail;
+  ASSERT_EQ(stopped.points.size(), first_branch + 1);
+  EXPECT_TRUE(stopped.points.back().branch_point);
+  EXPECT_EQ(stopped.points.back().energy_J, through.points[first_branch].energy_J);  // the same path up to there
+}
+
+}  // namespace
+}  // namespace nnm
