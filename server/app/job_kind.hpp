@@ -16,6 +16,7 @@ struct RequestLimits {
   int max_points = 200;                  // modes max_points per generator
   double max_duration_s = 120.0;         // simulation and comparison duration
   double max_frames = 2e6;               // duration times sample rate
+  int threads_per_job = 1;               // engine threads of one job: the cores shared by nnm serve --workers
 };
 
 struct JobKind {

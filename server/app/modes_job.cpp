@@ -35,7 +35,8 @@ JobKind modes_job_kind() {
   kind.name = "modes";
   kind.path = "/api/modes";
   kind.prepare = [](const nlohmann::json& body, const ModelEntry& model, const RequestLimits& limits) {
-    const ModesRequest request = api::modes_request_from_json(body, *model.robot);
+    ModesRequest request = api::modes_request_from_json(body, *model.robot);
+    request.threads = limits.threads_per_job;  // not part of the cache key: it changes the speed, not the result
     check_sigma(*model.robot, request.equilibrium.sigma_rad);
     check_energy(request.max_energy_J, "max_energy", limits);
     if (request.max_points > limits.max_points)

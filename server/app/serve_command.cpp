@@ -1,7 +1,9 @@
 #include "server/app/serve_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <thread>
 
 #include "engine/common/errors.hpp"
 #include "server/app/server.hpp"
@@ -20,7 +22,7 @@ const cli::CommandSpec kSpec{
         {"models", "DIR", "directory scanned for model files; id = file name without .json (default <repo>/meshes)"},
         {"web", "DIR", "the dashboard's files (default <repo>/web)"},
         {"io-threads", "N", "threads serving connections (default 2)"},
-        {"workers", "N", "threads computing jobs (default 2)"},
+        {"workers", "N", "jobs computed at once (default 2); they share the cores: a modes job gets cores / N threads"},
         {"queue", "N", "jobs that may wait for a worker; beyond, POST answers 429 (default 16)"},
         {"job-timeout", "S", "a job running longer is stopped and failed [s] (default 600)"},
         {"shutdown-grace", "S", "on SIGINT/SIGTERM, running jobs get this long to finish before they are interrupted [s] (default 5)"},
@@ -59,6 +61,8 @@ ServerConfig config_from(const cli::Options& options) {
   config.web_dir = options.optional_value("web").value_or((repo / "web").string());
   config.io_threads = count_option(options, "io-threads", 2, 1, 64);
   config.jobs.workers = count_option(options, "workers", 2, 1, 64);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  config.requests.threads_per_job = std::max(1, cores / config.jobs.workers);
   config.jobs.queue_capacity = static_cast<std::size_t>(count_option(options, "queue", 16, 0, 100000));
   config.jobs.time_limit = milliseconds(positive_option(options, "job-timeout", 600.0));
   config.shutdown_grace = milliseconds(options.has("shutdown-grace") ? options.number("shutdown-grace") : 5.0);
