@@ -86,10 +86,10 @@ class GeneratorTracer {
   double step(double h);
   bool jumped(const Corrected& c, const Eigen::VectorXd& predicted, const Eigen::VectorXd& t_new) const;
   std::optional<Event> first_event_crossed(const EventValues& reached) const;
-  void finish_at_event(Event event, double h, Candidate beyond);
+  bool finish_at_event(Event event, double h, Candidate beyond);
   bool flag_branch_point(GeneratorPoint& p, double determinant_test, double floquet_test);
   double next_step(double h, const Corrected& c, const Eigen::VectorXd& predicted) const;
-  // Lands on the first event crossed between the current point (step 0) and step h: returns the final candidate.
+  // Lands on the first event crossed between the current point (step 0) and step h: the final candidate, or nullopt.
   std::optional<Candidate> land_on_event(Event event, double h, Candidate beyond);
   static double value_of(Event event, const EventValues& v) {
     return event == Event::energy ? v.energy : event == Event::joint ? v.joint : v.deflection;
@@ -310,7 +310,9 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
       same_side = 0;
     }
   }
-  if (event == Event::energy) return inside;
+  // Not landed within the iterations (a long step, corrections failing near the event): the caller shortens the step.
+  if (event == Event::energy) return inside && g_lo > -tolerance ? inside : std::nullopt;
+  if (!(g_hi < tolerance)) return std::nullopt;
   return beyond;
 }
 
@@ -395,17 +397,18 @@ std::optional<Event> GeneratorTracer::first_event_crossed(const EventValues& rea
   return crossed;
 }
 
-void GeneratorTracer::finish_at_event(Event event, double h, Candidate beyond) {
+// Lands on the event and stops there; false when it did not land (the step is then retried shorter).
+bool GeneratorTracer::finish_at_event(Event event, double h, Candidate beyond) {
   std::optional<Candidate> last = land_on_event(event, h, std::move(beyond));
   if (cancelled()) {
     stop(StopReason::cancelled, "cancelled");
-  } else if (last) {
-    stop_for(event, last->point, last->events);
-    accept(std::move(last->point));
-  } else {
-    stop_for(event, result_.points.back(), branch_.events);
+    return true;
   }
+  if (!last) return false;
+  stop_for(event, last->point, last->events);
+  accept(std::move(last->point));
   done_ = true;
+  return true;
 }
 
 // Flags p when a branch-point test changed sign since the last point (a singular tangent system, or a multiplier
@@ -442,10 +445,8 @@ double GeneratorTracer::step(double h) {
   const Eigen::VectorXd t_new = tangent(c->jacobian, branch_.tangent);
   if (jumped(*c, predicted, t_new)) return 0.5 * h;
   Candidate candidate = make_candidate(*c);
-  if (const std::optional<Event> crossed = first_event_crossed(candidate.events)) {
-    finish_at_event(*crossed, h, std::move(candidate));
-    return h;
-  }
+  if (const std::optional<Event> crossed = first_event_crossed(candidate.events))
+    return finish_at_event(*crossed, h, std::move(candidate)) ? h : 0.5 * h;
   const double determinant_test = branch_test(c->jacobian, t_new);
   const double floquet_test = floquet_branch_test(candidate.point.floquet);
   const bool stops = flag_branch_point(candidate.point, determinant_test, floquet_test);
