@@ -36,7 +36,8 @@ JobKind modes_job_kind() {
   kind.name = "modes";
   kind.path = "/api/modes";
   kind.prepare = [](const nlohmann::json& body, const ModelEntry& model, const RequestLimits& limits) {
-    const ModesRequest request = api::modes_request_from_json(body, *model.robot);
+    ModesRequest request = api::modes_request_from_json(body, *model.robot);
+    request.threads = limits.threads_per_job;  // not part of the cache key: it changes the speed, not the result
     const EquilibriumRequest& eq = request.equilibrium;  // sigma and the equilibrium: 422 now, not a failed job later
     checked_equilibrium(*model.robot, eq.sigma_rad, eq.q_eq_rad.value_or(Eigen::VectorXd()),
                         eq.theta_rad.value_or(Eigen::VectorXd()));
