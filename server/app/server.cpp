@@ -2,6 +2,7 @@
 
 #include <boost/asio/signal_set.hpp>
 #include <future>
+#include <iostream>
 
 #include "server/http/static_files.hpp"
 
@@ -11,7 +12,8 @@ Server::Server(ServerConfig config) : config_(std::move(config)) {
   store_ = std::make_unique<store::JobStore>(config_.data_dir);
   models_ = ModelRegistry::scan(config_.models_dir, problems_);
   meshes_ = std::make_unique<assets::MeshCache>(config_.data_dir / "glb");
-  hub_ = std::make_shared<ws::Hub>([this](std::int64_t job) { return jobs_->replay(job); });
+  blocking_ = std::make_unique<jobs::WorkerPool>(config_.blocking_threads);
+  hub_ = std::make_shared<ws::Hub>([this](std::int64_t job) { return jobs_->replay(job); }, *blocking_);
   pacer_ = std::make_unique<jobs::Pacer>([hub = hub_](const jobs::StreamEvent& event) { hub->publish(event); });
   jobs_ = std::make_unique<jobs::JobService>(*store_, *pacer_, config_.jobs);
 
@@ -49,12 +51,24 @@ void Server::run_until_signal() {
   });
   listener_->run();
   std::vector<std::thread> threads;
-  for (int i = 0; i < (config_.io_threads < 1 ? 1 : config_.io_threads); ++i) threads.emplace_back([this] { io_.run(); });
+  for (int i = 0; i < (config_.io_threads < 1 ? 1 : config_.io_threads); ++i) threads.emplace_back([this] { serve_io(); });
   stop.get_future().wait();
   listener_->stop();
   jobs_->shutdown(config_.shutdown_grace);
   io_.stop();
   for (std::thread& thread : threads) thread.join();
+  blocking_->shutdown();
+}
+
+void Server::serve_io() {
+  while (true) {
+    try {
+      io_.run();
+      return;
+    } catch (const std::exception& e) {
+      std::cerr << "nnm serve: error: a connection's handler failed: " << e.what() << std::endl;
+    }
+  }
 }
 
 }  // namespace nnm::app

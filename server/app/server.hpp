@@ -1,5 +1,6 @@
 #pragma once
-// `nnm serve` assembled: store, models, mesh cache, job service, pacer, WebSocket hub, HTTP listener, I/O threads.
+// `nnm serve` assembled: store, models, mesh cache, job service, pacer, WebSocket hub, HTTP listener, I/O threads and
+// the blocking pool for what the I/O threads must not wait for.
 #include <boost/asio/io_context.hpp>
 #include <chrono>
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include "server/app/api_routes.hpp"
 #include "server/http/listener.hpp"
+#include "server/jobs/worker_pool.hpp"
 #include "server/ws/session.hpp"
 
 namespace nnm::app {
@@ -22,6 +24,7 @@ struct ServerConfig {
   std::filesystem::path web_dir;                       // the dashboard's files
   int io_threads = 2;
   std::chrono::milliseconds shutdown_grace{5000};      // running jobs get this long to finish on SIGINT / SIGTERM
+  int blocking_threads = 4;                            // store reads and writes, mesh conversion, CSV: off the I/O threads
   jobs::JobServiceConfig jobs;
   http::HttpLimits http;
   ws::SessionLimits ws;
@@ -42,6 +45,9 @@ class Server {
   void run_until_signal();
 
  private:
+  // One I/O thread: an exception out of a handler is a bug; it is logged and the thread goes on serving.
+  void serve_io();
+
   ServerConfig config_;
   std::vector<std::string> problems_;
   std::unique_ptr<store::JobStore> store_;
@@ -51,6 +57,7 @@ class Server {
   boost::asio::io_context io_;
   std::unique_ptr<jobs::Pacer> pacer_;     // after io_: stops before the sessions' executors go
   std::unique_ptr<jobs::JobService> jobs_;
+  std::unique_ptr<jobs::WorkerPool> blocking_;  // after jobs_ and io_: its tasks use them, so it stops first
   std::shared_ptr<http::Listener> listener_;
   unsigned short port_ = 0;
 };

@@ -36,4 +36,6 @@ nlohmann::json end_message(const JobView& job, const nlohmann::json& metrics) {
           {"result", job.state == JobState::done ? nlohmann::json(result_url(job.id)) : nlohmann::json(nullptr)}};
 }
 
+nlohmann::json error_message(const api::ApiError& error) { return {{"type", "error"}, {"error", api::error_json(error)}}; }
+
 }  // namespace nnm::jobs

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "server/api/errors_json.hpp"
 #include "server/jobs/job_state.hpp"
 
 namespace nnm::jobs {
@@ -28,6 +29,8 @@ nlohmann::json progress_message(std::int64_t job, double progress, const std::st
 nlohmann::json point_message(std::int64_t job, int generator, const nlohmann::json& point);
 // {"type": "end", ...}; metrics null when the job has none.
 nlohmann::json end_message(const JobView& job, const nlohmann::json& metrics);
+// {"type": "error", "error": {...}}: a WebSocket client's message refused.
+nlohmann::json error_message(const api::ApiError& error);
 // "/api/results/{id}".
 std::string result_url(std::int64_t job);
 

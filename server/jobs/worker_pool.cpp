@@ -1,5 +1,8 @@
 #include "server/jobs/worker_pool.hpp"
 
+#include <exception>
+#include <iostream>
+
 namespace nnm::jobs {
 
 WorkerPool::WorkerPool(int workers) {
@@ -47,9 +50,20 @@ void WorkerPool::work() {
     queue_.pop_front();
     ++running_;
     lock.unlock();
-    task();
+    run(std::move(task));
     lock.lock();
     --running_;
+  }
+}
+
+void WorkerPool::run(std::function<void()> task) {
+  // The boundary of every task: an exception here is a bug, logged, and the thread goes on serving.
+  try {
+    task();
+  } catch (const std::exception& e) {
+    std::cerr << "nnm: error: a background task failed: " << e.what() << std::endl;
+  } catch (...) {
+    std::cerr << "nnm: error: a background task failed (not a std::exception)" << std::endl;
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// A fixed set of worker threads for engine work, fed from a FIFO queue; the I/O threads never compute. The queue's bound
-// is the job service's (it counts jobs, not tasks).
+// A fixed set of worker threads fed from a FIFO queue: engine work (the queue's bound is the job service's: it counts
+// jobs, not tasks) and, in a pool of its own, the store reads and conversions the I/O threads must not wait for.
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -29,6 +29,8 @@ class WorkerPool {
 
  private:
   void work();
+  // Runs the task and destroys it (and what it holds) before the pool's lock is taken again.
+  static void run(std::function<void()> task);
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<std::function<void()>> queue_;

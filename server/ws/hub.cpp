@@ -1,45 +1,69 @@
 #include "server/ws/hub.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <iostream>
 
-#include "server/ws/session.hpp"
+#include "server/jobs/job_messages.hpp"
 
 namespace nnm::ws {
+namespace {
 
-Hub::Hub(Lookup lookup, std::size_t finished_streams_kept)
-    : lookup_(std::move(lookup)), finished_streams_kept_(finished_streams_kept) {}
+std::shared_ptr<const std::string> error_text(const api::ApiError& error) {
+  return std::make_shared<const std::string>(jobs::error_message(error).dump());
+}
 
-void Hub::send_frame_if_due(Subscriber& subscriber, std::int64_t job, double t_s, const std::shared_ptr<const std::string>& frame) {
+}  // namespace
+
+Hub::Hub(Lookup lookup, jobs::WorkerPool& blocking, std::size_t finished_streams_kept)
+    : lookup_(std::move(lookup)), blocking_(blocking), finished_streams_kept_(finished_streams_kept) {}
+
+bool Hub::frame_due(Subscription& subscription, double t_s) {
   // A frame within a microsecond of its slot counts as on time (rounding of t).
-  if (t_s + 1e-6 < subscriber.next_frame_t_s) return;
-  const double next = subscriber.next_frame_t_s + subscriber.frame_interval_s;
-  subscriber.next_frame_t_s = next < t_s ? t_s + subscriber.frame_interval_s : next;
-  if (auto session = subscriber.session.lock()) session->send_frame(job, frame);
+  if (t_s + 1e-6 < subscription.next_frame_t_s) return false;
+  subscription.next_frame_t_s = t_s + subscription.frame_interval_s;
+  return true;
+}
+
+void Hub::send(HubClient& client, std::int64_t job, const std::vector<Outgoing>& messages) {
+  for (const Outgoing& outgoing : messages) {
+    if (outgoing.frame) {
+      client.send_frame(job, outgoing.message);
+    } else {
+      client.send_text(outgoing.message);
+    }
+  }
 }
 
 void Hub::publish(const jobs::StreamEvent& event) {
   using Kind = jobs::StreamEvent::Kind;
-  std::lock_guard lock(mutex_);
-  Stream& stream = streams_[event.job];
-  switch (event.kind) {
-    case Kind::state: stream.state = event.payload; break;
-    case Kind::progress: stream.state = event.replay_state; break;
-    case Kind::point: stream.points.push_back(event.payload); break;
-    case Kind::frame: stream.last_frame = event.payload; break;
-    case Kind::end: stream.end = event.payload; break;
-  }
-  for (Subscriber& subscriber : stream.subscribers) {
-    if (event.kind == Kind::frame) {
-      send_frame_if_due(subscriber, event.job, event.t_s, event.payload);
-    } else if (auto session = subscriber.session.lock()) {
-      session->send_text(event.payload);
+  // Declared before the locks: a client whose last owner this is is destroyed (and leaves) after they are released.
+  std::vector<std::shared_ptr<HubClient>> recipients;
+  std::lock_guard delivery(delivery_mutex_);
+  {
+    std::lock_guard lock(mutex_);
+    Stream& stream = streams_[event.job];
+    switch (event.kind) {
+      case Kind::state: stream.state = event.payload; break;
+      case Kind::progress: stream.state = event.replay_state; break;
+      case Kind::point: stream.points.push_back(event.payload); break;
+      case Kind::frame:
+        stream.last_frame = event.payload;
+        stream.last_frame_t_s = event.t_s;
+        break;
+      case Kind::end: stream.end = event.payload; break;
+    }
+    for (Subscription& subscription : stream.subscriptions)
+      if (event.kind != Kind::frame || frame_due(subscription, event.t_s))
+        if (std::shared_ptr<HubClient> client = subscription.client.lock()) recipients.push_back(std::move(client));
+    if (event.kind == Kind::end) {
+      stream.subscriptions.clear();
+      finished_.push_back(event.job);
+      forget_old_streams_locked();
     }
   }
-  if (event.kind == Kind::end) {
-    stream.subscribers.clear();
-    finished_.push_back(event.job);
-    forget_old_streams_locked();
-  }
+  const std::vector<Outgoing> message{{event.payload, event.kind == Kind::frame}};
+  for (const std::shared_ptr<HubClient>& client : recipients) send(*client, event.job, message);
 }
 
 void Hub::forget_old_streams_locked() {
@@ -49,61 +73,92 @@ void Hub::forget_old_streams_locked() {
   }
 }
 
-bool Hub::subscribe(const std::shared_ptr<Session>& session, std::int64_t job, double rate_hz) {
-  std::lock_guard lock(mutex_);
-  auto found = streams_.find(job);
-  if (found == streams_.end()) {
-    // Nothing streamed here yet (or long ago): the job's stored state decides.
-    const jobs::JobReplay replay = lookup_(job);
-    if (!replay.found) return false;
-    for (const auto& message : replay.messages) session->send_text(message);
-    if (replay.final) return true;
-    found = streams_.emplace(job, Stream{}).first;
-    found->second.state = replay.messages.front();
-  } else {
-    Stream& stream = found->second;
-    if (stream.state) session->send_text(stream.state);
-    for (const auto& point : stream.points) session->send_text(point);
-    if (stream.last_frame) session->send_frame(job, stream.last_frame);
-    if (stream.end) {
-      session->send_text(stream.end);
-      return true;
-    }
+void Hub::replay_and_subscribe_locked(Stream& stream, const std::shared_ptr<HubClient>& client, double rate_hz,
+                                      std::vector<Outgoing>& replay) {
+  if (stream.state) replay.push_back({stream.state, false});
+  for (const auto& point : stream.points) replay.push_back({point, false});
+  if (stream.last_frame) replay.push_back({stream.last_frame, true});
+  if (stream.end) {
+    replay.push_back({stream.end, false});
+    return;
   }
-  std::vector<Subscriber>& subscribers = found->second.subscribers;
-  subscribers.erase(std::remove_if(subscribers.begin(), subscribers.end(), [&](const Subscriber& s) { return s.key == session.get(); }),
-                    subscribers.end());
-  subscribers.push_back({session.get(), session, 1.0 / rate_hz});
+  std::vector<Subscription>& subscriptions = stream.subscriptions;
+  std::erase_if(subscriptions, [&](const Subscription& s) { return s.key == client.get(); });
+  Subscription& subscription = subscriptions.emplace_back(Subscription{client.get(), client, 1.0 / rate_hz});
+  // The replayed frame counts: the next one streamed is at least the interval after it.
+  if (stream.last_frame) subscription.next_frame_t_s = stream.last_frame_t_s + subscription.frame_interval_s;
+}
+
+void Hub::subscribe(const std::shared_ptr<HubClient>& client, std::int64_t job, double rate_hz) {
+  if (subscribe_to_stream(client, job, rate_hz)) return;
+  // Nothing streamed here yet (or long ago): the job's stored state decides.
+  const bool queued = blocking_.submit([this, client, job, rate_hz] { subscribe_from_store(client, job, rate_hz); });
+  if (!queued) client->send_text(error_text({503, "shutting_down", "the server is shutting down", ""}));
+}
+
+bool Hub::subscribe_to_stream(const std::shared_ptr<HubClient>& client, std::int64_t job, double rate_hz) {
+  std::vector<Outgoing> replay;
+  std::lock_guard delivery(delivery_mutex_);
+  {
+    std::lock_guard lock(mutex_);
+    const auto found = streams_.find(job);
+    if (found == streams_.end()) return false;
+    replay_and_subscribe_locked(found->second, client, rate_hz, replay);
+  }
+  send(*client, job, replay);
   return true;
 }
 
-void Hub::unsubscribe(const Session* session, std::int64_t job) {
+void Hub::subscribe_from_store(const std::shared_ptr<HubClient>& client, std::int64_t job, double rate_hz) {
+  jobs::JobReplay stored;
+  try {
+    stored = lookup_(job);
+  } catch (const std::exception& e) {
+    std::cerr << "nnm serve: error: subscribing to job " << job << ": " << e.what() << std::endl;
+    return client->send_text(error_text({500, "internal", e.what(), ""}));
+  }
+  if (!stored.found) return client->send_text(error_text({404, "not_found", "job " + std::to_string(job) + " not found", "job"}));
+  std::vector<Outgoing> replay;
+  std::lock_guard delivery(delivery_mutex_);
+  {
+    std::lock_guard lock(mutex_);
+    // The job may have published while the store was read: then its stream is the fresher account.
+    auto found = streams_.find(job);
+    if (found == streams_.end() && !stored.final) {
+      found = streams_.emplace(job, Stream{}).first;
+      found->second.state = stored.messages.front();
+    }
+    if (found != streams_.end()) {
+      replay_and_subscribe_locked(found->second, client, rate_hz, replay);
+    } else {
+      for (const auto& message : stored.messages) replay.push_back({message, false});
+    }
+  }
+  send(*client, job, replay);
+}
+
+void Hub::unsubscribe(const HubClient* client, std::int64_t job) {
   std::lock_guard lock(mutex_);
   const auto found = streams_.find(job);
   if (found == streams_.end()) return;
-  std::vector<Subscriber>& subscribers = found->second.subscribers;
-  subscribers.erase(std::remove_if(subscribers.begin(), subscribers.end(), [&](const Subscriber& s) { return s.key == session; }),
-                    subscribers.end());
+  std::erase_if(found->second.subscriptions, [&](const Subscription& s) { return s.key == client; });
 }
 
-void Hub::join(const Session*) {
+void Hub::join() {
   std::lock_guard lock(mutex_);
   ++sessions_;
 }
 
-void Hub::leave(const Session* session) {
+void Hub::leave(const HubClient* client) {
   std::lock_guard lock(mutex_);
   --sessions_;
-  for (auto& [job, stream] : streams_)
-    stream.subscribers.erase(std::remove_if(stream.subscribers.begin(), stream.subscribers.end(),
-                                            [&](const Subscriber& s) { return s.key == session; }),
-                             stream.subscribers.end());
+  for (auto& [job, stream] : streams_) std::erase_if(stream.subscriptions, [&](const Subscription& s) { return s.key == client; });
 }
 
 HubStats Hub::stats() {
   std::lock_guard lock(mutex_);
   HubStats stats{sessions_, 0, slow_disconnects_.load()};
-  for (const auto& [job, stream] : streams_) stats.subscriptions += stream.subscribers.size();
+  for (const auto& [job, stream] : streams_) stats.subscriptions += stream.subscriptions.size();
   return stats;
 }
 

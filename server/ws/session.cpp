@@ -6,6 +6,8 @@
 #include <boost/beast/websocket/error.hpp>
 #include <cmath>
 
+#include "server/jobs/job_messages.hpp"
+
 namespace nnm::ws {
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
@@ -21,7 +23,7 @@ Session::Session(boost::asio::ip::tcp::socket socket, std::shared_ptr<Hub> hub, 
       stall_timer_(ws_.get_executor()) {
   boost::system::error_code ignored;
   beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(limits_.socket_send_buffer_bytes), ignored);
-  hub_->join(this);
+  hub_->join();
 }
 
 Session::~Session() { hub_->leave(this); }
@@ -62,9 +64,7 @@ void Session::on_read(beast::error_code error, std::size_t) {
 }
 
 void Session::send_error(const std::string& code, const std::string& message, const std::string& field) {
-  const api::ApiError error{400, code, message, field};
-  const nlohmann::json body = {{"type", "error"}, {"error", api::error_json(error)}};
-  outbox_.push_text(std::make_shared<const std::string>(body.dump()));
+  outbox_.push_text(std::make_shared<const std::string>(jobs::error_message({400, code, message, field}).dump()));
   write_next();
 }
 
@@ -93,7 +93,7 @@ void Session::handle_text(const std::string& text) {
     rate_hz = rate->get<double>();
     if (rate_hz < 1.0 || rate_hz > kMaxRateHz) return send_error("out_of_range", "rate_hz: 1 .. 1000", "rate_hz");
   }
-  if (!hub_->subscribe(shared_from_this(), job_id, rate_hz)) send_error("not_found", "job " + std::to_string(job_id) + " not found", "job");
+  hub_->subscribe(shared_from_this(), job_id, rate_hz);
 }
 
 void Session::send_text(std::shared_ptr<const std::string> message) {

@@ -26,15 +26,15 @@ struct SessionLimits {
   int socket_send_buffer_bytes = 32 * 1024;    // what a stalled client can absorb before the outbox notices
 };
 
-class Session : public std::enable_shared_from_this<Session> {
+class Session : public HubClient, public std::enable_shared_from_this<Session> {
  public:
   Session(boost::asio::ip::tcp::socket socket, std::shared_ptr<Hub> hub, SessionLimits limits);
-  ~Session();
+  ~Session() override;
   // Completes the upgrade handshake and starts reading.
   void run(http::Request upgrade_request);
   // Thread-safe; queued on the session's strand.
-  void send_text(std::shared_ptr<const std::string> message);
-  void send_frame(std::int64_t job, std::shared_ptr<const std::string> frame);
+  void send_text(std::shared_ptr<const std::string> message) override;
+  void send_frame(std::int64_t job, std::shared_ptr<const std::string> frame) override;
 
  private:
   void on_accept(boost::beast::error_code error);
