@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "engine/common/errors.hpp"
+#include "server/assets/glb_export.hpp"
 
 namespace nnm::app {
 namespace {
@@ -60,7 +61,12 @@ Response mesh(const ApiContext& context, const PathParams& params) {
   const auto found = entry.meshes.find(file.substr(0, file.size() - kExtension.size()));
   if (found == entry.meshes.end()) throw not_found("mesh");
   bool was_cached = false;
-  std::shared_ptr<const std::string> glb = context.meshes->glb(found->second, &was_cached);
+  std::shared_ptr<const std::string> glb;
+  try {
+    glb = context.meshes->glb(found->second, &was_cached);
+  } catch (const assets::UnreadableMesh& e) {
+    throw api::ApiException({422, "unreadable_mesh", e.what(), ""});
+  }
   Response response = http::body_response(Status::ok, *glb, "model/gltf-binary");
   response.set("X-Nnm-Cache", was_cached ? "hit" : "miss");
   response.set(boost::beast::http::field::cache_control, "max-age=3600");
@@ -141,20 +147,25 @@ void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> cont
   auto keep = [context](auto handler) {
     return [context, handler](const Request& request, const PathParams& params) { return handler(*context, request, params); };
   };
+  // Work::blocking: the store (SQLite), mesh conversion (assimp) or CSV rendering; never on an I/O thread.
+  using http::Work;
   router.add(verb::get, "/api/health", keep([](const ApiContext& x, const Request&, const PathParams&) { return health(x); }));
   router.add(verb::get, "/api/models", keep([](const ApiContext& x, const Request&, const PathParams&) { return models(x); }));
   router.add(verb::get, "/api/models/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) {
                return http::json_response(Status::ok, model(x, p[0]).json);
              }));
   router.add(verb::get, "/api/models/{}/meshes/{*}",
-             keep([](const ApiContext& x, const Request&, const PathParams& p) { return mesh(x, p); }));
+             keep([](const ApiContext& x, const Request&, const PathParams& p) { return mesh(x, p); }), Work::blocking);
   for (std::size_t i = 0; i < context->kinds.size(); ++i)
     router.add(verb::post, context->kinds[i].path, keep([i](const ApiContext& x, const Request& request, const PathParams&) {
                  return submit(x, x.kinds[i], request);
-               }));
-  router.add(verb::get, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return job_status(x, p[0]); }));
-  router.add(verb::delete_, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return cancel(x, p[0]); }));
-  router.add(verb::get, "/api/results/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return result(x, p[0]); }));
+               }), Work::blocking);
+  router.add(verb::get, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return job_status(x, p[0]); }),
+             Work::blocking);
+  router.add(verb::delete_, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return cancel(x, p[0]); }),
+             Work::blocking);
+  router.add(verb::get, "/api/results/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return result(x, p[0]); }),
+             Work::blocking);
 }
 
 }  // namespace nnm::app

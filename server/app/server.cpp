@@ -28,6 +28,7 @@ Server::Server(ServerConfig config) : config_(std::move(config)) {
   add_api_routes(service->router, context);
   service->router.set_fallback(http::static_files_handler(config_.web_dir));
   service->limits = config_.http;
+  service->offload = [pool = blocking_.get()](std::function<void()> task) { return pool->submit(std::move(task)); };
   service->upgrade = [hub = hub_, limits = config_.ws](boost::asio::ip::tcp::socket socket, http::Request request) {
     std::make_shared<ws::Session>(std::move(socket), hub, limits)->run(std::move(request));
   };

@@ -14,7 +14,7 @@ std::string mesh_file_to_glb(const std::filesystem::path& mesh_path) {
                          aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(mesh_path.string(), flags);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
-    throw std::runtime_error("cannot read mesh '" + mesh_path.string() + "': " + importer.GetErrorString());
+    throw UnreadableMesh("cannot read mesh '" + mesh_path.string() + "': " + importer.GetErrorString());
   Assimp::Exporter exporter;
   const aiExportDataBlob* blob = exporter.ExportToBlob(scene, "glb2");
   if (!blob) throw std::runtime_error("cannot export '" + mesh_path.string() + "' as glTF: " + exporter.GetErrorString());

@@ -13,7 +13,8 @@ class MeshCache {
  public:
   // disk_dir: where converted files are kept across restarts (created when missing).
   explicit MeshCache(std::filesystem::path disk_dir);
-  // The .glb of a mesh file (an existing, already validated path); throws std::runtime_error when it cannot convert.
+  // The .glb of a mesh file (an existing, already validated path); throws UnreadableMesh (glb_export.hpp) when assimp
+  // cannot read it, std::runtime_error when it cannot convert otherwise.
   // `was_cached` tells whether this call converted nothing.
   std::shared_ptr<const std::string> glb(const std::filesystem::path& mesh_path, bool* was_cached = nullptr);
 

@@ -1,6 +1,7 @@
 #include "server/http/http_session.hpp"
 
 #include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/beast/http/read.hpp>
 #include <boost/beast/http/write.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
@@ -48,9 +49,26 @@ void HttpSession::on_read(beast::error_code error, std::size_t) {
     stream_.expires_never();
     return service_->upgrade(stream_.release_socket(), parser_->release());
   }
-  Request request = parser_->release();
-  Response response = service_->router.handle(request);
-  response.keep_alive(request.keep_alive());
+  answer(parser_->release());
+}
+
+void HttpSession::answer(Request request) {
+  if (!service_->offload || service_->router.work(request) == Work::quick) {
+    Response response = service_->router.handle(request);
+    return respond(request.keep_alive(), std::move(response));
+  }
+  auto shared = std::make_shared<const Request>(std::move(request));
+  const bool queued = service_->offload([self = shared_from_this(), shared] {
+    auto response = std::make_shared<Response>(self->service_->router.handle(*shared));
+    boost::asio::post(self->stream_.get_executor(), [self, shared, response] { self->respond(shared->keep_alive(), std::move(*response)); });
+  });
+  if (!queued) respond(false, error_response({503, "shutting_down", "the server is shutting down", ""}));
+}
+
+void HttpSession::respond(bool keep_alive, Response response) {
+  response.keep_alive(keep_alive);
+  // The write's own time limit: a request that waited for the pool has used up some of the read's.
+  stream_.expires_after(service_->limits.request_timeout);
   write(std::move(response));
 }
 

@@ -24,10 +24,14 @@ struct HttpLimits {
 // Takes over a connection whose request asks for a WebSocket upgrade at HttpService::websocket_path.
 using UpgradeHandler = std::function<void(boost::asio::ip::tcp::socket socket, Request request)>;
 
+// Runs a task on another thread (the blocking pool); false when it cannot (shutting down).
+using Offload = std::function<bool(std::function<void()> task)>;
+
 // What every connection shares.
 struct HttpService {
   Router router;
   HttpLimits limits;
+  Offload offload;  // for Work::blocking routes; without it they run on the I/O thread
   std::string websocket_path = "/ws";
   UpgradeHandler upgrade;
 };
@@ -40,6 +44,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
  private:
   void read_request();
   void on_read(boost::beast::error_code error, std::size_t bytes);
+  // Routes the request: at once, or on the blocking pool with the answer posted back to this connection's strand.
+  void answer(Request request);
+  void respond(bool keep_alive, Response response);
   void write(Response response);
   void on_write(bool close, boost::beast::error_code error, std::size_t bytes);
   // After a 413 the client may still be sending: read and discard so it sees the answer, then close.

@@ -24,8 +24,17 @@ api::ApiError not_found(const std::string& what) { return {404, "not_found", wha
 
 }  // namespace
 
-void Router::add(boost::beast::http::verb method, const std::string& pattern, Handler handler) {
-  routes_.push_back({method, split_pattern(pattern), std::move(handler)});
+void Router::add(boost::beast::http::verb method, const std::string& pattern, Handler handler, Work work) {
+  routes_.push_back({method, split_pattern(pattern), std::move(handler), work});
+}
+
+Work Router::work(const Request& request) const {
+  const auto segments = decode_path_segments(std::string(request.target()));
+  if (!segments) return Work::quick;
+  PathParams params;
+  for (const Route& route : routes_)
+    if (route.method == request.method() && match(route.pattern, *segments, params)) return route.work;
+  return Work::quick;
 }
 
 bool Router::match(const std::vector<std::string>& pattern, const std::vector<std::string>& segments, PathParams& params) {

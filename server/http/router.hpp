@@ -1,5 +1,6 @@
 #pragma once
-// Method + path-pattern routing of REST requests; handlers answer synchronously (engine work goes to server/jobs).
+// Method + path-pattern routing of REST requests; handlers answer synchronously (engine work goes to server/jobs; store
+// work to the blocking pool, see Work).
 #include <functional>
 #include <string>
 #include <vector>
@@ -12,10 +13,16 @@ namespace nnm::http {
 using PathParams = std::vector<std::string>;
 using Handler = std::function<Response(const Request& request, const PathParams& params)>;
 
+// Where a route's handler may run: on the connection's I/O thread (memory only), or, when it reads or writes the
+// store or converts, on a thread of the blocking pool (HttpService::offload).
+enum class Work { quick, blocking };
+
 class Router {
  public:
   // Pattern: "/api/jobs/{}" ("{}" = one segment), "/api/models/{}/meshes/{*}" ("{*}" = one or more trailing segments).
-  void add(boost::beast::http::verb method, const std::string& pattern, Handler handler);
+  void add(boost::beast::http::verb method, const std::string& pattern, Handler handler, Work work = Work::quick);
+  // The Work of the route the request goes to (quick for an unrouted request: its answer is an error or a file).
+  Work work(const Request& request) const;
   // Answers GET requests no route matched (static files); without one they are 404.
   void set_fallback(Handler handler) { fallback_ = std::move(handler); }
   // The answer: the handler's, or 404 / 405 / the ApiException's error / 422 for an InputError / 500 for other exceptions.
@@ -26,6 +33,7 @@ class Router {
     boost::beast::http::verb method;
     std::vector<std::string> pattern;
     Handler handler;
+    Work work;
   };
   static bool match(const std::vector<std::string>& pattern, const std::vector<std::string>& segments, PathParams& params);
   std::vector<Route> routes_;

@@ -1,5 +1,7 @@
 #include "server/jobs/job_service.hpp"
 
+#include <iostream>
+
 #include "engine/common/errors.hpp"
 #include "server/api/errors_json.hpp"
 #include "server/store/content_hash.hpp"
@@ -115,29 +117,46 @@ void JobService::publish_locked(const LiveJob& job, StreamEvent::Kind kind, cons
   pacer_.schedule_now({kind, job.id, shared_text(message), nullptr, 0.0});
 }
 
+std::optional<Submission> JobService::refuse_or_join(const std::string& request_key) {
+  std::lock_guard lock(mutex_);
+  if (stopping_) return Submission{Submission::Outcome::stopping, 0, JobState::queued, nullptr};
+  if (const auto found = live_by_request_.find(request_key); found != live_by_request_.end())
+    return Submission{Submission::Outcome::existing, found->second, live_.at(found->second)->state, nullptr};
+  return std::nullopt;
+}
+
+bool JobService::queue_full_locked() const {
+  // Room: an idle worker, or a free place among the queue_capacity that may wait.
+  std::size_t waiting = 0;
+  for (const auto& [id, live] : live_) waiting += live->state == JobState::queued;
+  return waiting + running_ >= static_cast<std::size_t>(pool_.workers()) + config_.queue_capacity;
+}
+
 Submission JobService::submit(JobSpec spec) {
   const std::string request_key = spec.kind + "\n" + spec.canonical_json;
   const std::string hash = store::content_hash(request_key);
-  std::lock_guard lock(mutex_);
-  if (stopping_) return {Submission::Outcome::stopping, 0, JobState::queued, nullptr};
-  if (const auto found = live_by_request_.find(request_key); found != live_by_request_.end())
-    return {Submission::Outcome::existing, found->second, live_.at(found->second)->state, nullptr};
+  std::lock_guard submitting(submit_mutex_);
+  if (std::optional<Submission> answered = refuse_or_join(request_key)) return *answered;
   if (const std::optional<std::int64_t> done = store_.find_done(spec.kind, hash, spec.canonical_json)) {
     std::shared_ptr<const std::string> cached = result(*done);
     if (cached) return {Submission::Outcome::cached, *done, JobState::done, cached};
   }
-  // Room: an idle worker, or a free place among the queue_capacity that may wait.
-  std::size_t waiting = 0;
-  for (const auto& [id, live] : live_) waiting += live->state == JobState::queued;
-  if (waiting + running_ >= static_cast<std::size_t>(pool_.workers()) + config_.queue_capacity)
-    return {Submission::Outcome::queue_full, 0, JobState::queued, nullptr};
-
+  {
+    // Only this submission adds jobs meanwhile: room now is room at the insertion below.
+    std::lock_guard lock(mutex_);
+    if (queue_full_locked()) return {Submission::Outcome::queue_full, 0, JobState::queued, nullptr};
+  }
   auto job = std::make_shared<LiveJob>();
   job->id = store_.create_job(spec.kind, hash, spec.canonical_json);
   job->kind = spec.kind;
   job->request_key = request_key;
   job->run = std::move(spec.run);
   job->message = "queued";
+  std::unique_lock lock(mutex_);
+  if (stopping_) {
+    persist(lock, {{job->id, to_string(JobState::interrupted), 0.0, "the server stopped before this job started", ""}});
+    return {Submission::Outcome::stopping, 0, JobState::queued, nullptr};
+  }
   live_[job->id] = job;
   live_by_request_[request_key] = job->id;
   publish_locked(*job, StreamEvent::Kind::state, state_message(view_locked(*job)));
@@ -160,18 +179,21 @@ std::optional<JobView> JobService::view(std::int64_t job) {
 }
 
 std::optional<JobView> JobService::cancel(std::int64_t job) {
-  {
-    std::lock_guard lock(mutex_);
-    if (const auto found = live_.find(job); found != live_.end()) {
-      LiveJob& live = *found->second;
-      if (!is_final(live.state)) {
-        live.stop = true;
-        finalize_locked(live, JobState::cancelled, nullptr, nullptr);
-      }
-      return view_locked(live);
-    }
+  std::unique_lock lock(mutex_);
+  const auto found = live_.find(job);
+  if (found == live_.end()) {
+    lock.unlock();
+    return view(job);
   }
-  return view(job);
+  LiveJob& live = *found->second;
+  std::vector<StateWrite> writes;
+  if (!is_final(live.state)) {
+    live.stop = true;
+    finalize_locked(live, JobState::cancelled, nullptr, nullptr, writes);
+  }
+  const JobView answer = view_locked(live);
+  persist(lock, writes);
+  return answer;
 }
 
 std::shared_ptr<const std::string> JobService::result(std::int64_t job) {
@@ -199,7 +221,8 @@ JobCounts JobService::counts() {
   return counts;
 }
 
-void JobService::finalize_locked(LiveJob& job, JobState state, const nlohmann::json& error, const nlohmann::json& metrics) {
+void JobService::finalize_locked(LiveJob& job, JobState state, const nlohmann::json& error, const nlohmann::json& metrics,
+                                 std::vector<StateWrite>& writes) {
   if (is_final(job.state)) return;
   job.state = state;
   job.error = error;
@@ -211,27 +234,42 @@ void JobService::finalize_locked(LiveJob& job, JobState state, const nlohmann::j
     case JobState::interrupted: job.message = "the server stopped before this job finished"; break;
     default: job.message = error.is_object() ? error.value("message", std::string("failed")) : std::string("failed"); break;
   }
-  if (state != JobState::done) store_.set_state(job.id, to_string(state), job.progress, job.message, error.is_null() ? "" : error.dump());
   const JobView view = view_locked(job);
   publish_locked(job, StreamEvent::Kind::state, state_message(view));
   publish_locked(job, StreamEvent::Kind::end, end_message(view, metrics));
+  if (state != JobState::done) writes.push_back({job.id, to_string(state), job.progress, job.message, error.is_null() ? "" : error.dump()});
+}
+
+void JobService::persist(std::unique_lock<std::mutex>& lock, const std::vector<StateWrite>& writes) {
+  std::lock_guard store_lock(store_mutex_);
+  lock.unlock();
+  for (const StateWrite& write : writes) {
+    try {
+      store_.set_state(write.job, write.state, write.progress, write.message, write.error_json);
+    } catch (const std::exception& e) {
+      // This process still knows the state; a restart marks the job interrupted.
+      std::cerr << "nnm serve: error: cannot store the state of job " << write.job << ": " << e.what() << std::endl;
+    }
+  }
 }
 
 void JobService::execute(const std::shared_ptr<LiveJob>& job) {
   {
-    std::lock_guard lock(mutex_);
+    std::unique_lock lock(mutex_);
     if (is_final(job->state)) {
+      // Cancelled while queued: gone from live_ once the store has that (its write may be under way).
+      std::lock_guard store_lock(store_mutex_);
       live_.erase(job->id);
       return;
     }
     job->state = JobState::running;
     job->message = "running";
     ++running_;
-    store_.set_state(job->id, "running", 0.0, job->message, "");
     publish_locked(*job, StreamEvent::Kind::state, state_message(view_locked(*job)));
     // The clock of the time limit and of streamed frames starts as the computation does.
     job->started = Clock::now();
     job->deadline = job->started + config_.time_limit;
+    persist(lock, {{job->id, to_string(JobState::running), 0.0, job->message, ""}});
   }
   JobContext context(*this, job);
   JobOutput output;
@@ -253,38 +291,48 @@ void JobService::execute(const std::shared_ptr<LiveJob>& job) {
       error = error_object({500, "internal", std::string("cannot store the result: ") + e.what(), ""});
     }
   }
-  std::lock_guard lock(mutex_);
-  if (error.is_null() && ok) {
-    results_.insert(job->id, result);
-    finalize_locked(*job, JobState::done, nullptr, output.metrics);
-  } else if (job->timed_out.load()) {
-    const double limit_s = std::chrono::duration<double>(config_.time_limit).count();
-    finalize_locked(*job, JobState::failed, error_object({422, "timeout", "over the time limit of " + std::to_string(limit_s) + " s", ""}),
-                    nullptr);
-  } else if (job->stop.load()) {
-    finalize_locked(*job, JobState::interrupted, nullptr, nullptr);  // a no-op after a cancel
-  } else {
-    finalize_locked(*job, JobState::failed, error, nullptr);
+  {
+    std::unique_lock lock(mutex_);
+    if (error.is_null() && ok) results_.insert(job->id, result);
+    std::vector<StateWrite> writes;
+    finish_locked(*job, error.is_null() && ok, error, output.metrics, writes);
+    persist(lock, writes);
   }
+  // Gone from live_ once the store has its final state, so view() never reads an older one.
+  std::lock_guard lock(mutex_);
   --running_;
   live_.erase(job->id);
   idle_.notify_all();
 }
 
-void JobService::shutdown(std::chrono::milliseconds grace) {
-  {
-    std::unique_lock lock(mutex_);
-    if (!stopping_) {
-      stopping_ = true;
-      for (auto& [id, job] : live_)
-        if (job->state == JobState::queued) {
-          job->stop = true;
-          finalize_locked(*job, JobState::interrupted, nullptr, nullptr);
-        }
-    }
-    idle_.wait_for(lock, grace, [this] { return running_ == 0; });
-    for (auto& [id, job] : live_) job->stop = true;
+void JobService::finish_locked(LiveJob& job, bool ok, const nlohmann::json& error, const nlohmann::json& metrics,
+                               std::vector<StateWrite>& writes) {
+  if (ok) return finalize_locked(job, JobState::done, nullptr, metrics, writes);
+  if (job.timed_out.load()) {
+    const double limit_s = std::chrono::duration<double>(config_.time_limit).count();
+    const nlohmann::json timeout = error_object({422, "timeout", "over the time limit of " + std::to_string(limit_s) + " s", ""});
+    return finalize_locked(job, JobState::failed, timeout, nullptr, writes);
   }
+  if (job.stop.load()) return finalize_locked(job, JobState::interrupted, nullptr, nullptr, writes);  // a no-op after a cancel
+  finalize_locked(job, JobState::failed, error, nullptr, writes);
+}
+
+void JobService::shutdown(std::chrono::milliseconds grace) {
+  std::unique_lock lock(mutex_);
+  if (!stopping_) {
+    stopping_ = true;
+    std::vector<StateWrite> writes;
+    for (auto& [id, job] : live_)
+      if (job->state == JobState::queued) {
+        job->stop = true;
+        finalize_locked(*job, JobState::interrupted, nullptr, nullptr, writes);
+      }
+    persist(lock, writes);
+    lock.lock();
+  }
+  idle_.wait_for(lock, grace, [this] { return running_ == 0; });
+  for (auto& [id, job] : live_) job->stop = true;
+  lock.unlock();
   pool_.shutdown();
 }
 

@@ -119,11 +119,29 @@ class JobService {
 
  private:
   friend class JobContext;
+  // A state change to write to the store once mutex_ is released (the store may take a while; workers take mutex_
+  // for every frame).
+  struct StateWrite {
+    std::int64_t job;
+    std::string state;
+    double progress;
+    std::string message;
+    std::string error_json;
+  };
+  // The answer when the server is stopping or the same request is already queued or running.
+  std::optional<Submission> refuse_or_join(const std::string& request_key);
+  bool queue_full_locked() const;
   void execute(const std::shared_ptr<LiveJob>& job);
+  // The job's final state once its computation returned.
+  void finish_locked(LiveJob& job, bool ok, const nlohmann::json& error, const nlohmann::json& metrics, std::vector<StateWrite>& writes);
   // Stops running jobs that are over the time limit (its own thread).
   void watch_deadlines();
-  // Sets a final state once (later calls do nothing); persists it and publishes state + end. Caller holds mutex_.
-  void finalize_locked(LiveJob& job, JobState state, const nlohmann::json& error, const nlohmann::json& metrics);
+  // Sets a final state once (later calls do nothing) and publishes state + end. Adds the store write unless done (its
+  // result is stored). Caller holds mutex_.
+  void finalize_locked(LiveJob& job, JobState state, const nlohmann::json& error, const nlohmann::json& metrics,
+                       std::vector<StateWrite>& writes);
+  // Releases `lock` (on mutex_) and writes, in the order they were decided; a failed write is logged.
+  void persist(std::unique_lock<std::mutex>& lock, const std::vector<StateWrite>& writes);
   void publish_locked(const LiveJob& job, StreamEvent::Kind kind, const nlohmann::json& message);
   JobView view_locked(const LiveJob& job) const;
 
@@ -131,7 +149,11 @@ class JobService {
   Pacer& pacer_;
   const JobServiceConfig config_;
   ResultCache results_;
+  // One submission at a time: its store lookups and writes happen without mutex_, but not interleaved with another's.
+  std::mutex submit_mutex_;
   std::mutex mutex_;
+  // Taken while still holding mutex_, then held alone for the write: state writes reach the store in decision order.
+  std::mutex store_mutex_;
   std::condition_variable idle_;
   std::map<std::int64_t, std::shared_ptr<LiveJob>> live_;
   std::map<std::string, std::int64_t> live_by_request_;  // kind + canonical -> queued or running job

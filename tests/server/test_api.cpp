@@ -477,5 +477,20 @@ TEST(ApiSymlinks, LinksOutOfTheModelsAndWebDirectoriesAre404) {
   expect_error(http.get("/out/secret.txt"), 404, "not_found", nullptr);
 }
 
+// A model whose mesh file is not a mesh: the model's fault (422 naming the file), not a server bug (500).
+TEST(ApiMeshes, AnUnreadableMeshIs422NamingItsFile) {
+  const std::filesystem::path dir = scratch_dir("api_unreadable_mesh");
+  const std::filesystem::path models = dir / "models" / "arm";
+  std::filesystem::create_directories(models);
+  for (const auto& entry : std::filesystem::directory_iterator(david_dir()))
+    if (entry.is_regular_file()) std::filesystem::copy(entry.path(), models / entry.path().filename());
+  std::ofstream(models / "upper_arm.obj", std::ios::trunc) << "";  // empty: nothing assimp can read
+  ServerProcess server(dir / "data", {"--models", (dir / "models").string()});
+  HttpClient http(server.port());
+  const nlohmann::json body = expect_error(http.get("/api/models/david_arm/meshes/upper_arm.glb"), 422, "unreadable_mesh", nullptr);
+  EXPECT_NE(body["error"]["message"].get<std::string>().find("upper_arm.obj"), std::string::npos) << body.dump();
+  EXPECT_EQ(http.get("/api/models/david_arm/meshes/forearm.glb").status, 200);  // the others still convert
+}
+
 }  // namespace
 }  // namespace nnm::test
