@@ -234,6 +234,8 @@ void JobService::finalize_locked(LiveJob& job, JobState state, const nlohmann::j
     case JobState::interrupted: job.message = "the server stopped before this job finished"; break;
     default: job.message = error.is_object() ? error.value("message", std::string("failed")) : std::string("failed"); break;
   }
+  // A stream that stops early ends now, not after the frames computed before the stop have played.
+  if (state != JobState::done) pacer_.skip_queued_frames(job.id);
   const JobView view = view_locked(job);
   publish_locked(job, StreamEvent::Kind::state, state_message(view));
   publish_locked(job, StreamEvent::Kind::end, end_message(view, metrics));

@@ -136,8 +136,8 @@ class JobService {
   void finish_locked(LiveJob& job, bool ok, const nlohmann::json& error, const nlohmann::json& metrics, std::vector<StateWrite>& writes);
   // Stops running jobs that are over the time limit (its own thread).
   void watch_deadlines();
-  // Sets a final state once (later calls do nothing) and publishes state + end. Adds the store write unless done (its
-  // result is stored). Caller holds mutex_.
+  // Sets a final state once (later calls do nothing) and publishes state + end; a job stopped before it was done has
+  // its queued frames skipped. Adds the store write unless done (its result is stored). Caller holds mutex_.
   void finalize_locked(LiveJob& job, JobState state, const nlohmann::json& error, const nlohmann::json& metrics,
                        std::vector<StateWrite>& writes);
   // Releases `lock` (on mutex_) and writes, in the order they were decided; a failed write is logged.

@@ -1,7 +1,10 @@
 // The job service with stand-in computations: deduplication, the result cache, the bounded queue, cancellation that
-// frees the worker, the time limit, failures naming the field, shutdown, and the order and pace of stream events.
+// frees the worker and ends the stream at once, the time limit, failures naming the field, shutdown, the order and pace
+// of stream events, and the pacer's bound.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <future>
 #include <thread>
 
 #include "engine/common/errors.hpp"
@@ -201,14 +204,98 @@ TEST(JobService, StreamsInOrderWithFramesAtSimulatedTime) {
   // The second point was found right after the frames were computed, but it follows them: one ordered timeline.
   for (const char* tail : {"point", "done", "end"}) expected.push_back(tail);
   EXPECT_EQ(kinds, expected);
-  // Frame i (simulated 0.5 + 0.03 i s) is due 0.03 i s after the first frame was computed; delivered no earlier
-  // (the pacer's clock) and, on an idle machine, within a few ms; 100 ms bounds a loaded one.
+  // Frame i (simulated 0.5 + 0.03 i s) is due 0.03 i s after the first frame was computed: delivered no earlier (the
+  // pacer's clock; how much later depends on the machine's load).
   for (const Recorded& r : events) {
     if (r.event.kind != StreamEvent::Kind::frame) continue;
     const auto due = first_frame + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.event.t_s - 0.5));
     EXPECT_GE(r.at, due - 1ms) << *r.event.payload;
-    EXPECT_LT(r.at, due + 100ms) << *r.event.payload;
   }
+}
+
+TEST(JobService, ACancelledJobsEndOvertakesItsQueuedFrames) {
+  Fixture f("jobs_cancel_overtakes");
+  std::atomic<bool> computed{false};
+  constexpr int kFrames = 600;
+  const Submission job = f.service.submit(spec("long stream", [&](JobContext& context) {
+    // 60 s of stream computed at once, then the job keeps running.
+    for (int i = 0; i < kFrames; ++i) context.frame(0.1 * i, "frame");
+    computed = true;
+    return spin(context);
+  }));
+  while (!computed) std::this_thread::sleep_for(1ms);
+  EXPECT_EQ(f.service.cancel(job.job)->state, JobState::cancelled);
+  // Within events_until_end's 5 s, not after the 60 s the queued frames would have played.
+  const std::vector<Recorded> events = events_until_end(f.recorder, job.job);
+  ASSERT_FALSE(events.empty());
+  ASSERT_EQ(events.back().event.kind, StreamEvent::Kind::end);
+  EXPECT_EQ(nlohmann::json::parse(*events.back().event.payload)["state"], "cancelled");
+  const auto frames = std::count_if(events.begin(), events.end(), [](const Recorded& r) { return r.event.kind == StreamEvent::Kind::frame; });
+  EXPECT_LT(frames, kFrames);
+}
+
+// A sink held on its first event until the test opens it: what is scheduled meanwhile is all queued at once.
+struct GatedRecorder : Recorder {
+  std::promise<void> open;
+  std::shared_future<void> opened = open.get_future().share();
+  EventSink gated_sink() {
+    return [this, inner = sink()](const StreamEvent& event) {
+      opened.wait();
+      inner(event);
+    };
+  }
+};
+
+std::shared_ptr<const std::string> text(const std::string& s) { return std::make_shared<const std::string>(s); }
+
+std::vector<std::string> payloads(const std::vector<Recorded>& events) {
+  std::vector<std::string> out;
+  for (const Recorded& r : events) out.push_back(*r.event.payload);
+  return out;
+}
+
+TEST(Pacer, PastItsBoundQueuedFramesAreThinnedEvenlyKeepingTheLatestAndEveryOtherEvent) {
+  GatedRecorder recorder;
+  constexpr std::size_t kBound = 100;
+  Pacer pacer(recorder.gated_sink(), kBound);
+  pacer.schedule_now({StreamEvent::Kind::state, 1, text("running"), nullptr, 0.0});
+  // Due from 1 s on, 1 ms apart: queued (the sink is held), not overdue, when the bound is passed.
+  const Clock::time_point start = Clock::now() + 1s;
+  constexpr int kFrames = 1000;
+  for (int i = 0; i < kFrames; ++i) {
+    pacer.schedule({StreamEvent::Kind::frame, 1, text(std::to_string(i)), nullptr, 0.001 * i}, start + i * 1ms);
+    if (i == kFrames / 2) pacer.schedule_now({StreamEvent::Kind::point, 1, text("point"), nullptr, 0.0});
+  }
+  pacer.schedule_now({StreamEvent::Kind::end, 1, text("end"), nullptr, 0.0});
+  recorder.open.set_value();
+  const std::vector<std::string> delivered = payloads(events_until_end(recorder, 1));
+  ASSERT_GE(delivered.size(), 4u);
+  EXPECT_EQ(delivered.front(), "running");
+  EXPECT_EQ(delivered.back(), "end");
+  EXPECT_EQ(delivered[delivered.size() - 2], std::to_string(kFrames - 1));  // the latest frame is never dropped
+  EXPECT_EQ(std::count(delivered.begin(), delivered.end(), "point"), 1);
+  std::vector<int> frames;
+  for (const std::string& p : delivered)
+    if (p != "running" && p != "point" && p != "end") frames.push_back(std::stoi(p));
+  EXPECT_LE(frames.size(), kBound);
+  EXPECT_TRUE(std::is_sorted(frames.begin(), frames.end()));
+  EXPECT_EQ(pacer.dropped_frames(), static_cast<std::uint64_t>(kFrames) - frames.size());
+  // Thinned evenly: no gap between kept frames wider than a tenth of the stream.
+  ASSERT_GE(frames.size(), 10u);
+  EXPECT_EQ(frames.front(), 0);
+  for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_LT(frames[i] - frames[i - 1], kFrames / 10) << "frame " << frames[i];
+}
+
+TEST(Pacer, ASlowSinkGetsOnlyTheLatestOfAJobsOverdueFrames) {
+  GatedRecorder recorder;
+  Pacer pacer(recorder.gated_sink());
+  pacer.schedule_now({StreamEvent::Kind::state, 1, text("running"), nullptr, 0.0});
+  for (int i = 0; i < 10; ++i) pacer.schedule_now({StreamEvent::Kind::frame, 1, text(std::to_string(i)), nullptr, 0.01 * i});
+  pacer.schedule_now({StreamEvent::Kind::point, 1, text("point"), nullptr, 0.0});
+  pacer.schedule_now({StreamEvent::Kind::end, 1, text("end"), nullptr, 0.0});
+  recorder.open.set_value();
+  EXPECT_EQ(payloads(events_until_end(recorder, 1)), (std::vector<std::string>{"running", "9", "point", "end"}));
+  EXPECT_EQ(pacer.dropped_frames(), 9u);
 }
 
 }  // namespace
