@@ -1,5 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# The ThreadSanitizer build runs the server's tests only (the engine computes on one thread per job).
+option(NNM_TESTS_SERVER_ONLY "Only the server's tests" OFF)
+if(NNM_TESTS_SERVER_ONLY)
+  add_subdirectory(server)
+  return()
+endif()
 pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 
 # Test data beside the project (../shared/fixtures); tests skip, saying so, when it is absent.
