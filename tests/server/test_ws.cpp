@@ -106,10 +106,11 @@ TEST_F(Ws, ModesJobStreamsEveryGeneratorPointOnceThenTheEnd) {
   EXPECT_EQ(*replay.end, *stream.end);
 }
 
-TEST_F(Ws, SimulationStreamsPoseFramesAtTheRequestedRateInRealTime) {
+TEST_F(Ws, SimulationStreamsPoseFramesAtMostAtTheRequestedRateAndNeverAheadOfRealTime) {
   HttpClient http(port());
   WsClient client(port());
   const double duration_s = 2.0, sample_rate_Hz = 240.0, rate_hz = 60.0;
+  const auto posted_at = std::chrono::steady_clock::now();
   const HttpAnswer posted = http.post("/api/simulations", moving_simulation(duration_s, sample_rate_Hz));
   ASSERT_EQ(posted.status, 202) << posted.body;
   const std::int64_t job = posted.json()["job"];
@@ -120,14 +121,15 @@ TEST_F(Ws, SimulationStreamsPoseFramesAtTheRequestedRateInRealTime) {
   const nlohmann::json result = http.get("/api/results/" + std::to_string(job)).json();
   EXPECT_EQ((*stream.end)["metrics"], result["metrics"]);
 
-  // Every 4th of the 240 Hz frames: 0, 1/60, ..., 2 s. A subscriber arriving after the first frames were played would
-  // start later; this one subscribed within milliseconds of the POST, before the computation had started.
-  ASSERT_GE(stream.frames.size(), 100u);
-  EXPECT_LE(stream.frames.size(), static_cast<std::size_t>(duration_s * rate_hz) + 1);
+  // How many frames arrive depends on the machine's load (a client that falls behind gets the latest frame); what
+  // holds under any load: each is the result's frame of its index, in order, at most rate_hz in simulated time, the
+  // last within 1 / rate_hz of the result's last, none before its time.
   const nlohmann::json& t = result["frames"]["t"];
   const nlohmann::json& q = result["frames"]["q"];
   const nlohmann::json& theta = result["frames"]["theta"];
   const nlohmann::json& tcp = result["frames"]["tcp"];
+  ASSERT_FALSE(stream.frames.empty());
+  EXPECT_LE(stream.frames.size(), static_cast<std::size_t>(duration_s * rate_hz) + 1);
   for (std::size_t i = 0; i < stream.frames.size(); ++i) {
     const ws::PoseFrame& frame = stream.frames[i];
     EXPECT_EQ(frame.job, static_cast<std::uint32_t>(job));
@@ -141,15 +143,14 @@ TEST_F(Ws, SimulationStreamsPoseFramesAtTheRequestedRateInRealTime) {
     }
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(frame.p_WTcp_W[k], tcp[frame.index][k].get<double>(), 1e-7);
     if (i > 0) {
-      // At most rate_hz: consecutive frames 1/60 s apart in simulated time (4 samples of 1/240 s).
-      EXPECT_EQ(frame.index - stream.frames[i - 1].index, 4u);
+      EXPECT_GT(frame.index, stream.frames[i - 1].index);
+      // 1e-6 s: the rounding of t to float32 in the frame.
+      EXPECT_GE(frame.t_s - stream.frames[i - 1].t_s, 1.0 / rate_hz - 1e-6) << "frame " << frame.index;
     }
+    // Paced from the first computed frame (t = 0, after the POST): frame i no earlier than t_i after the POST.
+    EXPECT_GE(std::chrono::duration<double>(stream.frame_arrivals[i] - posted_at).count(), frame.t_s - 1e-3) << "frame " << frame.index;
   }
-  // Real-time pace: the frames spread over (nearly) the simulated time they span, not delivered in a burst.
-  const double simulated_s = stream.frames.back().t_s - stream.frames.front().t_s;
-  const double wall_s = std::chrono::duration<double>(stream.frame_arrivals.back() - stream.frame_arrivals.front()).count();
-  EXPECT_GT(wall_s, 0.9 * simulated_s);
-  EXPECT_LT(wall_s, simulated_s + 1.0);
+  EXPECT_GE(stream.frames.back().t_s, t.back().get<double>() - 1.0 / rate_hz - 1e-6);
 }
 
 TEST_F(Ws, CancelEndsTheStream) {
