@@ -7,6 +7,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(NNM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NNM_SANITIZE_THREAD "Build with ThreadSanitizer (not together with NNM_SANITIZE)" OFF)
 option(NNM_BUILD_TESTS "Build tests and benchmarks" ON)
 option(NNM_FUZZ "Build only the engine, server/api and the libFuzzer targets of tests/fuzz (clang)" OFF)
 
@@ -19,6 +20,13 @@ if(NNM_FUZZ)
   # The libraries get coverage hooks only; each fuzz target links libFuzzer's main (-fsanitize=fuzzer).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(NNM_SANITIZE_THREAD)
+  if(NNM_SANITIZE)
+    message(FATAL_ERROR "NNM_SANITIZE_THREAD and NNM_SANITIZE cannot be combined: ThreadSanitizer excludes AddressSanitizer")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -8,6 +8,8 @@
 
 #include "server/ws/client_message.hpp"
 
+#include "server/jobs/job_messages.hpp"
+
 namespace nnm::ws {
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
@@ -21,7 +23,7 @@ Session::Session(boost::asio::ip::tcp::socket socket, std::shared_ptr<Hub> hub, 
       stall_timer_(ws_.get_executor()) {
   boost::system::error_code ignored;
   beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(limits_.socket_send_buffer_bytes), ignored);
-  hub_->join(this);
+  hub_->join();
 }
 
 Session::~Session() { hub_->leave(this); }
@@ -62,9 +64,7 @@ void Session::on_read(beast::error_code error, std::size_t) {
 }
 
 void Session::send_error(const std::string& code, const std::string& message, const std::string& field) {
-  const api::ApiError error{400, code, message, field};
-  const nlohmann::json body = {{"type", "error"}, {"error", api::error_json(error)}};
-  outbox_.push_text(std::make_shared<const std::string>(body.dump()));
+  outbox_.push_text(std::make_shared<const std::string>(jobs::error_message({400, code, message, field}).dump()));
   write_next();
 }
 
@@ -77,10 +77,7 @@ void Session::handle_text(const std::string& text) {
       outbox_.push_text(std::make_shared<const std::string>(R"({"type":"pong"})"));
       return write_next();
     case ClientMessage::Kind::unsubscribe: return hub_->unsubscribe(this, message.job);
-    case ClientMessage::Kind::subscribe:
-      if (!hub_->subscribe(shared_from_this(), message.job, message.rate_hz))
-        send_error("not_found", "job " + std::to_string(message.job) + " not found", "job");
-      return;
+    case ClientMessage::Kind::subscribe: return hub_->subscribe(shared_from_this(), message.job, message.rate_hz);
   }
 }
 
