@@ -25,6 +25,12 @@ Response error_response(const api::ApiError& error) {
   return json_response(static_cast<Status>(error.status), api::error_body(error));
 }
 
+Response method_not_allowed(const Request& request, const std::string& allowed) {
+  Response response = error_response({405, "method_not_allowed", std::string(request.method_string()) + " not allowed here", ""});
+  response.set(boost::beast::http::field::allow, allowed);
+  return response;
+}
+
 std::string_view mime_type(const std::filesystem::path& path) {
   const std::string ext = path.extension().string();
   if (ext == ".html" || ext == ".htm") return "text/html; charset=utf-8";

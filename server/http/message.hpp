@@ -27,6 +27,9 @@ Response json_text_response(Status status, std::string json_text);
 // {"error": {...}} with the error's status.
 Response error_response(const api::ApiError& error);
 
+// 405 for a path that exists for other methods, with Allow listing them ("GET, HEAD").
+Response method_not_allowed(const Request& request, const std::string& allowed);
+
 // The Content-Type of a served file, by extension (application/octet-stream when unknown).
 std::string_view mime_type(const std::filesystem::path& path);
 

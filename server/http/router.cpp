@@ -53,24 +53,29 @@ bool Router::match(const std::vector<std::string>& pattern, const std::vector<st
 }
 
 Response Router::handle(const Request& request) const {
+  Response response = answer(request);
+  if (request.method() == boost::beast::http::verb::head) response.body().clear();
+  return response;
+}
+
+Response Router::answer(const Request& request) const {
+  using boost::beast::http::verb;
   const std::string target(request.target());
   const auto segments = decode_path_segments(target);
   if (!segments) return error_response(not_found("path"));
+  const verb method = request.method() == verb::head ? verb::get : request.method();
   try {
     PathParams params;
     std::string allowed;
     for (const Route& route : routes_) {
       if (!match(route.pattern, *segments, params)) continue;
-      if (route.method == request.method()) return route.handler(request, params);
+      if (route.method == method) return route.handler(request, params);
       allowed += (allowed.empty() ? "" : ", ") + std::string(boost::beast::http::to_string(route.method));
+      if (route.method == verb::get) allowed += ", HEAD";
     }
-    if (!allowed.empty()) {
-      Response response = error_response({405, "method_not_allowed", std::string(request.method_string()) + " not allowed here", ""});
-      response.set(boost::beast::http::field::allow, allowed);
-      return response;
-    }
+    if (!allowed.empty()) return method_not_allowed(request, allowed);
     const bool is_api = !segments->empty() && (*segments)[0] == "api";
-    if (!is_api && fallback_ && request.method() == boost::beast::http::verb::get) return fallback_(request, *segments);
+    if (!is_api && fallback_) return fallback_(request, *segments);
     return error_response(not_found("route"));
   } catch (const api::ApiException& e) {
     return error_response(e.error());

@@ -16,9 +16,10 @@ class Router {
  public:
   // Pattern: "/api/jobs/{}" ("{}" = one segment), "/api/models/{}/meshes/{*}" ("{*}" = one or more trailing segments).
   void add(boost::beast::http::verb method, const std::string& pattern, Handler handler);
-  // Answers GET requests no route matched (static files); without one they are 404.
+  // Answers requests outside /api that no route matched, whatever their method (static files); without one they are 404.
   void set_fallback(Handler handler) { fallback_ = std::move(handler); }
   // The answer: the handler's, or 404 / 405 / the ApiException's error / 422 for an InputError / 500 for other exceptions.
+  // HEAD is answered as GET without the body (Content-Length stays the GET's); a GET route allows HEAD too.
   Response handle(const Request& request) const;
 
  private:
@@ -27,6 +28,7 @@ class Router {
     std::vector<std::string> pattern;
     Handler handler;
   };
+  Response answer(const Request& request) const;
   static bool match(const std::vector<std::string>& pattern, const std::vector<std::string>& segments, PathParams& params);
   std::vector<Route> routes_;
   Handler fallback_;

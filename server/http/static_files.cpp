@@ -16,7 +16,7 @@ std::optional<std::string> read_file_bytes(const std::filesystem::path& path) {
 }
 
 Handler static_files_handler(std::filesystem::path root) {
-  return [root = std::move(root)](const Request&, const PathParams& segments) {
+  return [root = std::move(root)](const Request& request, const PathParams& segments) {
     std::vector<std::string> parts = segments;
     if (!parts.empty() && parts.back().empty()) parts.pop_back();
     std::optional<std::filesystem::path> path = resolve_within(root, parts);
@@ -24,8 +24,12 @@ Handler static_files_handler(std::filesystem::path root) {
       parts.push_back("index.html");
       path = resolve_within(root, parts);
     }
-    std::optional<std::string> bytes;
-    if (path && std::filesystem::is_regular_file(*path)) bytes = read_file_bytes(*path);
+    if (!path || !std::filesystem::is_regular_file(*path)) return error_response({404, "not_found", "file not found", ""});
+    // The router answers HEAD as GET without the body.
+    const auto method = request.method();
+    if (method != boost::beast::http::verb::get && method != boost::beast::http::verb::head)
+      return method_not_allowed(request, "GET, HEAD");
+    std::optional<std::string> bytes = read_file_bytes(*path);
     if (!bytes) return error_response({404, "not_found", "file not found", ""});
     Response response = body_response(Status::ok, std::move(*bytes), mime_type(*path));
     response.set(boost::beast::http::field::cache_control, "no-cache");

@@ -6,7 +6,8 @@
 
 namespace nnm::http {
 
-// A Router fallback serving root/<segments> ("" or a directory -> its index.html).
+// A Router fallback serving root/<segments> ("" or a directory -> its index.html) to GET and HEAD; other methods on
+// an existing file are 405 (Allow: GET, HEAD), on anything else 404.
 Handler static_files_handler(std::filesystem::path root);
 
 // The whole file, or nullopt when it cannot be read.

@@ -213,7 +213,7 @@ TEST_F(Api, UnknownRoutesJobsAndResultsAre404AndWrongMethods405) {
   expect_error(http.get("/api/models/no_such_model"), 404, "not_found", nullptr);
   const HttpAnswer put = http.request(verb::put, "/api/jobs/1");
   expect_error(put, 405, "method_not_allowed", nullptr);
-  EXPECT_EQ(put.header("allow"), "GET, DELETE");
+  EXPECT_EQ(put.header("allow"), "GET, HEAD, DELETE");
   expect_error(http.get("/api/simulations"), 405, "method_not_allowed", nullptr);
 }
 
