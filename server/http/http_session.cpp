@@ -5,11 +5,13 @@
 #include <boost/beast/http/write.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 
+#include "server/http/request_refusal.hpp"
+
 namespace nnm::http {
 namespace beast = boost::beast;
 
 namespace {
-// A 413'd client gets this long, and this many bytes, to finish sending before the connection closes.
+// A refused client gets this long, and this many bytes, to finish sending before the connection closes.
 constexpr auto kDrainTimeout = std::chrono::seconds(5);
 constexpr std::uint64_t kDrainLimitBytes = 64ull << 20;
 }  // namespace
@@ -24,26 +26,20 @@ void HttpSession::run() {
 
 void HttpSession::read_request() {
   parser_.emplace();
+  parser_->header_limit(service_->limits.header_limit_bytes);
   parser_->body_limit(service_->limits.body_limit_bytes);
   stream_.expires_after(service_->limits.request_timeout);
+  beast::http::async_read_header(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+}
+
+void HttpSession::on_header(beast::error_code error, std::size_t) {
+  if (error) return refuse_or_close(error);
+  if (const std::optional<api::ApiError> refusal = refusal_of_header(parser_->get().base(), parser_->chunked())) return refuse(*refusal);
   beast::http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
 void HttpSession::on_read(beast::error_code error, std::size_t) {
-  if (error == beast::http::error::end_of_stream || error == beast::error::timeout || error == boost::asio::error::operation_aborted)
-    return close();
-  if (error == beast::http::error::body_limit) {
-    Response response = error_response({413, "too_large", "request body over " +
-                                            std::to_string(service_->limits.body_limit_bytes) + " bytes", ""});
-    response.keep_alive(false);
-    return write(std::move(response));
-  }
-  if (error) {
-    if (!parser_->is_header_done()) return close();
-    Response response = error_response({400, "malformed_request", error.message(), ""});
-    response.keep_alive(false);
-    return write(std::move(response));
-  }
+  if (error) return refuse_or_close(error);
   if (beast::websocket::is_upgrade(parser_->get()) && parser_->get().target() == service_->websocket_path && service_->upgrade) {
     stream_.expires_never();
     return service_->upgrade(stream_.release_socket(), parser_->release());
@@ -54,6 +50,24 @@ void HttpSession::on_read(beast::error_code error, std::size_t) {
   write(std::move(response));
 }
 
+void HttpSession::refuse_or_close(beast::error_code error) {
+  const auto buffered = buffer_.data();
+  const std::string_view bytes(static_cast<const char*>(buffered.data()), buffered.size());
+  // The parser sets the method once it has parsed the request line.
+  const bool request_line_parsed = !parser_->get().method_string().empty();
+  const std::optional<api::ApiError> refusal = refusal_of_read_error(
+      error, bytes, request_line_parsed, service_->limits.header_limit_bytes, service_->limits.body_limit_bytes);
+  if (!refusal) return close();
+  refuse(*refusal);
+}
+
+void HttpSession::refuse(const api::ApiError& refusal) {
+  Response response = error_response(refusal);
+  response.keep_alive(false);
+  refused_ = true;
+  write(std::move(response));
+}
+
 void HttpSession::write(Response response) {
   response_ = std::move(response);
   const bool close_after = !response_->keep_alive();
@@ -61,10 +75,9 @@ void HttpSession::write(Response response) {
 }
 
 void HttpSession::on_write(bool close_after, beast::error_code error, std::size_t) {
-  const bool too_large = response_ && response_->result() == Status::payload_too_large;
   response_.reset();
   if (error) return close();
-  if (too_large) return drain_then_close();
+  if (refused_) return drain_then_close();
   if (close_after) return close();
   read_request();
 }

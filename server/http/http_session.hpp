@@ -18,6 +18,7 @@ namespace nnm::http {
 
 struct HttpLimits {
   std::uint64_t body_limit_bytes = 1 << 20;     // larger request bodies are answered 413
+  std::uint32_t header_limit_bytes = 8 << 10;   // a longer request line is answered 414, a larger header 431
   std::chrono::seconds request_timeout{30};     // a request (or the next one on a kept-alive connection) must arrive within
 };
 
@@ -39,10 +40,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
  private:
   void read_request();
+  void on_header(boost::beast::error_code error, std::size_t bytes);
   void on_read(boost::beast::error_code error, std::size_t bytes);
+  // Answers a request that cannot be read with its refusal (request_refusal.hpp), or closes when no one listens.
+  void refuse_or_close(boost::beast::error_code error);
+  void refuse(const api::ApiError& refusal);
   void write(Response response);
   void on_write(bool close, boost::beast::error_code error, std::size_t bytes);
-  // After a 413 the client may still be sending: read and discard so it sees the answer, then close.
+  // After a refusal the client may still be sending: read and discard so it sees the answer, then close.
   void drain_then_close();
   void drain();
   void close();
@@ -52,6 +57,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::shared_ptr<const HttpService> service_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
   std::optional<Response> response_;  // alive until its write completes
+  bool refused_ = false;               // the request was not read to its end: drain after the answer
   std::array<char, 16384> discard_{};
   std::uint64_t discarded_bytes_ = 0;
 };
