@@ -1,6 +1,12 @@
 #include "server/store/job_store.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "server/api/errors_json.hpp"
+#include "server/store/store_check.hpp"
 
 namespace nnm::store {
 namespace {
@@ -12,6 +18,35 @@ double unix_now_s() {
 std::filesystem::path database_path(const std::filesystem::path& data_dir) {
   std::filesystem::create_directories(data_dir);
   return data_dir / "nnmlab.sqlite";
+}
+
+void warn(const std::string& line) { std::cerr << "nnm serve: warning: " << line << "\n"; }
+
+std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+// The last job id ever handed out, after checking the store file: a damaged file is moved aside (so that a fresh store
+// starts), a store that lost jobs is reported; throws StoreError when the last id is unknown.
+std::int64_t checked_last_job_id(const std::filesystem::path& file, const IdHighWater& high_water) {
+  const std::optional<std::int64_t> recorded = high_water.read();
+  if (high_water.exists() && !recorded) warn(quoted(high_water.path()) + " does not hold a job id; ignored");
+  const StoreInspection found = std::filesystem::exists(file) ? inspect_store(file) : StoreInspection{};
+  if (found.damage) {
+    const std::optional<std::int64_t> salvaged = salvage_last_job_id(file);
+    if (!recorded && !salvaged)
+      throw StoreError(quoted(file) + " is damaged (" + *found.damage + ") and the last job id used is unknown (" +
+                       quoted(high_water.path()) + " is missing): not starting, new jobs could reuse ids; move the file "
+                       "away and write the last id used into " + quoted(high_water.path()) + " to start afresh");
+    const std::int64_t last = std::max(recorded.value_or(0), salvaged.value_or(0));
+    const std::filesystem::path aside = move_aside(file);
+    warn(quoted(file) + " is damaged (" + *found.damage + "): moved it (with its -wal and -shm) to " + quoted(aside) +
+         "; starting a fresh store, new job ids start at " + std::to_string(last + 1));
+    return last;
+  }
+  if (recorded && *recorded > found.last_job_id)
+    warn(quoted(file) + " knows job ids up to " + std::to_string(found.last_job_id) + " but ids up to " +
+         std::to_string(*recorded) + " were handed out (the file was truncated, replaced by an older copy or lost its -wal): "
+         "those jobs are gone; new job ids start at " + std::to_string(*recorded + 1));
+  return std::max(recorded.value_or(0), found.last_job_id);
 }
 
 constexpr const char* kSchema = R"sql(
@@ -39,12 +74,18 @@ CREATE TABLE IF NOT EXISTS results (
 
 }  // namespace
 
-JobStore::JobStore(const std::filesystem::path& data_dir) : db_(database_path(data_dir)) {
+JobStore::JobStore(const std::filesystem::path& data_dir)
+    : file_(database_path(data_dir)),
+      high_water_(data_dir / "nnmlab.last-job-id"),
+      next_job_id_(checked_last_job_id(file_, high_water_) + 1),
+      db_(file_) {
   db_.exec("PRAGMA journal_mode = WAL");
   // WAL + NORMAL: a commit survives the process being killed (not a power cut, which may lose the last ones).
   db_.exec("PRAGMA synchronous = NORMAL");
   db_.exec("PRAGMA foreign_keys = ON");
   db_.exec(kSchema);
+  db_.exec("PRAGMA user_version = " + std::to_string(kSchemaVersion));
+  if (high_water_.read() != next_job_id_ - 1) high_water_.write(next_job_id_ - 1);
 }
 
 int JobStore::interrupt_unfinished() {
@@ -74,10 +115,13 @@ std::int64_t JobStore::create_job(const std::string& kind, const std::string& ha
   find_request.bind(1, kind).bind(2, canonical_json);
   if (!find_request.step()) throw SqliteError("request row vanished");
   const std::int64_t request = find_request.column_int(0);
-  Statement insert_job(db_, "INSERT INTO jobs (request, state, created_s) VALUES (?, 'queued', ?)");
-  insert_job.bind(1, request).bind(2, unix_now_s()).step();
-  const std::int64_t job = db_.last_insert_id();
+  const std::int64_t job = next_job_id_;
+  Statement insert_job(db_, "INSERT INTO jobs (id, request, state, created_s) VALUES (?, ?, 'queued', ?)");
+  insert_job.bind(1, job).bind(2, request).bind(3, unix_now_s()).step();
+  // Recorded before the commit: every id in the store (or handed out) is at most the high-water mark.
+  high_water_.write(job);
   transaction.commit();
+  ++next_job_id_;
   return job;
 }
 
@@ -106,6 +150,15 @@ void JobStore::finish(std::int64_t job, const std::string& result_json, const st
 
 std::optional<JobRecord> JobStore::job(std::int64_t job) {
   std::lock_guard lock(mutex_);
+  std::optional<JobRecord> record = job_locked(job);
+  if (record && !record->error_json.empty() && !nlohmann::json::accept(record->error_json)) {
+    drop_damaged_locked(job, "error");
+    record = job_locked(job);
+  }
+  return record;
+}
+
+std::optional<JobRecord> JobStore::job_locked(std::int64_t job) {
   Statement query(db_, "SELECT jobs.id, requests.kind, jobs.state, jobs.progress, jobs.message, jobs.error, requests.canonical, "
                        "jobs.created_s, jobs.finished_s FROM jobs JOIN requests ON jobs.request = requests.id WHERE jobs.id = ?");
   query.bind(1, job);
@@ -128,7 +181,23 @@ std::optional<std::string> JobStore::result(std::int64_t job) {
   Statement query(db_, "SELECT json FROM results WHERE job = ?");
   query.bind(1, job);
   if (!query.step()) return std::nullopt;
-  return query.column_text(0);
+  std::string json = query.column_text(0);
+  // accept() also rejects strings that are not UTF-8.
+  if (nlohmann::json::accept(json)) return json;
+  drop_damaged_locked(job, "result");
+  return std::nullopt;
+}
+
+void JobStore::drop_damaged_locked(std::int64_t job, const std::string& what) {
+  const std::string message = "the stored " + what + " of job " + std::to_string(job) +
+                              " was damaged (not valid JSON or UTF-8) and is dropped; post the request again to compute it again";
+  Transaction transaction(db_);
+  Statement drop(db_, "DELETE FROM results WHERE job = ?");
+  drop.bind(1, job).step();
+  Statement update(db_, "UPDATE jobs SET state = 'failed', message = ?, error = ?, finished_s = coalesce(finished_s, ?) WHERE id = ?");
+  update.bind(1, message).bind(2, api::error_json({500, "damaged", message, ""}).dump()).bind(3, unix_now_s()).bind(4, job).step();
+  transaction.commit();
+  warn(quoted(file_) + ": " + message);
 }
 
 }  // namespace nnm::store

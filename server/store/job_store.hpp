@@ -1,13 +1,15 @@
 #pragma once
 // The persistent record of the server: requests (canonical JSON and its hash), jobs and their states, results.
 // SQLite in WAL mode under the data directory; every write is committed before the call returns, so a kill -9 loses
-// nothing that was reported done.
+// nothing that was reported done. Checked when opened (store_check.hpp); job ids are never reused, even after the
+// store's damage (id_high_water.hpp); a stored result that is not valid JSON is never handed out.
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
 #include <optional>
 #include <string>
 
+#include "server/store/id_high_water.hpp"
 #include "server/store/sqlite_db.hpp"
 
 namespace nnm::store {
@@ -26,7 +28,8 @@ struct JobRecord {
 
 class JobStore {
  public:
-  // Opens or creates data_dir/nnmlab.sqlite (creating data_dir); throws SqliteError.
+  // Opens or creates data_dir/nnmlab.sqlite (creating data_dir). A damaged file is moved aside and a fresh store
+  // started, a store that lost jobs is reported (both on stderr); throws StoreError when it cannot start safely.
   explicit JobStore(const std::filesystem::path& data_dir);
 
   // Marks every queued or running job interrupted (the process that ran them is gone); returns how many.
@@ -39,11 +42,20 @@ class JobStore {
                  const std::string& error_json);
   // Stores the result and marks the job done, atomically.
   void finish(std::int64_t job, const std::string& result_json, const std::string& message);
+  // A job whose stored error is not valid JSON reads failed with code "damaged" (see result()).
   std::optional<JobRecord> job(std::int64_t job);
+  // The result, when stored and valid JSON (UTF-8). A damaged one is dropped: the job becomes failed with error code
+  // "damaged", so that its request runs again when posted again; reported on stderr once.
   std::optional<std::string> result(std::int64_t job);
 
  private:
+  std::optional<JobRecord> job_locked(std::int64_t job);
+  void drop_damaged_locked(std::int64_t job, const std::string& what);
+
   std::mutex mutex_;
+  std::filesystem::path file_;
+  IdHighWater high_water_;
+  std::int64_t next_job_id_;
   Database db_;
 };
 

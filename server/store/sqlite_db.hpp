@@ -10,9 +10,15 @@ struct sqlite3_stmt;
 
 namespace nnm::store {
 
-class SqliteError : public std::runtime_error {
+// Any failure of the store: its files cannot be opened, read, written or trusted.
+class StoreError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+class SqliteError : public StoreError {
+ public:
+  using StoreError::StoreError;
 };
 
 class Database {
@@ -24,7 +30,6 @@ class Database {
   Database& operator=(const Database&) = delete;
   // Runs one or more statements without results.
   void exec(const std::string& sql);
-  std::int64_t last_insert_id() const;
   // Rows changed by the last INSERT, UPDATE or DELETE.
   int changes() const;
   sqlite3* handle() const { return db_; }

@@ -1,8 +1,10 @@
 // Persistence across processes: kill -9 mid-job keeps every finished result and leaves the killed job interrupted (it
-// runs again when asked again); SIGTERM lets a short job finish, interrupts a long one and exits 0.
+// runs again when asked again); SIGTERM lets a short job finish, interrupts a long one and exits 0; a stored result
+// damaged between runs is never served.
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <fstream>
 
 #include "tests/server/support/api_helpers.hpp"
 #include "tests/server/support/server_process.hpp"
@@ -70,6 +72,51 @@ TEST(Restart, SigtermFinishesShortJobsInterruptsLongOnesAndExitsZero) {
   HttpClient http(server.port());
   EXPECT_EQ(http.get("/api/jobs/" + std::to_string(short_job)).json()["state"], "done");
   EXPECT_EQ(http.get("/api/jobs/" + std::to_string(long_job)).json()["state"], "interrupted");
+}
+
+// Flips 50 bytes of the text in the file, in 150 bytes of it that lie there in one piece (all payload, no page pointer).
+void flip_bytes_of(const std::filesystem::path& file, const std::string& text) {
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::size_t at = std::string::npos;
+  for (std::size_t k = 0; at == std::string::npos && k + 150 <= text.size(); k += 150) at = bytes.find(text.substr(k, 150));
+  ASSERT_NE(at, std::string::npos);
+  for (std::size_t i = 0; i < 50; ++i) bytes[at + 3 * i] = static_cast<char>(bytes[at + 3 * i] ^ 0xa5);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+TEST(Restart, AStoredResultWithFlippedBytesIsNeverServedAndItsRequestRunsAgain) {
+  const std::filesystem::path data = scratch_dir("restart_flipped");
+  std::int64_t job = 0;
+  std::string stored;
+  {
+    ServerProcess server(data, kArgs);
+    HttpClient http(server.port());
+    job = http.post("/api/simulations", quick_simulation(0.5, 50.0)).json()["job"];
+    ASSERT_EQ(wait_for_job(http, job)["state"], "done");
+    stored = http.get("/api/results/" + std::to_string(job)).body;
+    ASSERT_EQ(server.stop(SIGTERM), 0);  // closes the store: everything is in the main file
+  }
+  flip_bytes_of(data / "nnmlab.sqlite", stored);
+  ServerProcess server(data, kArgs);
+  HttpClient http(server.port());
+  const HttpAnswer result = http.get("/api/results/" + std::to_string(job));
+  EXPECT_EQ(result.status, 404);
+  EXPECT_EQ(result.header("content-type"), "application/json");
+  EXPECT_EQ(nlohmann::json::parse(result.body, nullptr, false)["error"]["code"], "not_found") << result.body.substr(0, 200);
+  const nlohmann::json status = http.get("/api/jobs/" + std::to_string(job)).json();
+  EXPECT_EQ(status["state"], "failed");
+  EXPECT_EQ(status["error"]["code"], "damaged");
+  // Not computed any more: posted again, it runs again as a new job, and its result is whole.
+  const HttpAnswer again = http.post("/api/simulations", quick_simulation(0.5, 50.0));
+  ASSERT_EQ(again.status, 202) << again.body.substr(0, 200);
+  const std::int64_t rerun = again.json()["job"];
+  EXPECT_GT(rerun, job);
+  ASSERT_EQ(wait_for_job(http, rerun)["state"], "done");
+  EXPECT_TRUE(nlohmann::json::accept(http.get("/api/results/" + std::to_string(rerun)).body));
 }
 
 }  // namespace
