@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "engine/common/errors.hpp"
+#include "server/app/jobs_listing.hpp"
 
 namespace nnm::app {
 namespace {
@@ -152,6 +153,7 @@ void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> cont
     router.add(verb::post, context->kinds[i].path, keep([i](const ApiContext& x, const Request& request, const PathParams&) {
                  return submit(x, x.kinds[i], request);
                }));
+  add_jobs_listing_route(router, context);
   router.add(verb::get, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return job_status(x, p[0]); }));
   router.add(verb::delete_, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return cancel(x, p[0]); }));
   router.add(verb::get, "/api/results/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return result(x, p[0]); }));

@@ -17,6 +17,7 @@ struct ApiContext {
   const ModelRegistry* models = nullptr;
   assets::MeshCache* meshes = nullptr;
   jobs::JobService* jobs = nullptr;
+  store::JobStore* store = nullptr;  // read-only listings (GET /api/jobs)
   ws::Hub* hub = nullptr;
   std::vector<JobKind> kinds;
   RequestLimits limits;

@@ -19,6 +19,7 @@ Server::Server(ServerConfig config) : config_(std::move(config)) {
   context->models = &models_;
   context->meshes = meshes_.get();
   context->jobs = jobs_.get();
+  context->store = store_.get();
   context->hub = hub_.get();
   context->kinds = job_kinds();
   context->limits = config_.requests;

@@ -104,12 +104,14 @@ void JobStore::finish(std::int64_t job, const std::string& result_json, const st
   transaction.commit();
 }
 
-std::optional<JobRecord> JobStore::job(std::int64_t job) {
-  std::lock_guard lock(mutex_);
-  Statement query(db_, "SELECT jobs.id, requests.kind, jobs.state, jobs.progress, jobs.message, jobs.error, requests.canonical, "
-                       "jobs.created_s, jobs.finished_s FROM jobs JOIN requests ON jobs.request = requests.id WHERE jobs.id = ?");
-  query.bind(1, job);
-  if (!query.step()) return std::nullopt;
+namespace {
+
+constexpr const char* kJobRecordSelect =
+    "SELECT jobs.id, requests.kind, jobs.state, jobs.progress, jobs.message, jobs.error, requests.canonical, "
+    "jobs.created_s, jobs.finished_s FROM jobs JOIN requests ON jobs.request = requests.id ";
+
+// The current row of a kJobRecordSelect query.
+JobRecord job_record(const Statement& query) {
   JobRecord record;
   record.id = query.column_int(0);
   record.kind = query.column_text(1);
@@ -123,12 +125,31 @@ std::optional<JobRecord> JobStore::job(std::int64_t job) {
   return record;
 }
 
+}  // namespace
+
+std::optional<JobRecord> JobStore::job(std::int64_t job) {
+  std::lock_guard lock(mutex_);
+  Statement query(db_, std::string(kJobRecordSelect) + "WHERE jobs.id = ?");
+  query.bind(1, job);
+  if (!query.step()) return std::nullopt;
+  return job_record(query);
+}
+
 std::optional<std::string> JobStore::result(std::int64_t job) {
   std::lock_guard lock(mutex_);
   Statement query(db_, "SELECT json FROM results WHERE job = ?");
   query.bind(1, job);
   if (!query.step()) return std::nullopt;
   return query.column_text(0);
+}
+
+std::vector<JobRecord> JobStore::recent_jobs(std::int64_t offset, int limit) {
+  std::lock_guard lock(mutex_);
+  Statement query(db_, std::string(kJobRecordSelect) + "ORDER BY jobs.id DESC LIMIT ? OFFSET ?");
+  query.bind(1, static_cast<std::int64_t>(limit)).bind(2, offset);
+  std::vector<JobRecord> records;
+  while (query.step()) records.push_back(job_record(query));
+  return records;
 }
 
 }  // namespace nnm::store

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "server/store/sqlite_db.hpp"
 
@@ -41,6 +42,8 @@ class JobStore {
   void finish(std::int64_t job, const std::string& result_json, const std::string& message);
   std::optional<JobRecord> job(std::int64_t job);
   std::optional<std::string> result(std::int64_t job);
+  // Up to `limit` jobs, newest first, skipping the `offset` newest (the history listing; an indexed, bounded query).
+  std::vector<JobRecord> recent_jobs(std::int64_t offset, int limit);
 
  private:
   std::mutex mutex_;
