@@ -1,4 +1,5 @@
-// Browser test of the dashboard (issue 6): Debian's chromium driven by playwright-core against `nnm serve` on a free port.
+// Browser test of the dashboard (issues 6 and 12): Debian's chromium driven by playwright-core against `nnm serve` on a
+// free port.
 // Usage: node tests/web/dashboard_test.mjs --nnm PATH/TO/nnm --out DIR   (screenshots go to DIR)
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
@@ -77,6 +78,27 @@ async function viewShot(page, mask = []) {
 
 const points = (page, id) => page.$eval(`#${id}`, (el) => Number(el.dataset.points ?? 0));
 const shot = (page, name) => page.screenshot({ path: path.join(outDir, `${name}.png`) });
+const text = (page, selector) => page.$eval(selector, (el) => el.textContent);
+
+// Issue 12.7: the page fits the window (no horizontal scroll bar) and the given button is inside it without scrolling.
+async function checkFits(page, buttonId, size) {
+  const fit = await page.evaluate((id) => {
+    const box = document.getElementById(id).getBoundingClientRect();
+    const hit = document.elementFromPoint(box.left + box.width / 2, box.top + box.height / 2);
+    return { overflow: document.documentElement.scrollWidth - window.innerWidth, bottom: box.bottom, height: window.innerHeight,
+      onTop: hit?.id === id || hit?.closest(`#${id}`) !== null };
+  }, buttonId);
+  check(`${size}: no horizontal overflow`, fit.overflow <= 0, `page ${fit.overflow} px wider than the window`);
+  check(`${size}: #${buttonId} visible without scrolling`, fit.bottom <= fit.height && fit.onTop,
+    `bottom ${fit.bottom.toFixed(0)} of ${fit.height} px, on top: ${fit.onTop}`);
+}
+
+// Every POST the page sends to path (issue 12.1: a bad number must send none).
+function countPosts(page, suffix) {
+  const counter = { n: 0 };
+  page.on('request', (r) => { if (r.method() === 'POST' && r.url().endsWith(suffix)) ++counter.n; });
+  return counter;
+}
 
 const dataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'nnm-web-test-'));
 const { server, url, log } = startServer(dataDir);
@@ -89,7 +111,14 @@ try {
     args: ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--use-angle=swiftshader', '--disable-background-networking',
       '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
   });
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  const modesPosts = countPosts(page, '/api/modes');
+  // WebSocket traffic of the page: pose frames received and unsubscribe messages sent, with the time of each
+  const socket = { frames: [], unsubscribes: [] };
+  page.on('websocket', (ws) => {
+    ws.on('framereceived', (f) => { if (typeof f.payload !== 'string') socket.frames.push(Date.now()); });
+    ws.on('framesent', (f) => { if (typeof f.payload === 'string' && f.payload.includes('"unsubscribe"')) socket.unsubscribes.push(Date.now()); });
+  });
   const consoleErrors = [];
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
@@ -103,6 +132,43 @@ try {
   // a blank WebGL canvas is one colour (variance 0); the arm, grid and shading give hundreds of grey levels squared
   check('3D view is not blank', loaded.variance > 50, `luminance variance ${loaded.variance.toFixed(1)}`);
   await shot(page, '1_loaded');
+  await checkFits(page, 'compute', '1280x720');
+  const modelMenu = await page.$eval('#model', (el) => {
+    const g = document.createElement('canvas').getContext('2d'), style = getComputedStyle(el);
+    g.font = `${style.fontSize} ${style.fontFamily}`;
+    return { text: g.measureText(el.selectedOptions[0].text).width, room: el.clientWidth - 24 }; // 24 px: padding and arrow
+  });
+  check('the model menu shows the whole model name', modelMenu.text <= modelMenu.room, JSON.stringify(modelMenu));
+
+  // 12.1: "8e" in sigma leaves the input's value empty; it must not be sent as 0, and the field says why
+  await page.selectOption('#setup', '__custom__');
+  await page.fill('#sigma', '');
+  await page.focus('#sigma');
+  await page.keyboard.type('8e');
+  const postsBefore = modesPosts.n;
+  await page.click('#compute');
+  await page.waitForTimeout(500); // a request would leave at once
+  check('"8e" in sigma sends no request', modesPosts.n === postsBefore, `${modesPosts.n - postsBefore} POST /api/modes`);
+  const sigmaNote = await page.locator('#sigma-one-row + .field-error').textContent().catch(() => '(nothing beside the field)');
+  check('the sigma field says why', /not a number/.test(sigmaNote), `shown "${sigmaNote}"`);
+  await shot(page, '1a_bad_number');
+
+  // 12.5: elbow (joint 4) at 200 deg: the error marks the elbow's input, beside the grid, and no other
+  await page.fill('#sigma', '5');
+  await page.fill('#q_eq_deg-3', '200');
+  const eqAnswer = page.waitForResponse((r) => r.url().endsWith('/api/modes') && r.request().method() === 'POST');
+  await page.click('#compute');
+  const eqError = (await (await eqAnswer).json()).error;
+  await page.waitForSelector('#eq-values + .field-error', { timeout: 30000 }).catch(() => {});
+  const marked = await page.$$eval('#eq-values input[aria-invalid=true]', (els) => els.map((el) => el.id));
+  const eqNote = await page.locator('#eq-values + .field-error').textContent().catch(() => '(no note after the grid)');
+  check('an elbow error marks the elbow input only', marked.length === 1 && marked[0] === 'q_eq_deg-3',
+    `server field ${eqError?.field ?? '(the job failed: see the note)'}, marked ${JSON.stringify(marked)}`);
+  check('the note is beside the grid and names the joint', eqNote.includes('elbow'), `shown "${eqNote}"`);
+  const gridSplit = await page.$$eval('#eq-values > .field-error', (els) => els.length);
+  check('the joint grid is not split by the note', gridSplit === 0);
+  await shot(page, '1b_elbow_error');
+  await page.selectOption('#setup', 'candidate 1');
 
   // 2. candidate 1 + Compute fills the generator and frequency plots; the progress bar reaches 100 %
   await page.selectOption('#setup', 'candidate 1');
@@ -119,11 +185,60 @@ try {
   check('generator plot draws the joint-limit and deflection-bound boxes',
     boxes.includes('joint limits') && boxes.includes('deflection bounds'), `boxes: ${boxes}`);
   check('no console errors while computing modes', consoleErrors.length === 0, consoleErrors.join(' | '));
+  const modesTag = await text(page, '#modes-result');
+  check('the modes result says which job and setup it is', /job \d+:.*candidate 1/.test(modesTag), `"${modesTag}"`);
   await page.waitForTimeout(500);
   await shot(page, '2_modes_candidate_1');
 
-  // 3. Energy Pumping streams: the energy plot grows and the arm moves
+  // 12.4: another model: no plot or summary of the old result stays; back on the arm, the cached result returns
+  const otherModel = await page.$$eval('#model option', (os) => os.map((o) => o.value).find((v) => v !== 'david_arm'));
+  if (otherModel) {
+    await page.selectOption('#model', otherModel);
+    await page.waitForFunction(() => document.querySelector('#plot-generator').dataset.points === '0', null, { timeout: 30000 }).catch(() => {});
+    const left = { plot: await points(page, 'plot-generator'), summary: await page.$$eval('#modes-summary tr', (r) => r.length),
+      tag: await text(page, '#modes-result') };
+    check('after switching model no old result is shown', left.plot === 0 && left.summary === 0 && left.tag === '', JSON.stringify(left));
+    await page.selectOption('#model', 'david_arm');
+    await page.waitForFunction(() => document.querySelector('#setup').value === 'candidate 1', null, { timeout: 30000 });
+    await page.fill('#max-points', '20');
+    await page.click('#compute');
+    await page.waitForFunction(() => document.querySelector('#modes-percent').textContent === '100 %'
+      && !document.querySelector('#compute').disabled, null, { timeout: 300000 });
+  }
+  await page.selectOption('#setup', 'candidate 2');
+  const stale = await page.$eval('#modes-result', (el) => el.classList.contains('stale') && /changed/.test(el.textContent));
+  check('a result of another setup than the form\'s is marked so', stale);
+  await page.selectOption('#setup', 'candidate 1');
+
+  // 12.2: impacts ticked: the plate is drawn at once, just above the palm's lowest point on the target mode's orbit
   await page.click('#tab-simulate');
+  await page.check('#impacts');
+  const plate = await page.evaluate(() => ({ field: Number(document.querySelector('#impact-z').value),
+    drawn: document.querySelector('#arm-view').dataset.plateZ }));
+  check('the default plate height comes from the target mode (below -0.4 m, not -0.375 m)', plate.field < -0.4 && plate.field > -0.6,
+    `z* = ${plate.field} m`);
+  check('the plate is drawn as soon as impacts are ticked', Number(plate.drawn) === plate.field, `drawn at ${plate.drawn}`);
+  await page.fill('#impact-z', '-0.45');
+  const plateMoved = await page.$eval('#arm-view', (el) => el.dataset.plateZ);
+  check('the plate moves with z*', Number(plateMoved) === -0.45, `drawn at ${plateMoved}`);
+  await page.fill('#impact-z', '');
+  await page.uncheck('#impacts');
+  await page.check('#impacts'); // back to the default from the mode
+  await page.selectOption('#controller', 'energy_pumping');
+  await page.selectOption('#sim-initial', 'startup'); // ESP start-up, then the switch to EP: an event to mark
+  await page.fill('#duration', '4');
+  await page.click('#run');
+  await page.waitForFunction(() => !document.querySelector('#run').disabled && document.querySelector('#sim-percent').textContent === '100 %',
+    null, { timeout: 300000 });
+  const impactRun = { error: await text(page, '#sim-error'), events: await page.$eval('#plot-energy', (el) => Number(el.dataset.events ?? 0)) };
+  check('with the default plate the run is not stopped at once', impactRun.error === '', `"${impactRun.error}"`);
+  check('the run\'s events are marked on the time plots', impactRun.events > 0, `${impactRun.events} events`);
+  const units = await page.$$eval('#sim-metrics dd', (dds) => dds.map((d) => d.textContent));
+  check('metrics carry units', units.some((u) => / s$/.test(u)) && units.some((u) => /samples$/.test(u)), units.join(' | '));
+  await shot(page, '2b_impacts_events');
+  await page.uncheck('#impacts');
+
+  // 3. Energy Pumping streams: the energy plot grows and the arm moves
   await page.selectOption('#controller', 'energy_pumping');
   await page.selectOption('#sim-initial', 'on_generator'); // released on the mode: it swings from the first frame
   await page.fill('#duration', '20'); // long enough to outlast slow screenshots on a busy machine
@@ -148,6 +263,50 @@ try {
     && !document.querySelector('#run').disabled, null, { timeout: 300000 });
   check('no console errors while simulating', consoleErrors.length === 0, consoleErrors.join(' | '));
   await shot(page, '4_energy_pumping_done');
+  const runRoute = await page.evaluate(() => location.hash);
+  check('a finished run has a URL that reopens it', /^#\/simulations\/\d+$/.test(runRoute), runRoute);
+
+  // 12.3: Stop 1 s into a 60 s run: nothing moves after it (unsubscribed) and the page says what it stopped
+  await page.fill('#duration', '60');
+  await page.click('#run');
+  await page.waitForFunction(() => /^simulation, t = ([1-9]|\d\d)\./.test(document.querySelector('#view-caption').textContent), null, { timeout: 120000 });
+  const stoppedAt = Date.now(); // before the click: its handler runs before click() returns
+  await page.click('#run-cancel');
+  await page.waitForFunction(() => /^Stopped at/.test(document.querySelector('#sim-message').textContent), null, { timeout: 30000 });
+  const framesAtStop = await points(page, 'plot-energy'), captionAtStop = await text(page, '#view-caption');
+  await page.waitForTimeout(1500);
+  const framesLater = await points(page, 'plot-energy');
+  check('no pose frame is shown after Stop', framesLater === framesAtStop && (await text(page, '#view-caption')) === captionAtStop,
+    `${framesAtStop} -> ${framesLater} points`);
+  check('Stop unsubscribes from the stream', socket.unsubscribes.some((t) => t >= stoppedAt), `${socket.unsubscribes.length} unsubscribes in all`);
+  const stopMessage = await text(page, '#sim-message');
+  check('the page says what Stop stopped and how to see the rest', /(already been computed|cancelled)/.test(stopMessage) && /(Whole run|slider)/.test(stopMessage),
+    `"${stopMessage}"`);
+  await shot(page, '4b_stopped');
+
+  // 12.6: a reload of #/simulations/ID shows that run; the history lists it
+  await page.goto(`${base}${runRoute}`);
+  await page.reload();
+  await page.waitForSelector('body[data-ready=true]', { timeout: 30000 });
+  await page.waitForFunction(() => Number(document.querySelector('#plot-energy').dataset.points) > 0, null, { timeout: 30000 }).catch(() => {});
+  const reopened = { tab: await page.$eval('#tab-simulate', (el) => el.getAttribute('aria-selected')), points: await points(page, 'plot-energy'),
+    tag: await text(page, '#sim-result') };
+  const runId = runRoute.split('/').at(-1);
+  check('a reload of #/simulations/ID shows that run', reopened.tab === 'true' && reopened.points > 0 && reopened.tag.includes(`job ${runId}:`),
+    JSON.stringify(reopened));
+  await page.click('#tab-history');
+  await page.waitForSelector(`#history-list li[data-job="${runId}"]`, { timeout: 30000 }).catch(() => {});
+  const listed = await page.$$eval('#history-list li', (rows) => rows.map((r) => r.textContent));
+  check('the history lists the jobs, the run among them', listed.some((r) => r.startsWith(`#${runId} simulation done`)),
+    `${listed.length} rows: ${listed[0]}`);
+  await shot(page, '4c_history');
+  await page.click('#tab-simulate');
+  await checkFits(page, 'run', '1280x720');
+  await page.setViewportSize({ width: 900, height: 700 });
+  await page.waitForTimeout(500);
+  await checkFits(page, 'run', '900x700');
+  await shot(page, '4d_900x700');
+  await page.setViewportSize({ width: 1280, height: 720 });
 
   // 4. sigma out of range: the server's message appears beside the sigma field
   await page.click('#tab-modes');
@@ -166,6 +325,9 @@ try {
   // the only console error allowed now is the browser's own report of that 422 answer
   const unexpected = consoleErrors.filter((e) => !/status of 422/.test(e));
   check('no other console errors', unexpected.length === 0, unexpected.join(' | '));
+  // 12.4: after a failed compute the old result is gone, and the tag says it failed
+  const afterFail = { plot: await points(page, 'plot-generator'), tag: await text(page, '#modes-result') };
+  check('a failed compute leaves no old result on screen', afterFail.plot === 0 && /failed/.test(afterFail.tag), JSON.stringify(afterFail));
   await shot(page, '5_sigma_out_of_range');
 } catch (error) {
   check('test ran to the end', false, `${error.stack}\n--- nnm serve output ---\n${log()}`);

@@ -40,6 +40,9 @@ export const api = {
   // kind: 'modes' | 'simulations' | 'comparisons'; answers {job, state, result?}
   submit: (kind, body) => request('POST', `/api/${kind}`, body),
   job: (id) => request('GET', `/api/jobs/${id}`),
+  // the history, newest first: {jobs: [{job, kind, model, setup, state, created_unix_s, finished_unix_s}], next_offset}
+  jobs: (offset = 0, limit = 20) => request('GET', `/api/jobs?offset=${offset}&limit=${limit}`),
+  jobEntry: async (id) => (await request('GET', `/api/jobs?job=${id}`)).jobs[0] ?? null,
   cancel: (id) => request('DELETE', `/api/jobs/${id}`),
   result: (id) => request('GET', `/api/results/${id}`),
   resultUrl: (id, csv = false) => `/api/results/${id}${csv ? '.csv' : ''}`,

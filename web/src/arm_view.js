@@ -83,6 +83,7 @@ export class ArmView {
 
     this.root = null;
     this.joints = [];
+    this.following = false; // the camera follows the palm, closer in
     new ResizeObserver(() => this.resize()).observe(container);
     this.resize();
   }
@@ -197,14 +198,30 @@ export class ArmView {
     this.trail.geometry = geometry;
   }
 
-  // The impact plate at height z_m below the palm's rest position, or hidden with null.
+  // The impact plate at height z_m under the point p_xy, or hidden with null (data-plate-z says which, for tests).
   setPlate(z_m, p_xy = [0, 0]) {
     this.plate.visible = z_m !== null;
+    this.container.dataset.plateZ = z_m === null ? '' : String(z_m);
     if (z_m !== null) this.plate.position.set(p_xy[0], p_xy[1], z_m - 0.003);
+  }
+
+  // Follow the palm (the camera's target moves with it, the view zooms in) or go back to the whole arm.
+  setFollow(on) {
+    this.following = on;
+    const distance = this.camera.position.distanceTo(this.controls.target);
+    const wanted = on ? 0.55 : 1.9;
+    this.camera.position.sub(this.controls.target).multiplyScalar(wanted / Math.max(distance, 1e-6)).add(this.controls.target);
+    if (!on) { this.camera.position.sub(this.controls.target); this.controls.target.set(0.06, 0.04, -0.3); this.camera.position.add(this.controls.target); }
   }
 
   render() {
     this.updateTrail();
+    if (this.following) {
+      // the target eases toward the palm and the camera moves with it: the palm stays centred, the view steady
+      const step = this.palmPosition().sub(this.controls.target).multiplyScalar(0.15);
+      this.controls.target.add(step);
+      this.camera.position.add(step);
+    }
     this.controls.update();
     this.renderer.render(this.scene, this.camera);
   }

@@ -1,8 +1,11 @@
 // The Compare tab: EP, ESP tracking and the non-modal baseline on one target (nnm compare), shown as the
-// study's table with a bar per cell (longest bar = largest value in the column; green = the best).
+// study's table: a bar per cell on a log scale (the values span many decades), green = the best (lowest).
+import { api } from './api.js';
 import { runJob } from './jobs.js';
-import { clearErrors, showError } from './field_errors.js';
+import { clearErrors, showError, checkNumbers } from './field_errors.js';
+import { ResultTag, setupLabel } from './result_tag.js';
 
+// Every column is lower-is-better: closer to the mode, a stiller palm, less power, a smaller energy error.
 const COLUMNS = [
   ['distance_to_mode', 'distance to mode [rad]'],
   ['palm_var_xy', 'palm variance x+y [m²]'],
@@ -18,13 +21,22 @@ const scalar = (v) => {
 };
 const format = (v) => (v === 0 ? '0' : v < 1e-2 || v >= 1e4 ? v.toExponential(2) : v.toFixed(3));
 
+// Bar width in % on a log scale from a decade below the column's best (so the best bar is seen) to its worst.
+function barWidth(v, min, max) {
+  if (v <= 0 || min <= 0) return v <= 0 ? 3 : 100;
+  const lo = Math.log10(min) - 1, hi = Math.log10(max);
+  return hi - lo < 1e-12 ? 100 : Math.max(3, 100 * (Math.log10(v) - lo) / (hi - lo));
+}
+
 export class ComparePanel {
-  constructor({ live, setup }) {
+  constructor({ live, setup, onDone }) {
     this.live = live;
     this.setup = setup;
+    this.onDone = onDone; // (job) a table is on screen
     this.scope = document.querySelector('.sidebar');
-    this.el = Object.fromEntries(['compare-form', 'cmp-generator', 'cmp-energy', 'cmp-friction', 'compare', 'cmp-progress',
-      'cmp-percent', 'cmp-message', 'cmp-error', 'compare-table'].map((id) => [id, document.getElementById(id)]));
+    this.el = Object.fromEntries(['compare-form', 'cmp-generator', 'cmp-energy', 'cmp-friction', 'cmp-duration', 'compare', 'cmp-progress',
+      'cmp-percent', 'cmp-message', 'cmp-error', 'compare-table', 'cmp-result', 'cmp-csv'].map((id) => [id, document.getElementById(id)]));
+    this.tag = new ResultTag(this.el['cmp-result']);
     this.el['compare-form'].addEventListener('submit', (event) => { event.preventDefault(); this.run(); });
   }
 
@@ -36,25 +48,80 @@ export class ComparePanel {
   progress(fraction, message) {
     this.el['cmp-progress'].value = fraction;
     this.el['cmp-percent'].textContent = `${Math.round(fraction * 100)} %`;
-    if (message) this.el['cmp-message'].textContent = message;
+    if (message != null) this.el['cmp-message'].textContent = message;
+  }
+
+  request() {
+    return { ...this.setup.fields(), generator: Number(this.el['cmp-generator'].value), energy: Number(this.el['cmp-energy'].value),
+      friction: this.el['cmp-friction'].value, duration: Number(this.el['cmp-duration'].value) };
+  }
+
+  formKey() {
+    return JSON.stringify(this.request());
+  }
+
+  clear() {
+    this.tag.clear();
+    this.setCsv(null);
+    this.el['compare-table'].innerHTML = '<p class="hint">Run a comparison to fill this table.</p>';
+    this.progress(0, '');
+  }
+
+  setCsv(job) {
+    const a = this.el['cmp-csv'];
+    a.classList.toggle('disabled', job === null);
+    a.setAttribute('aria-disabled', String(job === null));
+    if (job === null) { a.removeAttribute('href'); return; }
+    a.href = api.resultUrl(job, true);
+    a.download = `nnm-comparison-${job}.csv`;
   }
 
   async run() {
     clearErrors(this.scope, this.el['cmp-error']);
-    const body = { ...this.setup.fields(), generator: Number(this.el['cmp-generator'].value),
-      energy: Number(this.el['cmp-energy'].value), friction: this.el['cmp-friction'].value };
+    if (!checkNumbers(this.scope)) { this.progress(0, 'not sent: a field beside holds no number'); return; }
+    const body = this.request(), key = JSON.stringify(body);
+    const label = `${setupLabel(body, this.setup.modelName())}, G${body.generator} at ${body.energy} J, ${body.friction} friction, ${body.duration} s`;
+    this.clear();
+    this.tag.show('comparing:', label, key);
     this.el.compare.disabled = true;
     this.progress(0, 'submitting…');
     try {
-      const { result } = await runJob(this.live, 'comparisons', body, { onProgress: (f, m) => this.progress(f, m) });
-      this.table(result.rows); // nnm compare --out: one row of metrics per controller
-      this.progress(1, 'done');
+      const { job, result } = await runJob(this.live, 'comparisons', body, { onProgress: (f, m) => this.progress(f, m) });
+      this.tag.show(`job ${job}:`, label, key);
+      this.show(job, result, body.duration);
+      this.onDone(job);
     } catch (error) {
       this.progress(0, 'failed');
+      this.tag.show('failed:', label, key);
       showError(this.scope, error, this.el['cmp-error']);
     } finally {
       this.el.compare.disabled = false;
     }
+  }
+
+  // A stored comparison reopened from the history or a URL: entry is its GET /api/jobs entry.
+  showStored(job, result, entry) {
+    this.clear();
+    this.tag.show(`job ${job}:`, `${entry.model}, ${entry.setup}`, null);
+    this.show(job, result, null);
+  }
+
+  show(job, result, duration_s) {
+    this.table(result.rows); // nnm compare --out: one row of metrics per controller
+    const mode = result.setup?.mode;
+    const window = result.power_window ?? [];
+    const facts = document.createElement('p');
+    facts.className = 'hint compare-facts';
+    facts.textContent = [
+      mode ? `target: generator ${mode.generator} at ${mode.energy} J (period ${mode.period_s?.toFixed(3)} s)` : '',
+      `friction ${result.friction}`,
+      duration_s ? `duration ${duration_s} s` : '',
+      `metrics after the settle time ${result.settle_time} s; power over ${window[0]} .. ${window[1]} s`,
+      `computed in ${result.timing?.seconds?.toFixed(1) ?? '?'} s`,
+    ].filter(Boolean).join(' · ');
+    this.el['compare-table'].append(facts);
+    this.setCsv(job);
+    this.progress(1, 'done');
   }
 
   table(rows) {
@@ -62,7 +129,8 @@ export class ComparePanel {
     const values = columns.map(([key]) => rows.map((r) => scalar(r[key])).filter((v) => v !== null));
     const max = values.map((v) => Math.max(...v, 1e-300)), min = values.map((v) => Math.min(...v));
     const table = document.createElement('table');
-    table.innerHTML = `<thead><tr><th>controller</th>${columns.map(([, text]) => `<th>${text}</th>`).join('')}</tr></thead>`;
+    table.innerHTML = `<thead><tr><th>controller</th>${columns.map(([, text]) => `<th>${text}<br><small class="lower">lower is better</small></th>`)
+      .join('')}</tr></thead>`;
     const body = document.createElement('tbody');
     for (const row of rows) {
       const tr = document.createElement('tr');
@@ -70,12 +138,15 @@ export class ComparePanel {
       tr.innerHTML = `<td>${NAMES[row.controller] ?? row.controller}${stopped}</td>` + columns.map(([key], c) => {
         const v = scalar(row[key]);
         if (v === null) return '<td>–</td>';
-        return `<td class="bar-cell"><div class="bar${v === min[c] ? ' best' : ''}" style="width:${(100 * v / max[c]).toFixed(1)}%"></div>`
+        return `<td class="bar-cell"><div class="bar${v === min[c] ? ' best' : ''}" style="width:${barWidth(v, min[c], max[c]).toFixed(1)}%"></div>`
           + `<span>${format(v)}</span></td>`;
       }).join('');
       body.append(tr);
     }
     table.append(body);
-    this.el['compare-table'].replaceChildren(table);
+    const note = document.createElement('p');
+    note.className = 'hint';
+    note.textContent = 'Bars on a log scale, from a decade below the best value to the worst; green: the best.';
+    this.el['compare-table'].replaceChildren(table, note);
   }
 }

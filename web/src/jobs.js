@@ -1,16 +1,26 @@
 // Runs one job: POST, then progress, points and frames from the WebSocket, then the result from REST.
 import { api, ApiError } from './api.js';
 
+// What runJob rejects with when its `signal` aborts: the stream is unsubscribed, nothing more arrives.
+export class StoppedError extends Error {
+  constructor(job) {
+    super('stopped');
+    this.job = job;
+  }
+}
+
 // kind: 'modes' | 'simulations' | 'comparisons'. Callbacks: onProgress(fraction, message), onPoint(generator, point),
-// onFrame(frame). Resolves {job, result}; rejects with an ApiError (the job's error, a cancel, or the request's).
-export async function runJob(live, kind, body, { onProgress = () => {}, onPoint, onFrame, onStarted = () => {} } = {}) {
+// onFrame(frame). Resolves {job, result}; rejects with an ApiError (the job's error, a cancel, or the request's), or a
+// StoppedError once `signal` aborts (the caller decides whether to cancel the job).
+export async function runJob(live, kind, body, { onProgress = () => {}, onPoint, onFrame, onStarted = () => {}, signal } = {}) {
   const answer = await api.submit(kind, body);
   onStarted(answer.job);
   if (answer.state === 'done' && answer.result) {
     onProgress(1, 'from the result store');
     return { job: answer.job, result: answer.result, cached: true };
   }
-  const end = await new Promise((resolve) => {
+  if (signal?.aborted) throw new StoppedError(answer.job);
+  const end = await new Promise((resolve, reject) => {
     const unsubscribe = live.subscribe(answer.job, {
       rate_hz: 60,
       onFrame,
@@ -22,6 +32,7 @@ export async function runJob(live, kind, body, { onProgress = () => {}, onPoint,
         if (finished) { unsubscribe(); resolve(message); }
       },
     });
+    signal?.addEventListener('abort', () => { unsubscribe(); reject(new StoppedError(answer.job)); }, { once: true });
   });
   if (end.state !== 'done') {
     const status = end.error ? end : await api.job(answer.job);

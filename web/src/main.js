@@ -9,6 +9,7 @@ import { ModePlots } from './mode_plots.js';
 import { ModePlayer, generatorLabel } from './mode_player.js';
 import { SimPanel } from './sim_panel.js';
 import { ComparePanel } from './compare_panel.js';
+import { HistoryPanel, ROUTE_OF_KIND } from './history_panel.js';
 import { generatorColor } from './colors.js';
 
 const $ = (id) => document.getElementById(id);
@@ -34,9 +35,17 @@ let showing = 'mode';
 
 const plots = new ModePlots((generator, point) => player.select({ generator, point }));
 const player = new ModePlayer({ view, caption, onSelect: (s) => { userChose = true; selectMode(s); } });
-const modes = new ModesPanel({ live, setup, onStart: () => { userChose = false; }, onResult: (result, { final }) => showModes(result, final) });
-const sim = new SimPanel({ live, setup, view, caption, onShowing: () => show('sim') });
-const compare = new ComparePanel({ live, setup });
+const history = new HistoryPanel();
+// A finished job: its URL reopens it (#/simulations/12), and the history lists it.
+const onDone = (kind) => (job) => {
+  shownRoute = `#/${kind}/${job}`;
+  window.history.replaceState(null, '', shownRoute);
+  history.load();
+};
+const modes = new ModesPanel({ live, setup, onStart: clearModes, onResult: (result, { final }) => showModes(result, final), onDone: onDone('modes') });
+const sim = new SimPanel({ live, setup, view, caption, onShowing: () => show('sim'), onDone: onDone('simulations') });
+const compare = new ComparePanel({ live, setup, onDone: onDone('comparisons') });
+let shownRoute = '';
 
 // What the arm shows: the chosen mode or the simulation.
 function show(what) {
@@ -44,7 +53,18 @@ function show(what) {
   $('mode-player').hidden = what !== 'mode';
   $('sim-player').hidden = what !== 'sim';
   if (what === 'mode' && selection) player.select(selection, { fromUser: false });
-  view.setPlate(what === 'sim' ? sim.plateZ() : null, view.palmPosition().toArray());
+}
+
+// The modes result leaves the screen (a new computation, a new model): no plot or summary of another setup stays.
+function clearModes() {
+  modesResult = null;
+  selection = null;
+  userChose = false;
+  player.clear();
+  view.clearTrail();
+  plots.update(null, null);
+  modes.summarize(null);
+  sim.setModesResult(null);
 }
 
 function showSetupPose() {
@@ -93,6 +113,7 @@ function showModes(result, final) {
   modes.summarize(result, model, selection, generatorColor);
   if (final) {
     fillGeneratorChoices(result);
+    sim.setModesResult(result);
     if (showing === 'mode') player.select(selection, { fromUser: false });
     selectMode(selection);
   }
@@ -100,15 +121,14 @@ function showModes(result, final) {
 
 async function loadModel(id) {
   model = await api.model(id);
-  modesResult = null;
-  selection = null;
-  userChose = false;
-  player.clear();
-  view.clearTrail();
+  $('model').value = id;
+  clearModes();
   setup.setModel(model);
   plots.setModel(model);
   modes.setModel(model);
+  modes.clear();
   sim.setModel(model);
+  compare.clear();
   fillGeneratorChoices(null);
   const failures = await view.setModel(model);
   $('model-error').textContent = failures.length ? `meshes not loaded: ${failures.join('; ')}` : '';
@@ -116,12 +136,43 @@ async function loadModel(id) {
   caption.textContent = `${model.name}: choose a setup and press Compute`;
 }
 
-tablist(document.querySelector('.tabs'), (name) => {
-  for (const tab of ['modes', 'simulate', 'compare']) $(`plots-${tab}`).hidden = tab !== name;
+const tabs = tablist(document.querySelector('.tabs'), (name) => {
+  // the History tab leaves the plots as they are
+  if (name !== 'history') for (const tab of ['modes', 'simulate', 'compare']) $(`plots-${tab}`).hidden = tab !== name;
   if (name === 'simulate' && sim.frames.t.length) show('sim');
   if (name === 'modes') show('mode');
+  if (name === 'history') history.load();
 });
+
+// Every edit of the sidebar's forms: a result computed for other settings says so.
+for (const type of ['input', 'change']) {
+  document.querySelector('.sidebar').addEventListener(type, () => {
+    modes.tag.check(modes.formKey());
+    sim.tag.check(sim.formKey());
+    compare.tag.check(compare.formKey());
+  });
+}
+
+// #/modes/12, #/simulations/12, #/comparisons/12: reopens that job's result, with the model it was computed for.
+async function openRoute() {
+  const match = location.hash.match(/^#\/(modes|simulations|comparisons)\/(\d+)$/);
+  if (!match || location.hash === shownRoute) return;
+  shownRoute = location.hash;
+  const [, route, id] = match, job = Number(id);
+  const entry = await api.jobEntry(job);
+  if (!entry || ROUTE_OF_KIND[entry.kind] !== route) throw new Error(`no ${route} job ${job} on this server`);
+  if (entry.state !== 'done') throw new Error(`job ${job} is ${entry.state}: it has no result to show`);
+  if (entry.model !== $('model').value) await loadModel(entry.model);
+  const result = await api.result(job);
+  const tab = { modes: 'modes', simulations: 'simulate', comparisons: 'compare' }[route];
+  tabs.select(tab);
+  if (route === 'modes') { clearModes(); modes.showStored(job, result, entry); }
+  if (route === 'simulations') { sim.showStored(job, result, entry); show('sim'); }
+  if (route === 'comparisons') compare.showStored(job, result, entry);
+}
+window.addEventListener('hashchange', () => openRoute().catch(reportError));
 $('show-mode').addEventListener('click', () => show('mode'));
+$('follow-palm').addEventListener('change', () => view.setFollow($('follow-palm').checked));
 $('model').addEventListener('change', () => loadModel($('model').value).catch(reportError));
 
 // Space plays or pauses whatever the arm shows, unless a control has the focus.
@@ -157,8 +208,8 @@ requestAnimationFrame(frame);
     setup.setModels(models);
     const first = models.find((m) => m.id === 'david_arm') ?? models[0];
     if (!first) throw new Error('the server offers no model');
-    $('model').value = first.id;
     await loadModel(first.id);
+    await openRoute().catch(reportError);
     document.body.dataset.ready = 'true';
   } catch (error) {
     reportError(error);

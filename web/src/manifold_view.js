@@ -5,6 +5,9 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { orbitOf } from './orbits.js';
 
 const PHASES = 64;
+// Surface colour of an orbit by its energy as a fraction of the largest: blue (low) to orange (high).
+const HUE_LOW = 0.62, HUE_SPAN = 0.55;
+const energyHue = (fraction) => HUE_LOW - HUE_SPAN * fraction;
 const DEG = 180 / Math.PI;
 
 // Resamples a full orbit at PHASES equal fractions of its period: [[x, y, z] in display units].
@@ -21,7 +24,7 @@ function loop(orbit, i, j, k) {
   return out;
 }
 
-// A text sprite 0.11 units tall, as wide as its text, anchored at (ax, 0.5) of its own box.
+// A text sprite 0.085 units tall, as wide as its text, anchored at (ax, 0.5) of its own box.
 function label(text, ax) {
   const canvas = document.createElement('canvas');
   const g = canvas.getContext('2d');
@@ -34,7 +37,7 @@ function label(text, ax) {
   g.textBaseline = 'middle';
   g.fillText(text, 4, 24);
   const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false }));
-  sprite.scale.set(0.11 * canvas.width / canvas.height, 0.11, 1);
+  sprite.scale.set(0.085 * canvas.width / canvas.height, 0.085, 1);
   sprite.center.set(ax, 0.5);
   return sprite;
 }
@@ -50,7 +53,7 @@ export class ManifoldView {
     this.scene.background = new THREE.Color(0x161d27);
     this.camera = new THREE.PerspectiveCamera(35, 1, 0.01, 20);
     this.camera.up.set(0, 0, 1);
-    this.camera.position.set(1.6, -1.9, 1.15);
+    this.camera.position.set(1.75, -2.1, 1.25); // far enough that the axis labels stay inside the view
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0, 0, -0.06);
     this.controls.update();
@@ -88,6 +91,7 @@ export class ManifoldView {
     });
     this.pointCount = loops.length;
     this.container.dataset.orbits = String(loops.length);
+    this.legend(loops.length ? Math.max(...loops.map((l) => generator.points[l.index].energy)) : null);
     if (loops.length < 1) return;
 
     const all = loops.flatMap((l) => l.ring);
@@ -100,7 +104,7 @@ export class ManifoldView {
     const eMax = Math.max(...energies, 1e-12);
     const color = new THREE.Color();
     loops.forEach((l, r) => {
-      color.setHSL(0.62 - 0.55 * energies[r] / eMax, 0.75, 0.55);
+      color.setHSL(energyHue(energies[r] / eMax), 0.75, 0.55);
       for (const p of l.ring) { positions.push(...toUnit(p)); colors.push(color.r, color.g, color.b); }
     });
     for (let r = 0; r + 1 < loops.length; ++r) {
@@ -133,6 +137,18 @@ export class ManifoldView {
       sprite.position.fromArray(position);
       this.content.add(sprite);
     });
+  }
+
+  // The colour legend: energy 0 .. eMax_J along the surface's hues; hidden with null.
+  legend(eMax_J) {
+    const el = this.container.querySelector('.energy-legend');
+    if (!el) return;
+    el.hidden = eMax_J === null;
+    if (eMax_J === null) return;
+    const stops = [0, 0.25, 0.5, 0.75, 1].map((f) => `hsl(${(energyHue(f) * 360).toFixed(0)} 75% 55%)`);
+    el.querySelector('i').style.background = `linear-gradient(90deg, ${stops.join(', ')})`;
+    el.querySelector('span').textContent = 'E 0';
+    el.querySelector('span:last-child').textContent = `${eMax_J.toFixed(2)} J`;
   }
 
   render() {

@@ -27,6 +27,8 @@ export class ModePlots {
     this.frequencyPlot.onPick(onPick);
     this.pair = ['pair-x', 'pair-y', 'manifold-k'].map((id) => document.getElementById(id));
     for (const select of this.pair) select.addEventListener('change', () => this.draw());
+    this.velocityChosen = false; // a velocity axis the user picked stays when another generator is chosen
+    this.pair[2].addEventListener('change', () => { this.velocityChosen = true; });
     this.model = null;
     this.result = null;
     this.selection = null;
@@ -38,6 +40,7 @@ export class ModePlots {
       select.replaceChildren(...model.joints.map((j, i) => new Option(j.name, String(i))));
       select.value = String([0, model.dof - 1, model.dof - 1][c]);
     });
+    this.velocityChosen = false;
   }
 
   // The pair of joints the chosen generator moves most, and its dominant joint for the velocity axis.
@@ -51,7 +54,7 @@ export class ModePlots {
     const order = spread.map((s, i) => [s, i]).sort((a, b) => b[0] - a[0]).map(([, i]) => i);
     this.pair[0].value = String(Math.min(order[0], order[1]));
     this.pair[1].value = String(Math.max(order[0], order[1]));
-    this.pair[2].value = String(order[0]);
+    if (!this.velocityChosen) this.pair[2].value = String(order[0]);
   }
 
   update(result, selection, { choosePair = false } = {}) {

@@ -2,16 +2,20 @@
 // as points stream in, and keeps the chosen mode (generator index, point index).
 import { api } from './api.js';
 import { runJob } from './jobs.js';
-import { clearErrors, showError } from './field_errors.js';
+import { clearErrors, showError, checkNumbers } from './field_errors.js';
+import { ResultTag, setupLabel } from './result_tag.js';
 
 export class ModesPanel {
-  constructor({ live, setup, onStart, onResult }) {
+  constructor({ live, setup, onStart, onResult, onDone }) {
     this.live = live;
     this.setup = setup;
     this.onResult = onResult; // (result, {final}) on every new point and at the end
-    this.onStart = onStart; // a new computation begins
+    this.onStart = onStart; // a new computation begins: the old result leaves the screen
+    this.onDone = onDone; // (job) a result is on screen
     this.el = Object.fromEntries(['modes-form', 'generator-checks', 'max-energy', 'max-points', 'compute', 'compute-cancel',
-      'modes-progress', 'modes-percent', 'modes-message', 'modes-error', 'modes-summary'].map((id) => [id, document.getElementById(id)]));
+      'modes-progress', 'modes-percent', 'modes-message', 'modes-error', 'modes-summary', 'modes-result']
+      .map((id) => [id, document.getElementById(id)]));
+    this.tag = new ResultTag(this.el['modes-result']);
     this.scope = document.querySelector('.sidebar');
     this.job = null;
     this.el['modes-form'].addEventListener('submit', (event) => { event.preventDefault(); this.compute(); });
@@ -45,20 +49,34 @@ export class ModesPanel {
   progress(fraction, message) {
     this.el['modes-progress'].value = fraction;
     this.el['modes-percent'].textContent = `${Math.round(fraction * 100)} %`;
-    if (message) this.el['modes-message'].textContent = message;
+    if (message != null) this.el['modes-message'].textContent = message;
+  }
+
+  // The form's request as a key: a result computed for another one is marked (ResultTag.check).
+  formKey() {
+    return JSON.stringify(this.request());
+  }
+
+  clear() {
+    this.tag.clear();
+    this.el['modes-summary'].replaceChildren();
+    this.progress(0, '');
   }
 
   async compute() {
     clearErrors(this.scope, this.el['modes-error']);
     document.getElementById('model-error').textContent = '';
-    const body = this.request();
+    if (!checkNumbers(this.scope)) { this.progress(0, 'not sent: a field beside holds no number'); return; }
+    const body = this.request(), key = JSON.stringify(body);
+    const label = `${setupLabel(body, this.setup.modelName())}, up to ${body.max_energy} J`;
     const live = { equilibrium: null, linear_modes: [], generators: [] };
     this.onStart();
+    this.tag.show('computing:', label, key);
     this.progress(0, 'submitting…');
     this.el.compute.disabled = true;
     this.el['compute-cancel'].disabled = false;
     try {
-      const { result, cached } = await runJob(this.live, 'modes', body, {
+      const { job, result, cached } = await runJob(this.live, 'modes', body, {
         onStarted: (job) => { this.job = job; },
         onProgress: (f, m) => this.progress(f, m),
         onPoint: (index, point) => {
@@ -70,9 +88,12 @@ export class ModesPanel {
       });
       const points = result.generators.reduce((n, g) => n + g.points.length, 0);
       this.progress(1, `${points} points in ${result.timing?.seconds?.toFixed(2) ?? '?'} s${cached ? ' (cached)' : ''}`);
+      this.tag.show(`job ${job}:`, label, key);
       this.onResult(result, { final: true });
+      this.onDone(job);
     } catch (error) {
       this.progress(0, 'failed');
+      this.tag.show('failed, nothing to show:', label, key);
       showError(this.scope, error, this.el['modes-error']);
     } finally {
       this.job = null;
@@ -86,8 +107,16 @@ export class ModesPanel {
     try { await api.cancel(this.job); } catch (error) { showError(this.scope, error, this.el['modes-error']); }
   }
 
+  // A stored result reopened from the history or a URL: entry is its GET /api/jobs entry.
+  showStored(job, result, entry) {
+    this.progress(1, `job ${job} from the result store`);
+    this.tag.show(`job ${job}:`, `${entry.model}, ${entry.setup}`, null);
+    this.onResult(result, { final: true });
+  }
+
   // The summary table: one row per generator with its linear frequency, dominant joint and stop reason.
   summarize(result, model, selection, colorOf) {
+    if (!result) { this.el['modes-summary'].replaceChildren(); return; }
     const rows = result.generators.map((g) => {
       const linear = result.linear_modes?.find((m) => m.index === g.index);
       const last = g.points.at(-1);

@@ -39,6 +39,7 @@ export class Plot {
     this.pickHandler = null;
     new ResizeObserver(() => this.draw()).observe(canvas);
     canvas.addEventListener('click', (event) => this.pick(event));
+    canvas.addEventListener('mousemove', (event) => this.hover(event));
   }
 
   // Replaces the data; ranges default to the data's extent (null) and may be fixed [lo, hi].
@@ -56,7 +57,7 @@ export class Plot {
 
   // Number of drawable data points (what the browser test reads through data-points; the boxes through data-boxes).
   pointCount() {
-    return this.series.filter((s) => s.type !== 'rect').reduce((n, s) => n + s.x.length, 0);
+    return this.series.filter((s) => s.type !== 'rect' && !s.marker).reduce((n, s) => n + s.x.length, 0);
   }
 
   layout() {
@@ -217,19 +218,34 @@ export class Plot {
     });
   }
 
-  // Nearest pickable data point within 12 px: calls the handler with (series.pickId, index).
-  pick(event) {
-    if (!this.pickHandler) return;
+  // The data point nearest the mouse among the series that `accept`: {series, index} or null.
+  nearest(event, accept) {
     const L = this.layout(), rect = this.canvas.getBoundingClientRect();
     const mx = event.clientX - rect.left, my = event.clientY - rect.top;
-    let best = null, bestD = 144;
+    let best = null, bestD = Infinity;
     for (const s of this.series) {
-      if (!s.pickable) continue;
+      if (!accept(s)) continue;
       for (let i = 0; i < s.x.length; ++i) {
         const d = (L.px(s.x[i]) - mx) ** 2 + (L.py(s.y[i]) - my) ** 2;
-        if (d < bestD) { bestD = d; best = [s.pickId, i]; }
+        if (d < bestD) { bestD = d; best = { series: s, index: i }; }
       }
     }
-    if (best) this.pickHandler(...best);
+    return best;
+  }
+
+  // A click picks the nearest pickable point, wherever it is: calls the handler with (series.pickId, index).
+  pick(event) {
+    if (!this.pickHandler) return;
+    const best = this.nearest(event, (s) => s.pickable);
+    if (best) this.pickHandler(best.series.pickId, best.index);
+  }
+
+  // The readout of the data point nearest the mouse, as the canvas's tooltip.
+  hover(event) {
+    const best = this.nearest(event, (s) => s.type !== 'rect' && !s.marker);
+    if (!best) { this.canvas.title = ''; return; }
+    const { series, index } = best, fmt = (v) => (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(3) : v.toFixed(3));
+    this.canvas.title = `${series.label ? `${series.label}: ` : ''}${this.options.xLabel || 'x'} ${fmt(series.x[index])}, `
+      + `${this.options.yLabel || 'y'} ${fmt(series.y[index])}`;
   }
 }

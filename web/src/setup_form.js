@@ -57,6 +57,10 @@ export class SetupForm {
     this.el['sigma-each'].hidden = !each;
   }
 
+  modelName() {
+    return this.model?.name ?? this.el.model.value;
+  }
+
   presetName() {
     return this.el.setup.value === CUSTOM ? null : this.el.setup.value;
   }

@@ -1,9 +1,11 @@
 // The Simulate tab: controller and its parameters, target mode and energy, friction, impacts, duration; Run streams
 // pose frames into the arm and the live plots; a finished run can be replayed with play, pause and a time slider.
 import { api } from './api.js';
-import { runJob } from './jobs.js';
-import { clearErrors, showError } from './field_errors.js';
+import { runJob, StoppedError } from './jobs.js';
+import { clearErrors, showError, checkNumbers } from './field_errors.js';
 import { SimPlots } from './sim_plots.js';
+import { ResultTag, setupLabel } from './result_tag.js';
+import { plateAboveOrbit } from './plate.js';
 
 // Parameters per controller (physics.md 3); an empty value leaves the server's default.
 const PARAMETERS = {
@@ -19,27 +21,47 @@ function emptyFrames() {
   return { t: [], E: [], E_d: [], q: [], tcp: [] };
 }
 
-// A metric for the table: numbers to 3 significant figures, null (not defined for this run) as a dash.
-function formatMetric(value) {
-  if (Array.isArray(value)) return value.map(formatMetric).join(', ');
+// Each metric's unit (result.metrics); palm_samples is a count.
+const METRIC_UNITS = {
+  settle_time: 's', energy_error_ss: 'J', energy_error_mean: 'J', energy_error_band: 'J', distance_to_mode: 'rad',
+  palm_var_xy: 'm²', palm_samples: 'samples', mechanical_power: 'W', energy_balance_error: 'J', final_energy: 'J',
+};
+
+// A number to 3 significant figures, null (not defined for this run) as a dash.
+function formatNumber(value) {
+  if (Array.isArray(value)) return value.map(formatNumber).join(', ');
   if (value === null || value === undefined) return '–';
   if (typeof value !== 'number') return String(value);
   return value !== 0 && (Math.abs(value) < 1e-2 || Math.abs(value) >= 1e4) ? value.toExponential(2) : value.toPrecision(3);
 }
 
+// "5.00 s", "x 1.2e-5, y 3.4e-6 m²", "412 samples".
+function formatMetric(key, value) {
+  const unit = METRIC_UNITS[key] ?? '';
+  if (key === 'palm_samples') return `${value} ${unit}`;
+  if ([value].flat().every((v) => v === null || v === undefined)) return '–'; // not defined for this run
+  const text = key === 'palm_var_xy' && Array.isArray(value) ? `x ${formatNumber(value[0])}, y ${formatNumber(value[1])}`
+    : key === 'energy_error_band' && Array.isArray(value) ? `${formatNumber(value[0])} .. ${formatNumber(value[1])}` : formatNumber(value);
+  return text === '–' ? text : `${text} ${unit}`.trim();
+}
+
 export class SimPanel {
-  constructor({ live, setup, view, caption, onShowing }) {
+  constructor({ live, setup, view, caption, onShowing, onDone }) {
     this.live = live;
     this.setup = setup;
     this.view = view;
     this.caption = caption;
     this.onShowing = onShowing; // called when the arm should show the simulation instead of the mode
+    this.onDone = onDone; // (job) a finished run is on screen
     this.plots = new SimPlots();
     this.scope = document.querySelector('.sidebar');
     this.el = Object.fromEntries(['sim-form', 'controller', 'controller-params', 'sim-generator', 'sim-energy', 'sim-initial',
       'friction', 'impacts', 'impact-params', 'impact-z', 'impact-k', 'impact-d', 'duration', 'sample-rate', 'run', 'run-cancel',
       'sim-progress', 'sim-percent', 'sim-message', 'sim-error', 'sim-metrics', 'sim-play', 'sim-time', 'sim-time-value',
-      'download-json', 'download-csv'].map((id) => [id, document.getElementById(id)]));
+      'download-json', 'download-csv', 'sim-result', 'sim-whole', 'impact-hint'].map((id) => [id, document.getElementById(id)]));
+    this.tag = new ResultTag(this.el['sim-result']);
+    this.modesResult = null; // the target mode's orbits place the impact plate
+    this.zEdited = false; // a z* the user typed is kept; the default follows the target mode
     this.names = [];
     this.frames = emptyFrames();
     this.palmMarks = null; // palm positions at the engine's rest points, once a run is finished
@@ -50,10 +72,15 @@ export class SimPanel {
     this.playTime = 0;
     this.dirty = false;
     this.el.controller.addEventListener('change', () => this.fillParameters());
-    this.el.impacts.addEventListener('change', () => { this.el['impact-params'].hidden = !this.el.impacts.checked; });
+    this.el.impacts.addEventListener('change', () => {
+      this.el['impact-params'].hidden = !this.el.impacts.checked;
+      this.placePlate();
+    });
+    this.el['impact-z'].addEventListener('input', () => { this.zEdited = true; this.placePlate(); });
+    for (const id of ['sim-generator', 'sim-energy']) this.el[id].addEventListener('change', () => this.placePlate());
     this.el['sim-form'].addEventListener('submit', (event) => { event.preventDefault(); this.run(); });
-    this.el['run-cancel'].addEventListener('click', () => this.job !== null && api.cancel(this.job)
-      .catch((error) => showError(this.scope, error, this.el['sim-error'])));
+    this.el['run-cancel'].addEventListener('click', () => this.stop());
+    this.el['sim-whole'].addEventListener('click', () => this.loadWhole());
     this.el['sim-play'].addEventListener('click', () => this.setPlaying(!this.playing));
     this.el['sim-time'].addEventListener('input', () => { this.setPlaying(false); this.showFrame(Number(this.el['sim-time'].value)); });
     this.fillParameters();
@@ -61,12 +88,57 @@ export class SimPanel {
 
   setModel(model) {
     this.names = model.joints.map((j) => j.name);
+    this.modesResult = null;
+    this.zEdited = false;
+    this.clear();
+  }
+
+  // Nothing on screen: a new model, or a new run starting.
+  clear() {
+    this.setPlaying(false);
+    this.frames = emptyFrames();
+    this.palmMarks = null;
+    this.events = [];
+    this.result = null;
+    this.shownJob = null;
+    this.tag.clear();
+    this.setDownloads(null);
+    this.el['sim-metrics'].replaceChildren();
+    this.el['sim-whole'].hidden = true;
+    this.el['sim-time'].disabled = true;
+    this.el['sim-play'].disabled = true;
+    this.el['sim-time-value'].textContent = '–';
+    this.view.clearTrail();
+    this.progress(0, '');
+    this.dirty = true;
+  }
+
+  // The modes result whose orbits give the impact plate's default height.
+  setModesResult(result) {
+    this.modesResult = result;
+    this.placePlate();
   }
 
   // The target follows the mode chosen in the player.
   setTarget(generator, energy_J) {
     this.el['sim-generator'].value = String(generator);
     this.el['sim-energy'].value = energy_J.toPrecision(3);
+    this.placePlate();
+  }
+
+  // The plate, drawn while impacts are ticked: at z* as typed, or by default just above the palm's lowest point on the
+  // target mode's orbit (the study's placement), which the field then shows.
+  placePlate() {
+    const on = this.el.impacts.checked;
+    const placed = plateAboveOrbit(this.modesResult, Number(this.el['sim-generator'].value), Number(this.el['sim-energy'].value));
+    if (on && placed && !this.zEdited) this.el['impact-z'].value = placed.z_m.toFixed(3);
+    this.el['impact-hint'].textContent = !on ? ''
+      : this.zEdited ? 'z* as typed; clear the field and untick to get the default back'
+        : placed ? `default: 1 cm above the palm's lowest point (${placed.low_m.toFixed(3)} m) on the target mode's orbit`
+          : 'compute the modes first: the default plate height comes from the target mode\'s orbit';
+    if (this.el['impact-z'].value === '') this.zEdited = false;
+    const z = Number(this.el['impact-z'].value);
+    this.view.setPlate(on && this.el['impact-z'].value !== '' ? z : null, placed?.p_xy ?? this.view.palmPosition().toArray());
   }
 
   fillParameters() {
@@ -81,6 +153,7 @@ export class SimPanel {
       input.dataset.key = key;
       input.value = String(value);
       input.placeholder = 'default';
+      input.dataset.optional = 'true'; // empty leaves the server's default
       label.htmlFor = input.id;
       label.textContent = text;
       return [label, input];
@@ -115,28 +188,35 @@ export class SimPanel {
   progress(fraction, message) {
     this.el['sim-progress'].value = fraction;
     this.el['sim-percent'].textContent = `${Math.round(fraction * 100)} %`;
-    if (message) this.el['sim-message'].textContent = message;
+    if (message != null) this.el['sim-message'].textContent = message;
   }
 
   plateZ() {
     return this.el.impacts.checked ? Number(this.el['impact-z'].value) : null;
   }
 
+  // The form's request as a key: a run computed for another one is marked (ResultTag.check).
+  formKey() {
+    return JSON.stringify(this.request());
+  }
+
+  label(body) {
+    const c = body.controller;
+    return `${setupLabel(body, this.setup.modelName())}, ${c.type.replaceAll('_', ' ')}, G${c.target.generator} at ${c.target.energy} J, `
+      + `${body.duration} s${body.impacts ? `, impacts z* ${body.impacts.z} m` : ''}`;
+  }
+
   async run() {
     clearErrors(this.scope, this.el['sim-error']);
-    const body = this.request();
-    this.setPlaying(false);
-    this.frames = emptyFrames();
-    this.palmMarks = null;
-    this.result = null;
-    this.setDownloads(null);
-    this.el['sim-metrics'].replaceChildren();
-    this.el['sim-time'].disabled = true;
-    this.el['sim-play'].disabled = true;
-    this.view.clearTrail();
-    this.view.setPlate(this.plateZ(), this.view.palmPosition().toArray());
+    if (!checkNumbers(this.scope)) { this.progress(0, 'not sent: a field beside holds no number'); return; }
+    const body = this.request(), key = this.formKey(), label = this.label(body);
+    this.clear();
+    this.runLabel = label;
+    this.runKey = key;
+    this.tag.show('running:', label, key);
     this.onShowing();
     this.running = true;
+    this.stopper = new AbortController();
     this.el.run.disabled = true;
     this.el['run-cancel'].disabled = false;
     this.progress(0, 'submitting…');
@@ -145,17 +225,65 @@ export class SimPanel {
         onStarted: (id) => { this.job = id; },
         onProgress: (f, m) => this.progress(f, m),
         onFrame: (frame) => this.addFrame(frame),
+        signal: this.stopper.signal,
       });
+      this.tag.show(`job ${job}:`, label, key);
       this.finish(job, result);
+      this.onDone(job);
     } catch (error) {
-      this.progress(0, 'failed');
-      showError(this.scope, error, this.el['sim-error']);
+      if (!(error instanceof StoppedError)) {
+        this.progress(0, 'failed');
+        this.tag.show('failed:', label, key);
+        showError(this.scope, error, this.el['sim-error']);
+      }
     } finally {
       this.running = false;
       this.job = null;
       this.el.run.disabled = false;
       this.el['run-cancel'].disabled = true;
     }
+  }
+
+  // Stop: what is on screen halts at once (unsubscribed: no frame arrives after this), then the job is cancelled if
+  // it is still computing; the message says which happened and how to see the rest.
+  async stop() {
+    const job = this.job, t_s = this.frames.t.at(-1) ?? 0;
+    this.stopper?.abort();
+    this.el['run-cancel'].disabled = true;
+    this.enablePlayback(this.frames.t.length - 1);
+    const where = `Stopped at t = ${t_s.toFixed(2)} s`;
+    if (job === null) { this.progress(0, `${where}, before the job started.`); return; }
+    let state;
+    try {
+      state = (await api.cancel(job)).state;
+    } catch (error) {
+      showError(this.scope, error, this.el['sim-error']);
+      return;
+    }
+    this.stoppedJob = job;
+    const done = state === 'done';
+    this.tag.show(`job ${job}, stopped:`, this.runLabel, this.runKey);
+    this.el['sim-whole'].hidden = !done;
+    this.progress(this.el['sim-progress'].value, done
+      ? `${where}: the stream is stopped, but the run had already been computed to the end (job ${job}). `
+        + 'The slider replays what arrived; "Whole run" loads all of it.'
+      : `${where}: the computation was cancelled (job ${job} ${state}). The slider replays the ${this.frames.t.length} frames that arrived.`);
+  }
+
+  // The whole of a run that was stopped after it had been computed.
+  async loadWhole() {
+    const job = this.stoppedJob;
+    this.el['sim-whole'].hidden = true;
+    this.finish(job, await api.result(job));
+    this.tag.show(`job ${job}:`, this.runLabel, this.runKey);
+    this.onDone(job);
+  }
+
+  // A stored run reopened from the history or a URL: entry is its GET /api/jobs entry.
+  showStored(job, result, entry) {
+    this.clear();
+    this.tag.show(`job ${job}:`, `${entry.model}, ${entry.setup}`, null);
+    this.finish(job, result);
   }
 
   addFrame(frame) {
@@ -177,27 +305,35 @@ export class SimPanel {
     const f = result.frames;
     this.frames = { t: f.t, E: f.E, E_d: f.E_d, q: f.q, tcp: f.tcp };
     // the engine's own rest points (root finding) replace the ones guessed from the stream
-    const kind = this.plateZ() === null ? 'rest_plus' : 'plate_crossing';
-    this.palmMarks = (result.palm_marks ?? []).filter((m) => m.kind === kind).map((m) => m.tcp);
+    const marks = result.palm_marks ?? [];
+    const kind = marks.some((m) => m.kind === 'plate_crossing') ? 'plate_crossing' : 'rest_plus';
+    this.palmMarks = marks.filter((m) => m.kind === kind).map((m) => m.tcp);
+    this.events = result.events ?? [];
+    this.shownJob = job;
     this.setDownloads(job);
     const metrics = result.metrics ?? {};
     this.el['sim-metrics'].replaceChildren(...Object.entries(metrics).flatMap(([key, value]) => {
       const dt = document.createElement('dt'), dd = document.createElement('dd');
       dt.textContent = key.replaceAll('_', ' ');
-      dd.textContent = formatMetric(value);
+      dd.textContent = formatMetric(key, value);
       return [dt, dd];
     }));
-    const last = this.frames.t.length - 1;
-    this.el['sim-time'].max = String(last);
-    this.el['sim-time'].disabled = last < 1;
-    this.el['sim-play'].disabled = last < 1;
-    this.showFrame(last);
+    this.enablePlayback(this.frames.t.length - 1);
     this.progress(1, `${this.frames.t.length} frames, ${result.timing.realtime_factor.toFixed(0)}x real time`);
     // a run the engine ended early (a deflection bound is a hard stop, the integrator may fail) says why
     if (result.stop.reason !== 'completed') {
       this.el['sim-error'].textContent = `stopped at t = ${result.stop.end_time.toFixed(3)} s: ${result.stop.message || result.stop.reason.replaceAll('_', ' ')}`;
       this.el['sim-error'].scrollIntoView({ block: 'nearest' });
     }
+  }
+
+  // The slider and Play over the frames on screen, the arm at frame `index`.
+  enablePlayback(index) {
+    const last = this.frames.t.length - 1;
+    this.el['sim-time'].max = String(Math.max(last, 0));
+    this.el['sim-time'].disabled = last < 1;
+    this.el['sim-play'].disabled = last < 1;
+    this.showFrame(index);
   }
 
   setDownloads(job) {
@@ -246,7 +382,8 @@ export class SimPanel {
     }
     if (!this.dirty) return;
     this.dirty = false;
-    this.plots.update(this.frames, this.names, { palmMarks: this.palmMarks,
-      plateZ_m: this.plateZ(), cursor: this.running ? null : this.cursor, duration_s: Number(this.el.duration.value) || null });
+    const duration_s = this.result ? this.frames.t.at(-1) : Number(this.el.duration.value) || null;
+    this.plots.update(this.frames, this.names, { palmMarks: this.palmMarks, events: this.events,
+      plateZ_m: this.plateZ(), cursor: this.running ? null : this.cursor, duration_s });
   }
 }

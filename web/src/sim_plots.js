@@ -16,6 +16,28 @@ export function restPoints(tcp, plateZ_m = null) {
   return out;
 }
 
+// The engine's events (result.events: {t, kind, joint, message}) as vertical lines, one series per kind of marker.
+const EVENT_MARKS = {
+  controller_switch: ['switch', '#f2c94c'],
+  contact_begin: ['contact', '#56cfe1'],
+  contact_end: ['contact', '#56cfe1'],
+  joint_limit_reached: ['joint limit', '#ff6b6b'],
+  joint_limit_left: ['joint limit', '#ff6b6b'],
+  deflection_bound: ['deflection bound', '#ff8fb1'],
+};
+
+export function eventSeries(events) {
+  const byLabel = new Map();
+  for (const e of events) {
+    const [label, color] = EVENT_MARKS[e.kind] ?? [e.kind, '#ffffff'];
+    if (!byLabel.has(label)) byLabel.set(label, { type: 'line', x: [], y: [], color, width: 1, dash: [3, 3], label, ignoreExtent: true, marker: true });
+    const s = byLabel.get(label);
+    s.x.push(e.t, e.t, NaN);
+    s.y.push(-1e9, 1e9, NaN);
+  }
+  return [...byLabel.values()];
+}
+
 // Unbiased standard deviation (study 4.15 is its square).
 function std(values) {
   const mean = values.reduce((a, b) => a + b, 0) / values.length;
@@ -34,14 +56,15 @@ export class SimPlots {
 
   // frames: {t: [], E: [], E_d: [], q: [[]], tcp: [[]]}; cursor: the frame index shown (playback) or null;
   // palmMarks: the engine's rest-point palm positions, or null to find them in the frames.
-  update(frames, names, { palmMarks = null, plateZ_m = null, cursor = null, duration_s = null } = {}) {
+  update(frames, names, { palmMarks = null, events = [], plateZ_m = null, cursor = null, duration_s = null } = {}) {
     const xRange = duration_s ? [0, duration_s] : null;
     const e = [{ type: 'line', x: frames.t, y: frames.E, color: '#4aa3ff', width: 1.5, label: 'E' }];
     if (frames.E_d.some((v) => v !== null)) e.push({ type: 'line', x: frames.t, y: frames.E_d.map((v) => v ?? NaN),
       color: '#ffb347', dash: [6, 4], label: 'E_d' });
-    const marker = cursor === null ? [] : [{ type: 'line', x: [frames.t[cursor], frames.t[cursor]], y: [-1e9, 1e9],
-      color: '#ffffff', width: 1, ignoreExtent: true }];
+    const marker = [...eventSeries(events), ...(cursor === null ? [] : [{ type: 'line', x: [frames.t[cursor], frames.t[cursor]], y: [-1e9, 1e9],
+      color: '#ffffff', width: 1, ignoreExtent: true, marker: true }])];
     this.energy.set([...e, ...marker], { xRange });
+    for (const plot of [this.energy, this.joints]) plot.canvas.dataset.events = String(events.length);
     this.joints.set([...names.map((name, i) => ({ type: 'line', x: frames.t, y: frames.q.map((q) => q[i] * DEG),
       color: JOINT_COLORS[i % JOINT_COLORS.length], width: 1.2, label: name })), ...marker], { xRange });
     const rest = palmMarks ?? restPoints(frames.tcp, plateZ_m);
