@@ -205,6 +205,22 @@ try {
     await page.waitForFunction(() => document.querySelector('#modes-percent').textContent === '100 %'
       && !document.querySelector('#compute').disabled, null, { timeout: 300000 });
   }
+  // 12.10: the velocity axis a user chose stays when another generator is picked; a click far from every point
+  // still picks the nearest one
+  const kChoice = await page.$$eval('#manifold-k option', (os) => os.at(-2).value);
+  await page.selectOption('#manifold-k', kChoice);
+  const generators = await page.$$eval('#play-generator option', (os) => os.map((o) => o.value));
+  await page.selectOption('#play-generator', generators.at(-1));
+  check('picking another generator keeps the chosen velocity axis', (await page.$eval('#manifold-k', (el) => el.value)) === kChoice);
+  const before = await page.$eval('#play-energy', (el) => el.value);
+  const box = await page.locator('#plot-frequency').boundingBox();
+  await page.mouse.click(box.x + box.width - 20, box.y + box.height - 45); // the plot's lower right: no point there
+  const after = await page.$eval('#play-energy', (el) => el.value);
+  const title = await page.$eval('#plot-frequency', (el) => el.title);
+  check('a click picks the nearest point even off the points', after !== before || (await page.$eval('#play-generator', (el) => el.value)) !== generators.at(-1),
+    `energy slider ${before} -> ${after}`);
+  check('hovering a plot reads out the nearest point', /energy E \[J\] [\d.]+, frequency \[Hz\] [\d.]+/.test(title), `"${title}"`);
+  await page.selectOption('#play-generator', generators[0]);
   await page.selectOption('#setup', 'candidate 2');
   const stale = await page.$eval('#modes-result', (el) => el.classList.contains('stale') && /changed/.test(el.textContent));
   check('a result of another setup than the form\'s is marked so', stale);
@@ -300,6 +316,22 @@ try {
   check('the history lists the jobs, the run among them', listed.some((r) => r.startsWith(`#${runId} simulation done`)),
     `${listed.length} rows: ${listed[0]}`);
   await shot(page, '4c_history');
+  // 12.8: the Compare table says lower is better, bars on a log scale with the best one visible, CSV, the setup
+  await page.click('#tab-compare');
+  await page.click('#compare');
+  await page.waitForFunction(() => document.querySelector('#cmp-percent').textContent === '100 %'
+    && !document.querySelector('#compare').disabled, null, { timeout: 300000 });
+  const table = await page.evaluate(() => ({
+    lower: document.querySelectorAll('#compare-table th .lower').length,
+    best: [...document.querySelectorAll('#compare-table .bar.best')].map((b) => b.getBoundingClientRect().width),
+    csv: document.querySelector('#cmp-csv').getAttribute('href'),
+    facts: document.querySelector('.compare-facts')?.textContent ?? '' }));
+  check('the Compare table marks its columns lower is better', table.lower >= 3, `${table.lower} columns`);
+  check('the best bar of every column is visible', table.best.length >= 3 && table.best.every((w) => w >= 3), JSON.stringify(table.best));
+  check('Compare offers the CSV', /^\/api\/results\/\d+\.csv$/.test(table.csv ?? ''), table.csv);
+  check('Compare shows setup, duration and metrics window', /duration 10 s/.test(table.facts) && /settle time/.test(table.facts), table.facts);
+  await shot(page, '4e_compare');
+
   await page.click('#tab-simulate');
   await checkFits(page, 'run', '1280x720');
   await page.setViewportSize({ width: 900, height: 700 });

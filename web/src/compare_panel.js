@@ -113,7 +113,7 @@ export class ComparePanel {
     const facts = document.createElement('p');
     facts.className = 'hint compare-facts';
     facts.textContent = [
-      mode ? `target: generator ${mode.generator} at ${mode.energy} J (period ${mode.period_s?.toFixed(3)} s)` : '',
+      mode ? `target: generator ${mode.generator} at ${Number(mode.energy).toPrecision(3)} J (period ${mode.period_s?.toFixed(3)} s)` : '',
       `friction ${result.friction}`,
       duration_s ? `duration ${duration_s} s` : '',
       `metrics after the settle time ${result.settle_time} s; power over ${window[0]} .. ${window[1]} s`,
