@@ -35,12 +35,12 @@ let showing = 'mode';
 
 const plots = new ModePlots((generator, point) => player.select({ generator, point }));
 const player = new ModePlayer({ view, caption, onSelect: (s) => { userChose = true; selectMode(s); } });
-const history = new HistoryPanel();
+const jobHistory = new HistoryPanel();
 // A finished job: its URL reopens it (#/simulations/12), and the history lists it.
 const onDone = (kind) => (job) => {
   shownRoute = `#/${kind}/${job}`;
-  window.history.replaceState(null, '', shownRoute);
-  history.load();
+  history.replaceState(null, '', shownRoute);
+  jobHistory.load();
 };
 const modes = new ModesPanel({ live, setup, onStart: clearModes, onResult: (result, { final }) => showModes(result, final), onDone: onDone('modes') });
 const sim = new SimPanel({ live, setup, view, caption, onShowing: () => show('sim'), onDone: onDone('simulations') });
@@ -141,7 +141,7 @@ const tabs = tablist(document.querySelector('.tabs'), (name) => {
   if (name !== 'history') for (const tab of ['modes', 'simulate', 'compare']) $(`plots-${tab}`).hidden = tab !== name;
   if (name === 'simulate' && sim.frames.t.length) show('sim');
   if (name === 'modes') show('mode');
-  if (name === 'history') history.load();
+  if (name === 'history') jobHistory.load();
 });
 
 // Every edit of the sidebar's forms: a result computed for other settings says so.

@@ -100,7 +100,6 @@ export class SimPanel {
     this.palmMarks = null;
     this.events = [];
     this.result = null;
-    this.shownJob = null;
     this.tag.clear();
     this.setDownloads(null);
     this.el['sim-metrics'].replaceChildren();
@@ -133,7 +132,7 @@ export class SimPanel {
     const placed = plateAboveOrbit(this.modesResult, Number(this.el['sim-generator'].value), Number(this.el['sim-energy'].value));
     if (on && placed && !this.zEdited) this.el['impact-z'].value = placed.z_m.toFixed(3);
     this.el['impact-hint'].textContent = !on ? ''
-      : this.zEdited ? 'z* as typed; clear the field and untick to get the default back'
+      : this.zEdited ? 'z* as typed (empty it and tick impacts again for the target mode\'s default)'
         : placed ? `default: 1 cm above the palm's lowest point (${placed.low_m.toFixed(3)} m) on the target mode's orbit`
           : 'compute the modes first: the default plate height comes from the target mode\'s orbit';
     if (this.el['impact-z'].value === '') this.zEdited = false;
@@ -309,7 +308,6 @@ export class SimPanel {
     const kind = marks.some((m) => m.kind === 'plate_crossing') ? 'plate_crossing' : 'rest_plus';
     this.palmMarks = marks.filter((m) => m.kind === kind).map((m) => m.tcp);
     this.events = result.events ?? [];
-    this.shownJob = job;
     this.setDownloads(job);
     const metrics = result.metrics ?? {};
     this.el['sim-metrics'].replaceChildren(...Object.entries(metrics).flatMap(([key, value]) => {
