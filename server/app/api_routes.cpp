@@ -4,6 +4,7 @@
 
 #include "engine/common/errors.hpp"
 #include "server/assets/glb_export.hpp"
+#include "server/app/jobs_listing.hpp"
 
 namespace nnm::app {
 namespace {
@@ -160,6 +161,7 @@ void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> cont
     router.add(verb::post, context->kinds[i].path, keep([i](const ApiContext& x, const Request& request, const PathParams&) {
                  return submit(x, x.kinds[i], request);
                }), Work::blocking);
+  add_jobs_listing_route(router, context);
   router.add(verb::get, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return job_status(x, p[0]); }),
              Work::blocking);
   router.add(verb::delete_, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return cancel(x, p[0]); }),

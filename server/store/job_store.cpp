@@ -148,21 +148,14 @@ void JobStore::finish(std::int64_t job, const std::string& result_json, const st
   transaction.commit();
 }
 
-std::optional<JobRecord> JobStore::job(std::int64_t job) {
-  std::lock_guard lock(mutex_);
-  std::optional<JobRecord> record = job_locked(job);
-  if (record && !record->error_json.empty() && !nlohmann::json::accept(record->error_json)) {
-    drop_damaged_locked(job, "error");
-    record = job_locked(job);
-  }
-  return record;
-}
+namespace {
 
-std::optional<JobRecord> JobStore::job_locked(std::int64_t job) {
-  Statement query(db_, "SELECT jobs.id, requests.kind, jobs.state, jobs.progress, jobs.message, jobs.error, requests.canonical, "
-                       "jobs.created_s, jobs.finished_s FROM jobs JOIN requests ON jobs.request = requests.id WHERE jobs.id = ?");
-  query.bind(1, job);
-  if (!query.step()) return std::nullopt;
+constexpr const char* kJobRecordSelect =
+    "SELECT jobs.id, requests.kind, jobs.state, jobs.progress, jobs.message, jobs.error, requests.canonical, "
+    "jobs.created_s, jobs.finished_s FROM jobs JOIN requests ON jobs.request = requests.id ";
+
+// The current row of a kJobRecordSelect query.
+JobRecord job_record(const Statement& query) {
   JobRecord record;
   record.id = query.column_int(0);
   record.kind = query.column_text(1);
@@ -174,6 +167,25 @@ std::optional<JobRecord> JobStore::job_locked(std::int64_t job) {
   record.created_unix_s = query.column_double(7);
   record.finished_unix_s = query.column_is_null(8) ? 0.0 : query.column_double(8);
   return record;
+}
+
+}  // namespace
+
+std::optional<JobRecord> JobStore::job(std::int64_t job) {
+  std::lock_guard lock(mutex_);
+  std::optional<JobRecord> record = job_locked(job);
+  if (record && !record->error_json.empty() && !nlohmann::json::accept(record->error_json)) {
+    drop_damaged_locked(job, "error");
+    record = job_locked(job);
+  }
+  return record;
+}
+
+std::optional<JobRecord> JobStore::job_locked(std::int64_t job) {
+  Statement query(db_, std::string(kJobRecordSelect) + "WHERE jobs.id = ?");
+  query.bind(1, job);
+  if (!query.step()) return std::nullopt;
+  return job_record(query);
 }
 
 std::optional<std::string> JobStore::result(std::int64_t job) {
@@ -198,6 +210,15 @@ void JobStore::drop_damaged_locked(std::int64_t job, const std::string& what) {
   update.bind(1, message).bind(2, api::error_json({500, "damaged", message, ""}).dump()).bind(3, unix_now_s()).bind(4, job).step();
   transaction.commit();
   warn(quoted(file_) + ": " + message);
+}
+
+std::vector<JobRecord> JobStore::recent_jobs(std::int64_t offset, int limit) {
+  std::lock_guard lock(mutex_);
+  Statement query(db_, std::string(kJobRecordSelect) + "ORDER BY jobs.id DESC LIMIT ? OFFSET ?");
+  query.bind(1, static_cast<std::int64_t>(limit)).bind(2, offset);
+  std::vector<JobRecord> records;
+  while (query.step()) records.push_back(job_record(query));
+  return records;
 }
 
 }  // namespace nnm::store

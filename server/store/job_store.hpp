@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "server/store/id_high_water.hpp"
 #include "server/store/sqlite_db.hpp"
@@ -47,6 +48,8 @@ class JobStore {
   // The result, when stored and valid JSON (UTF-8). A damaged one is dropped: the job becomes failed with error code
   // "damaged", so that its request runs again when posted again; reported on stderr once.
   std::optional<std::string> result(std::int64_t job);
+  // Up to `limit` jobs, newest first, skipping the `offset` newest (the history listing; an indexed, bounded query).
+  std::vector<JobRecord> recent_jobs(std::int64_t offset, int limit);
 
  private:
   std::optional<JobRecord> job_locked(std::int64_t job);
