@@ -34,6 +34,11 @@ add_test(NAME web_dashboard COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboa
          --nnm $<TARGET_FILE:nnm> --out ${CMAKE_CURRENT_BINARY_DIR}/web-screenshots)
 set_tests_properties(web_dashboard PROPERTIES LABELS browser TIMEOUT 900 RUN_SERIAL TRUE)
 
+# docs/model.schema.json against every shipped model file, the README's examples and broken variants (ajv from
+# web/node_modules).
+add_test(NAME model_schema COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/schema/model_schema_test.mjs)
+set_tests_properties(model_schema PROPERTIES LABELS schema)
+
 add_subdirectory(server)
 add_subdirectory(layering)
 # Benchmarks measure the optimised build only.
