@@ -17,7 +17,7 @@ function check(name, ok, detail = '') {
 }
 
 const schema = JSON.parse(fs.readFileSync(path.join(root, 'docs/model.schema.json'), 'utf8'));
-const ajv = new Ajv2020({ allErrors: true, strict: true, strictTypes: false });
+const ajv = new Ajv2020({ allErrors: true, strict: true });
 const validate = ajv.compile(schema);
 const errorText = (errors) => (errors ?? []).map((e) => `${e.instancePath || '/'} ${e.message}`).join('; ');
 
