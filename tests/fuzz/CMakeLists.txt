@@ -24,7 +24,7 @@ function(nnm_add_fuzz_target name max_len)
                    -dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/${name}.dict ${scratch_corpus} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   math(EXPR test_timeout "${NNM_FUZZ_SECONDS} + 120")
   set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT ${test_timeout}
-                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
 endfunction()
 
 # A model file and its URDF: the David-like arm's pair is 5.5 kB.
