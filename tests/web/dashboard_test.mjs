@@ -168,6 +168,8 @@ try {
   const gridSplit = await page.$$eval('#eq-values > .field-error', (els) => els.length);
   check('the joint grid is not split by the note', gridSplit === 0);
   await shot(page, '1b_elbow_error');
+  // the server refuses the elbow at once (422): the browser's own report of that answer is expected, not counted later
+  consoleErrors.splice(0, consoleErrors.length, ...consoleErrors.filter((e) => !/status of 422/.test(e)));
   await page.selectOption('#setup', 'candidate 1');
 
   // 2. candidate 1 + Compute fills the generator and frequency plots; the progress bar reaches 100 %
