@@ -80,6 +80,17 @@ bool wait_for_state(JobService& service, std::int64_t job, JobState state, std::
   return false;
 }
 
+// The service decides a state under its lock and writes it to the store just after: the store catches up.
+bool wait_for_stored_state(store::JobStore& store, std::int64_t job, const std::string& state,
+                           std::chrono::milliseconds timeout = 10s) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    if (store.job(job)->state == state) return true;
+    std::this_thread::sleep_for(1ms);
+  }
+  return false;
+}
+
 TEST(JobService, SameRequestIsOneJobThenACacheHit) {
   Fixture f("jobs_cache");
   std::atomic<bool> release{false};
@@ -129,7 +140,7 @@ TEST(JobService, FullQueueRefusesAndCancelFreesTheWorkerAtOnce) {
   ASSERT_TRUE(second_started);
   // The spinning job polls every 1 ms; 200 ms leaves room for a loaded machine and still means "at once".
   EXPECT_LT(second_started_at - cancelled_at, 200ms);
-  EXPECT_EQ(f.store.job(running.job)->state, "cancelled");
+  EXPECT_TRUE(wait_for_stored_state(f.store, running.job, "cancelled"));
   EXPECT_FALSE(f.service.result(running.job));
   const std::vector<Recorded> events = events_until_end(f.recorder, running.job);
   ASSERT_FALSE(events.empty());
@@ -147,6 +158,7 @@ TEST(JobService, TimeLimitFailsTheJob) {
   EXPECT_GE(Clock::now() - start, 150ms);
   const JobView view = *f.service.view(job.job);
   EXPECT_EQ(view.error["code"], "timeout");
+  ASSERT_TRUE(wait_for_stored_state(f.store, job.job, "failed"));
   EXPECT_EQ(nlohmann::json::parse(f.store.job(job.job)->error_json)["code"], "timeout");
 }
 
