@@ -25,7 +25,9 @@ if(NNM_SANITIZE_THREAD)
   if(NNM_SANITIZE)
     message(FATAL_ERROR "NNM_SANITIZE_THREAD and NNM_SANITIZE cannot be combined: ThreadSanitizer excludes AddressSanitizer")
   endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # gcc 12 warns that TSan does not model atomic_thread_fence, which Boost.Asio's signal handling uses: a warning about
+  # the tool, not the code, so it must not stop the build (a race it hides would show on the surrounding accesses).
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
   add_link_options(-fsanitize=thread)
 endif()
 
