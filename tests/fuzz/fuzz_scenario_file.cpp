@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     nlohmann::json scenario;
     try {
       scenario = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // as read_scenario: parse_error, and out_of_range for 1e400
       throw InputError("--scenario", std::string("not valid JSON: ") + e.what());
     }
     const SimulationRequest request = api::simulation_request_from_json(scenario, fuzz::david_arm());
