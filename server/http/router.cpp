@@ -22,6 +22,12 @@ std::vector<std::string> split_pattern(const std::string& pattern) {
 
 api::ApiError not_found(const std::string& what) { return {404, "not_found", what + " not found", ""}; }
 
+// HEAD goes where GET goes (and is answered without the body).
+boost::beast::http::verb routed_method(const Request& request) {
+  using boost::beast::http::verb;
+  return request.method() == verb::head ? verb::get : request.method();
+}
+
 }  // namespace
 
 void Router::add(boost::beast::http::verb method, const std::string& pattern, Handler handler, Work work) {
@@ -33,7 +39,7 @@ Work Router::work(const Request& request) const {
   if (!segments) return Work::quick;
   PathParams params;
   for (const Route& route : routes_)
-    if (route.method == request.method() && match(route.pattern, *segments, params)) return route.work;
+    if (route.method == routed_method(request) && match(route.pattern, *segments, params)) return route.work;
   return Work::quick;
 }
 
@@ -72,7 +78,7 @@ Response Router::answer(const Request& request) const {
   const std::string target(request.target());
   const auto segments = decode_path_segments(target);
   if (!segments) return error_response(not_found("path"));
-  const verb method = request.method() == verb::head ? verb::get : request.method();
+  const verb method = routed_method(request);
   try {
     PathParams params;
     std::string allowed;

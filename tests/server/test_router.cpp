@@ -79,6 +79,17 @@ TEST(Router, AnswersHeadAsGetWithoutTheBody) {
   EXPECT_EQ(body(router.handle(request(verb::post, "/index.html")))["method"], "POST");
 }
 
+// A store or conversion route runs on the blocking pool for HEAD as for GET: HEAD must not run it on an I/O thread.
+TEST(Router, HeadGoesToTheBlockingPoolWhereGetDoes) {
+  Router router;
+  router.add(verb::get, "/api/results/{}", [](const Request&, const PathParams&) { return json_response(Status::ok, {}); },
+             Work::blocking);
+  router.add(verb::get, "/api/health", [](const Request&, const PathParams&) { return json_response(Status::ok, {}); });
+  EXPECT_EQ(router.work(request(verb::get, "/api/results/3")), Work::blocking);
+  EXPECT_EQ(router.work(request(verb::head, "/api/results/3")), Work::blocking);
+  EXPECT_EQ(router.work(request(verb::head, "/api/health")), Work::quick);
+}
+
 TEST(StaticFiles, AllowGetAndHeadOnFilesAnd404Elsewhere) {
   const std::filesystem::path web = test::scratch_dir("router_static");
   std::ofstream(web / "index.html") << "<!doctype html>";
