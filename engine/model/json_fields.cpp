@@ -8,6 +8,14 @@
 #include "engine/common/errors.hpp"
 
 namespace nnm::json_fields {
+
+nlohmann::json parse_document(std::string_view text, const std::string& field, const std::string& source) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(field, source + " is not valid JSON: " + e.what());
+  }
+}
 namespace {
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 }  // namespace

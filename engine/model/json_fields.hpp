@@ -4,8 +4,13 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 namespace nnm::json_fields {
+
+// The JSON document `text` (from `source`, for the message); InputError(field) when it is not JSON or holds a number
+// beyond double's range (1e400), which nlohmann reports as out_of_range, not parse_error.
+nlohmann::json parse_document(std::string_view text, const std::string& field, const std::string& source);
 
 // Throws InputError(path.key) for any key of `object` not in `allowed`; and InputError(path) unless it is an object.
 void require_keys_within(const nlohmann::json& object, const std::string& path, std::initializer_list<const char*> allowed);

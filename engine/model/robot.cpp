@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include "engine/common/errors.hpp"
@@ -17,11 +18,8 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 nlohmann::json read_json_file(const std::filesystem::path& path) {
   std::ifstream file(path);
   if (!file) throw InputError("model", "cannot read model file '" + path.string() + "'");
-  try {
-    return nlohmann::json::parse(file);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
-    throw InputError("model", "'" + path.string() + "' is not valid JSON: " + e.what());
-  }
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  return jf::parse_document(text, "model", "'" + path.string() + "'");
 }
 
 Eigen::VectorXd non_negative(Eigen::VectorXd values, const std::string& path) {

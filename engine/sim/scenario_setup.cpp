@@ -9,7 +9,6 @@
 #include "engine/common/errors.hpp"
 #include "engine/control/motor_pd.hpp"
 #include "engine/modes/equilibrium.hpp"
-#include "engine/sim/request_checks.hpp"
 
 namespace nnm {
 namespace {
@@ -333,8 +332,6 @@ void set_initial_state(const SimulationRequest& request, const std::optional<Gen
 }  // namespace
 
 PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
-  check_simulation_request(robot, request);
-
   PreparedScenario s;
   s.arm = std::make_unique<ElasticArm>(make_elastic_arm(robot, request.sigma_rad));
   s.equilibrium = request.q_eq_rad.size() > 0 ? equilibrium_from_link(*s.arm, request.q_eq_rad, "q_eq_deg")

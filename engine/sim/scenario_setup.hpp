@@ -50,7 +50,8 @@ std::vector<ModeTarget> modes_needed(const Robot& robot, const SimulationRequest
 ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& request,
                                  const std::vector<ModeTarget>& needed, const std::function<bool()>& cancelled = {});
 
-// Validates the request and builds the scenario; modes must hold every generator of modes_needed(request).
+// Builds the scenario of a request that check_simulation_request (request_checks.hpp) passed, as simulate() checks it;
+// modes must hold every generator of modes_needed(request). What needs the modes (an energy beyond a generator) it checks.
 PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes);
 
 // The orbit of the target's generator at its energy: the computed point nearest in energy. Throws InputError naming

@@ -35,4 +35,7 @@ nlohmann::json error_body(const ApiError& error);
 // wrong JSON type / not finite 400 wrong_type, anything else (a value the model or server does not allow) 422 out_of_range.
 ApiError api_error_from_input(const InputError& error);
 
+// 503 shutting_down: the answer to new work (a request, a job, a subscription) while the server stops.
+inline ApiError shutting_down_error() { return {503, "shutting_down", "the server is shutting down", ""}; }
+
 }  // namespace nnm::api

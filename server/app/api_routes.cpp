@@ -113,7 +113,7 @@ Response submit(const ApiContext& context, const JobKind& kind, const Request& r
     }
     case Outcome::stopping: break;
   }
-  return http::error_response({503, "shutting_down", "the server is shutting down", ""});
+  return http::error_response(api::shutting_down_error());
 }
 
 Response job_status(const ApiContext& context, const std::string& id) {

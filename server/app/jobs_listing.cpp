@@ -5,9 +5,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string_view>
 #include <utility>
+
+#include "server/jobs/job_messages.hpp"
+#include "server/jobs/job_state.hpp"
 
 namespace nnm::app {
 namespace {
@@ -17,9 +21,9 @@ using http::Response;
 using nlohmann::json;
 
 constexpr int kDefaultLimit = 20;
-constexpr int kMaxLimit = 100;  // bounds the store query a handler runs on the I/O thread
+constexpr int kMaxLimit = 100;  // bounds the store query of one request (on the blocking pool)
 constexpr std::int64_t kMaxOffset = std::numeric_limits<std::int64_t>::max() / 2;  // offset + limit cannot overflow
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 struct Page {
   std::int64_t offset = 0;
@@ -118,7 +122,7 @@ json listing_entry(const store::JobRecord& record) {
           {"state", record.state},
           {"created_unix_s", record.created_unix_s},
           {"finished_unix_s", record.finished_unix_s > 0.0 ? json(record.finished_unix_s) : json(nullptr)},
-          {"result", record.state == "done" ? json("/api/results/" + std::to_string(record.id)) : json(nullptr)}};
+          {"result", record.state == jobs::to_string(jobs::JobState::done) ? json(jobs::result_url(record.id)) : json(nullptr)}};
 }
 
 Response list_jobs(const ApiContext& context, const Request& request) {

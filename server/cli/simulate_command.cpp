@@ -3,8 +3,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 
 #include "engine/common/errors.hpp"
+#include "engine/model/json_fields.hpp"
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
 #include "server/cli/options.hpp"
@@ -25,11 +27,8 @@ const CommandSpec kSimulate{
 nlohmann::json read_scenario(const std::string& path) {
   std::ifstream file(path);
   if (!file) throw InputError("--scenario", "cannot read '" + path + "'");
-  try {
-    return nlohmann::json::parse(file);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
-    throw InputError("--scenario", "'" + path + "' is not valid JSON: " + e.what());
-  }
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  return json_fields::parse_document(text, "--scenario", "'" + path + "'");
 }
 
 void write_file(const std::string& option, const std::string& path, const std::string& text) {

@@ -58,7 +58,7 @@ void HttpSession::answer(Request request) {
     auto response = std::make_shared<Response>(self->service_->router.handle(*shared));
     boost::asio::post(self->stream_.get_executor(), [self, shared, response] { self->respond(shared->keep_alive(), std::move(*response)); });
   });
-  if (!queued) respond(false, error_response({503, "shutting_down", "the server is shutting down", ""}));
+  if (!queued) respond(false, error_response(api::shutting_down_error()));
 }
 
 void HttpSession::respond(bool keep_alive, Response response) {

@@ -1,9 +1,9 @@
 #include "server/ws/hub.hpp"
 
-#include <algorithm>
 #include <exception>
 #include <iostream>
 
+#include "server/api/errors_json.hpp"
 #include "server/jobs/job_messages.hpp"
 
 namespace nnm::ws {
@@ -25,14 +25,16 @@ bool Hub::frame_due(Subscription& subscription, double t_s) {
   return true;
 }
 
-void Hub::send(HubClient& client, std::int64_t job, const std::vector<Outgoing>& messages) {
-  for (const Outgoing& outgoing : messages) {
-    if (outgoing.frame) {
-      client.send_frame(job, outgoing.message);
-    } else {
-      client.send_text(outgoing.message);
-    }
+void Hub::send(HubClient& client, std::int64_t job, const Outgoing& outgoing) {
+  if (outgoing.frame) {
+    client.send_frame(job, outgoing.message);
+  } else {
+    client.send_text(outgoing.message);
   }
+}
+
+void Hub::send_all(HubClient& client, std::int64_t job, const std::vector<Outgoing>& messages) {
+  for (const Outgoing& outgoing : messages) send(client, job, outgoing);
 }
 
 void Hub::publish(const jobs::StreamEvent& event) {
@@ -62,7 +64,7 @@ void Hub::publish(const jobs::StreamEvent& event) {
       forget_old_streams_locked();
     }
   }
-  const std::vector<Outgoing> message{{event.payload, event.kind == Kind::frame}};
+  const Outgoing message{event.payload, event.kind == Kind::frame};
   for (const std::shared_ptr<HubClient>& client : recipients) send(*client, event.job, message);
 }
 
@@ -93,7 +95,7 @@ void Hub::subscribe(const std::shared_ptr<HubClient>& client, std::int64_t job, 
   if (subscribe_to_stream(client, job, rate_hz)) return;
   // Nothing streamed here yet (or long ago): the job's stored state decides.
   const bool queued = blocking_.submit([this, client, job, rate_hz] { subscribe_from_store(client, job, rate_hz); });
-  if (!queued) client->send_text(error_text({503, "shutting_down", "the server is shutting down", ""}));
+  if (!queued) client->send_text(error_text(api::shutting_down_error()));
 }
 
 bool Hub::subscribe_to_stream(const std::shared_ptr<HubClient>& client, std::int64_t job, double rate_hz) {
@@ -105,7 +107,7 @@ bool Hub::subscribe_to_stream(const std::shared_ptr<HubClient>& client, std::int
     if (found == streams_.end()) return false;
     replay_and_subscribe_locked(found->second, client, rate_hz, replay);
   }
-  send(*client, job, replay);
+  send_all(*client, job, replay);
   return true;
 }
 
@@ -134,7 +136,7 @@ void Hub::subscribe_from_store(const std::shared_ptr<HubClient>& client, std::in
       for (const auto& message : stored.messages) replay.push_back({message, false});
     }
   }
-  send(*client, job, replay);
+  send_all(*client, job, replay);
 }
 
 void Hub::unsubscribe(const HubClient* client, std::int64_t job) {

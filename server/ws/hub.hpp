@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "server/api/errors_json.hpp"
 #include "server/jobs/job_service.hpp"
 #include "server/jobs/stream_event.hpp"
 #include "server/jobs/worker_pool.hpp"
@@ -77,7 +76,8 @@ class Hub {
   // Queues the stream's replay for the client and, unless it ended, subscribes it. Caller holds mutex_.
   static void replay_and_subscribe_locked(Stream& stream, const std::shared_ptr<HubClient>& client, double rate_hz,
                                           std::vector<Outgoing>& replay);
-  static void send(HubClient& client, std::int64_t job, const std::vector<Outgoing>& messages);
+  static void send(HubClient& client, std::int64_t job, const Outgoing& outgoing);
+  static void send_all(HubClient& client, std::int64_t job, const std::vector<Outgoing>& messages);
   // False when this process has no stream of the job.
   bool subscribe_to_stream(const std::shared_ptr<HubClient>& client, std::int64_t job, double rate_hz);
   // On the blocking pool: the stored state of a job this process has no stream of.
