@@ -19,7 +19,9 @@ struct Cvode::Callbacks {
   RootFunctions roots;
   std::exception_ptr error;
   std::function<bool()> interrupted;
-  long evaluations = 0, evaluation_budget = 0;  // in the running CVode call
+  void* memory = nullptr;
+  long evaluations = 0, evaluation_budget = 0;  // in the running internal step
+  long steps_counted = -1;                      // CVODES' step count when evaluations was last reset
   std::string stalled;                          // CVODES' "t + h = t" warning: the next step would not advance t
   std::string* last_message = nullptr;
   std::unique_ptr<NVector> y, atol, dky;
@@ -37,9 +39,9 @@ struct Cvode::Callbacks {
     if (!stalled.empty())
       return fail(std::make_exception_ptr(CvodeError("the step size fell below rounding (" + stalled +
                                                      "): the dynamics explode or are not finite")));
-    if (++evaluations > evaluation_budget)
+    if (++evaluations > evaluation_budget && !step_completed_since_reset())
       return fail(std::make_exception_ptr(CvodeError(
-          "no progress: " + std::to_string(evaluation_budget) + " callback evaluations in one call near t = " +
+          "no progress: " + std::to_string(evaluation_budget) + " callback evaluations in one step near t = " +
           std::to_string(t) + " s (non-finite or exploding values in the dynamics?)")));
     try {
       f();
@@ -47,6 +49,15 @@ struct Cvode::Callbacks {
     } catch (...) {
       return fail(std::current_exception());
     }
+  }
+  // The budget is per internal step: a completed step since the count began starts it again.
+  bool step_completed_since_reset() {
+    long steps = 0;
+    CVodeGetNumSteps(memory, &steps);
+    if (steps == steps_counted) return false;
+    steps_counted = steps;
+    evaluations = 1;
+    return true;
   }
   int fail(std::exception_ptr e) {
     if (!error) error = std::move(e);
@@ -97,7 +108,6 @@ struct Cvode::Callbacks {
 
 Cvode::Cvode(SUNContext context, int size, Rhs rhs, const CvodeOptions& options, Jacobian jacobian)
     : size_(size),
-      max_steps_(options.max_steps),
       max_evaluations_per_step_(options.max_evaluations_per_step),
       context_(context),
       callbacks_(std::make_unique<Callbacks>()),
@@ -205,7 +215,9 @@ Cvode::Stop Cvode::run(double t_out, int task) {
   Callbacks& c = *callbacks_;
   c.evaluations = 0;
   c.stalled.clear();
-  c.evaluation_budget = max_evaluations_per_step_ * (task == CV_ONE_STEP ? 1 : max_steps_);
+  c.memory = memory_;
+  CVodeGetNumSteps(memory_, &c.steps_counted);
+  c.evaluation_budget = max_evaluations_per_step_;
   realtype t_reached = t_;
   const int flag = CVode(memory_, t_out, c.y->get(), &t_reached, task);
   check(flag, "CVode");

@@ -103,11 +103,10 @@ class Cvode {
  private:
   struct Callbacks;
   void check(int flag, const char* call) const;
-  // One CVode call (CV_NORMAL or CV_ONE_STEP) with its evaluation budget.
+  // One CVode call (CV_NORMAL or CV_ONE_STEP), each of its internal steps within the evaluation budget.
   Stop run(double t_out, int task);
 
   int size_;
-  long max_steps_;
   long max_evaluations_per_step_;
   void* memory_ = nullptr;
   SUNContext context_;
