@@ -243,8 +243,10 @@ void JobService::finalize_locked(LiveJob& job, JobState state, const nlohmann::j
 }
 
 void JobService::persist(std::unique_lock<std::mutex>& lock, const std::vector<StateWrite>& writes) {
-  std::lock_guard store_lock(store_mutex_);
+  const std::uint64_t ticket = next_write_ticket_++;
   lock.unlock();
+  std::unique_lock store_lock(store_mutex_);
+  store_turn_changed_.wait(store_lock, [&] { return store_turn_ == ticket; });
   for (const StateWrite& write : writes) {
     try {
       store_.set_state(write.job, write.state, write.progress, write.message, write.error_json);
@@ -253,14 +255,18 @@ void JobService::persist(std::unique_lock<std::mutex>& lock, const std::vector<S
       std::cerr << "nnm serve: error: cannot store the state of job " << write.job << ": " << e.what() << std::endl;
     }
   }
+  ++store_turn_;
+  store_lock.unlock();
+  store_turn_changed_.notify_all();
 }
 
 void JobService::execute(const std::shared_ptr<LiveJob>& job) {
   {
     std::unique_lock lock(mutex_);
     if (is_final(job->state)) {
-      // Cancelled while queued: gone from live_ once the store has that (its write may be under way).
-      std::lock_guard store_lock(store_mutex_);
+      // Cancelled while queued: gone from live_ once the store has that (every write decided so far is stored).
+      std::unique_lock store_lock(store_mutex_);
+      store_turn_changed_.wait(store_lock, [&] { return store_turn_ == next_write_ticket_; });
       live_.erase(job->id);
       return;
     }

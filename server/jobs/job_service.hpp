@@ -152,8 +152,11 @@ class JobService {
   // One submission at a time: its store lookups and writes happen without mutex_, but not interleaved with another's.
   std::mutex submit_mutex_;
   std::mutex mutex_;
-  // Taken while still holding mutex_, then held alone for the write: state writes reach the store in decision order.
+  // State writes reach the store in the order they were decided (a ticket drawn under mutex_), without mutex_ held.
   std::mutex store_mutex_;
+  std::condition_variable store_turn_changed_;
+  std::uint64_t next_write_ticket_ = 0;  // guarded by mutex_
+  std::uint64_t store_turn_ = 0;         // guarded by store_mutex_: the ticket whose writes go next
   std::condition_variable idle_;
   std::map<std::int64_t, std::shared_ptr<LiveJob>> live_;
   std::map<std::string, std::int64_t> live_by_request_;  // kind + canonical -> queued or running job
