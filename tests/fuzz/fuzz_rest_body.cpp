@@ -1,11 +1,13 @@
-// A POST body of /api/modes, /api/simulations or /api/comparisons, read and checked as the server does up to the cache
-// key (server/app/*_job.cpp without the job): the input's first line names the endpoint, the rest is the body.
+// A POST body of /api/modes, /api/simulations or /api/comparisons, read and checked as the server's *_job.cpp prepare
+// does up to the cache key, with the engine's request checks (the server's own limits, server/app, left out): the
+// input's first line names the endpoint, the rest is the body.
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 
+#include "engine/sim/request_checks.hpp"
 #include "fuzz_support.hpp"
 #include "server/api/comparison_json.hpp"
 #include "server/api/modes_json.hpp"
@@ -18,19 +20,20 @@ constexpr const char* kModelId = "david_arm";
 
 void modes(const nlohmann::json& body, const Robot& robot) {
   const ModesRequest request = api::modes_request_from_json(body, robot);
-  elastic_elements_at(robot, request.equilibrium.sigma_rad);
+  const EquilibriumRequest& eq = request.equilibrium;
+  checked_equilibrium(robot, eq.sigma_rad, eq.q_eq_rad.value_or(Eigen::VectorXd()), eq.theta_rad.value_or(Eigen::VectorXd()));
   api::canonical_modes_json(request, kModelId).dump();
 }
 
 void simulations(const nlohmann::json& body, const Robot& robot) {
   const SimulationRequest request = api::simulation_request_from_json(body, robot);
-  elastic_elements_at(robot, request.sigma_rad);
+  check_simulation_request(robot, request);
   api::canonical_simulation_json(request, kModelId).dump();
 }
 
 void comparisons(const nlohmann::json& body, const Robot& robot) {
   const ComparisonRequest request = api::comparison_request_from_json(body, robot);
-  elastic_elements_at(robot, request.sigma_rad);
+  check_comparison_request(robot, request);
   api::canonical_comparison_json(request, kModelId).dump();
 }
 
