@@ -40,12 +40,12 @@ for (const expected of ['meshes/david_arm/david_arm.json', 'tests/fixtures/iiwa1
 check('no scenario is taken for a model file', !found.some((file) => file.includes('/scenarios/')), found.join(', '));
 for (const { file, json } of modelFiles) check(`valid: ${file}`, validate(json), errorText(validate.errors));
 
-// The README's "Model files" section: its json examples validate (a bare {"elastic": ...} fragment inside the FSJ
-// pendulum), and its key table names every key of the schema.
+// The README's "Model files" section: its json examples validate (a bare {"elastic": ...} fragment inside the David-like
+// arm's model file, whose joints the per-joint example names), and its key table names every key of the schema.
 const readme = fs.readFileSync(path.join(root, 'README.md'), 'utf8');
 const section = readme.split('\n## Model files\n')[1]?.split('\n## ')[0] ?? '';
 check('README has a "Model files" section', section.length > 0);
-const base = modelFiles.find(({ file }) => file === 'tests/fixtures/fsj_pendulum.json').json;
+const base = modelFiles.find(({ file }) => file === 'meshes/david_arm/david_arm.json').json;
 const examples = [...section.matchAll(/```json\n([\s\S]*?)```/g)].map((m) => JSON.parse(m[1]));
 check('README has model examples', examples.length >= 3, `${examples.length} json blocks`);
 examples.forEach((example, i) => {
