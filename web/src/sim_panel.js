@@ -131,11 +131,11 @@ export class SimPanel {
     const on = this.el.impacts.checked;
     const placed = plateAboveOrbit(this.modesResult, Number(this.el['sim-generator'].value), Number(this.el['sim-energy'].value));
     if (on && placed && !this.zEdited) this.el['impact-z'].value = placed.z_m.toFixed(3);
+    if (this.el['impact-z'].value === '') this.zEdited = false; // emptied: the default returns at the next placement
     this.el['impact-hint'].textContent = !on ? ''
       : this.zEdited ? 'z* as typed (empty it and tick impacts again for the target mode\'s default)'
         : placed ? `default: 1 cm above the palm's lowest point (${placed.low_m.toFixed(3)} m) on the target mode's orbit`
           : 'compute the modes first: the default plate height comes from the target mode\'s orbit';
-    if (this.el['impact-z'].value === '') this.zEdited = false;
     const z = Number(this.el['impact-z'].value);
     this.view.setPlate(on && this.el['impact-z'].value !== '' ? z : null, placed?.p_xy ?? this.view.palmPosition().toArray());
   }
