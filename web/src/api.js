@@ -33,15 +33,18 @@ async function request(method, path, body) {
   return json;
 }
 
+// Jobs per page of the history (GET /api/jobs); the next page starts at the answer's next_offset.
+const HISTORY_PAGE_SIZE = 20;
+
 export const api = {
   health: () => request('GET', '/api/health'),
   models: () => request('GET', '/api/models'),
   model: (id) => request('GET', `/api/models/${encodeURIComponent(id)}`),
-  // kind: 'modes' | 'simulations' | 'comparisons'; answers {job, state, result?}
-  submit: (kind, body) => request('POST', `/api/${kind}`, body),
+  // route: a JOB_KINDS route (routes.js); answers {job, state, result?}
+  submit: (route, body) => request('POST', `/api/${route}`, body),
   job: (id) => request('GET', `/api/jobs/${id}`),
   // the history, newest first: {jobs: [{job, kind, model, setup, state, created_unix_s, finished_unix_s}], next_offset}
-  jobs: (offset = 0, limit = 20) => request('GET', `/api/jobs?offset=${offset}&limit=${limit}`),
+  jobs: (offset = 0) => request('GET', `/api/jobs?offset=${offset}&limit=${HISTORY_PAGE_SIZE}`),
   jobEntry: async (id) => (await request('GET', `/api/jobs?job=${id}`)).jobs[0] ?? null,
   cancel: (id) => request('DELETE', `/api/jobs/${id}`),
   result: (id) => request('GET', `/api/results/${id}`),

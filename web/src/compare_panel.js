@@ -1,9 +1,11 @@
 // The Compare tab: EP, ESP tracking and the non-modal baseline on one target (nnm compare), shown as the
 // study's table: a bar per cell on a log scale (the values span many decades), green = the best (lowest).
-import { api } from './api.js';
 import { runJob } from './jobs.js';
-import { clearErrors, showError, checkNumbers } from './field_errors.js';
-import { ResultTag, setupLabel } from './result_tag.js';
+import { JobPanel } from './job_panel.js';
+import { setupLabel } from './result_tag.js';
+import { formatNumber } from './format.js';
+import { setResultLinks } from './download_link.js';
+import { JOB_KINDS } from './routes.js';
 
 // Every column is lower-is-better: closer to the mode, a stiller palm, less power, a smaller energy error.
 const COLUMNS = [
@@ -19,7 +21,8 @@ const scalar = (v) => {
   if (Array.isArray(v)) return v.some((x) => x === null) ? null : v.reduce((a, b) => a + b, 0);
   return v === null || v === undefined ? null : Math.abs(Number(v));
 };
-const format = (v) => (v === 0 ? '0' : v < 1e-2 || v >= 1e4 ? v.toExponential(2) : v.toFixed(3));
+// a cell's value is never negative (magnitudes and sums of variances)
+const format = (v) => formatNumber(v, { plain: (x) => (x === 0 ? '0' : x.toFixed(3)) });
 
 // Bar width in % on a log scale from a decade below the column's best (so the best bar is seen) to its worst.
 function barWidth(v, min, max) {
@@ -28,15 +31,11 @@ function barWidth(v, min, max) {
   return hi - lo < 1e-12 ? 100 : Math.max(3, 100 * (Math.log10(v) - lo) / (hi - lo));
 }
 
-export class ComparePanel {
+export class ComparePanel extends JobPanel {
   constructor({ live, setup, onDone }) {
-    this.live = live;
-    this.setup = setup;
+    super({ live, setup, prefix: 'cmp', ids: ['compare-form', 'cmp-generator', 'cmp-energy', 'cmp-friction', 'cmp-duration', 'compare',
+      'compare-table', 'cmp-csv'] });
     this.onDone = onDone; // (job) a table is on screen
-    this.scope = document.querySelector('.sidebar');
-    this.el = Object.fromEntries(['compare-form', 'cmp-generator', 'cmp-energy', 'cmp-friction', 'cmp-duration', 'compare', 'cmp-progress',
-      'cmp-percent', 'cmp-message', 'cmp-error', 'compare-table', 'cmp-result', 'cmp-csv'].map((id) => [id, document.getElementById(id)]));
-    this.tag = new ResultTag(this.el['cmp-result']);
     this.el['compare-form'].addEventListener('submit', (event) => { event.preventDefault(); this.run(); });
   }
 
@@ -45,19 +44,9 @@ export class ComparePanel {
     this.el['cmp-energy'].value = energy_J.toPrecision(3);
   }
 
-  progress(fraction, message) {
-    this.el['cmp-progress'].value = fraction;
-    this.el['cmp-percent'].textContent = `${Math.round(fraction * 100)} %`;
-    if (message != null) this.el['cmp-message'].textContent = message;
-  }
-
   request() {
     return { ...this.setup.fields(), generator: Number(this.el['cmp-generator'].value), energy: Number(this.el['cmp-energy'].value),
       friction: this.el['cmp-friction'].value, duration: Number(this.el['cmp-duration'].value) };
-  }
-
-  formKey() {
-    return JSON.stringify(this.request());
   }
 
   clear() {
@@ -68,17 +57,11 @@ export class ComparePanel {
   }
 
   setCsv(job) {
-    const a = this.el['cmp-csv'];
-    a.classList.toggle('disabled', job === null);
-    a.setAttribute('aria-disabled', String(job === null));
-    if (job === null) { a.removeAttribute('href'); return; }
-    a.href = api.resultUrl(job, true);
-    a.download = `nnm-comparison-${job}.csv`;
+    setResultLinks(job, 'comparison', [[this.el['cmp-csv'], 'csv']]);
   }
 
   async run() {
-    clearErrors(this.scope, this.el['cmp-error']);
-    if (!checkNumbers(this.scope)) { this.progress(0, 'not sent: a field beside holds no number'); return; }
+    if (!this.readyToSend()) return;
     const body = this.request(), key = JSON.stringify(body);
     const label = `${setupLabel(body, this.setup.modelName())}, G${body.generator} at ${body.energy} J, ${body.friction} friction, ${body.duration} s`;
     this.clear();
@@ -86,14 +69,14 @@ export class ComparePanel {
     this.el.compare.disabled = true;
     this.progress(0, 'submitting…');
     try {
-      const { job, result } = await runJob(this.live, 'comparisons', body, { onProgress: (f, m) => this.progress(f, m) });
+      const { job, result } = await runJob(this.live, JOB_KINDS.comparison.route, body, { onProgress: (f, m) => this.progress(f, m) });
       this.tag.show(`job ${job}:`, label, key);
       this.show(job, result, body.duration);
       this.onDone(job);
     } catch (error) {
       this.progress(0, 'failed');
       this.tag.show('failed:', label, key);
-      showError(this.scope, error, this.el['cmp-error']);
+      this.showError(error);
     } finally {
       this.el.compare.disabled = false;
     }
@@ -102,7 +85,7 @@ export class ComparePanel {
   // A stored comparison reopened from the history or a URL: entry is its GET /api/jobs entry.
   showStored(job, result, entry) {
     this.clear();
-    this.tag.show(`job ${job}:`, `${entry.model}, ${entry.setup}`, null);
+    this.tagStored(job, entry);
     this.show(job, result, null);
   }
 

@@ -1,10 +1,7 @@
 // The History tab: recent jobs from GET /api/jobs (kind, model, setup, state, time), newest first, each a link to the
 // URL that reopens its result (#/modes/12, #/simulations/12, #/comparisons/12).
 import { api } from './api.js';
-
-const PAGE = 20;
-// A job's kind (GET /api/jobs) -> the URL's and the submit path's name.
-export const ROUTE_OF_KIND = { modes: 'modes', simulation: 'simulations', comparison: 'comparisons' };
+import { jobUrl } from './routes.js';
 
 function when(unix_s) {
   const d = new Date(unix_s * 1000), today = new Date().toDateString() === d.toDateString();
@@ -23,7 +20,7 @@ export class HistoryPanel {
   async load(offset = 0, append = false) {
     let page;
     try {
-      page = await api.jobs(offset ?? 0, PAGE);
+      page = await api.jobs(offset ?? 0);
     } catch (error) {
       this.el['history-error'].textContent = `history not loaded: ${error.message}`;
       return;
@@ -53,7 +50,7 @@ export class HistoryPanel {
     const head = document.createElement('div');
     head.className = 'history-head';
     const link = document.createElement('a');
-    link.href = `#/${ROUTE_OF_KIND[job.kind]}/${job.job}`;
+    link.href = jobUrl(job.kind, job.job);
     link.textContent = `#${job.job}`;
     const state = document.createElement('span');
     state.className = `state-${job.state}`;

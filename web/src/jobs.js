@@ -9,11 +9,11 @@ export class StoppedError extends Error {
   }
 }
 
-// kind: 'modes' | 'simulations' | 'comparisons'. Callbacks: onProgress(fraction, message), onPoint(generator, point),
+// route: a JOB_KINDS route (routes.js). Callbacks: onProgress(fraction, message), onPoint(generator, point),
 // onFrame(frame). Resolves {job, result}; rejects with an ApiError (the job's error, a cancel, or the request's), or a
 // StoppedError once `signal` aborts (the caller decides whether to cancel the job).
-export async function runJob(live, kind, body, { onProgress = () => {}, onPoint, onFrame, onStarted = () => {}, signal } = {}) {
-  const answer = await api.submit(kind, body);
+export async function runJob(live, route, body, { onProgress = () => {}, onPoint, onFrame, onStarted = () => {}, signal } = {}) {
+  const answer = await api.submit(route, body);
   onStarted(answer.job);
   if (answer.state === 'done' && answer.result) {
     onProgress(1, 'from the result store');

@@ -9,7 +9,8 @@ import { ModePlots } from './mode_plots.js';
 import { ModePlayer, generatorLabel } from './mode_player.js';
 import { SimPanel } from './sim_panel.js';
 import { ComparePanel } from './compare_panel.js';
-import { HistoryPanel, ROUTE_OF_KIND } from './history_panel.js';
+import { HistoryPanel } from './history_panel.js';
+import { JOB_KINDS, jobUrl, parseJobUrl } from './routes.js';
 import { generatorColor } from './colors.js';
 
 const $ = (id) => document.getElementById(id);
@@ -38,13 +39,13 @@ const player = new ModePlayer({ view, caption, onSelect: (s) => { userChose = tr
 const jobHistory = new HistoryPanel();
 // A finished job: its URL reopens it (#/simulations/12), and the history lists it.
 const onDone = (kind) => (job) => {
-  shownRoute = `#/${kind}/${job}`;
+  shownRoute = jobUrl(kind, job);
   history.replaceState(null, '', shownRoute);
   jobHistory.load();
 };
-const modes = new ModesPanel({ live, setup, onStart: clearModes, onResult: (result, { final }) => showModes(result, final), onDone: onDone('modes') });
-const sim = new SimPanel({ live, setup, view, caption, onShowing: () => show('sim'), onDone: onDone('simulations') });
-const compare = new ComparePanel({ live, setup, onDone: onDone('comparisons') });
+const modes = new ModesPanel({ live, setup, onStart: clearModes, onResult: (result, { final }) => showModes(result, final), onDone: onDone(JOB_KINDS.modes.kind) });
+const sim = new SimPanel({ live, setup, view, caption, onShowing: () => show('sim'), onDone: onDone(JOB_KINDS.simulation.kind) });
+const compare = new ComparePanel({ live, setup, onDone: onDone(JOB_KINDS.comparison.kind) });
 let shownRoute = '';
 
 // What the arm shows: the chosen mode or the simulation.
@@ -153,22 +154,26 @@ for (const type of ['input', 'change']) {
   });
 }
 
+// How each kind's stored result goes on screen (its tab already chosen).
+const SHOW_STORED = {
+  modes: (job, result, entry) => { clearModes(); modes.showStored(job, result, entry); },
+  simulation: (job, result, entry) => { sim.showStored(job, result, entry); show('sim'); },
+  comparison: (job, result, entry) => compare.showStored(job, result, entry),
+};
+
 // #/modes/12, #/simulations/12, #/comparisons/12: reopens that job's result, with the model it was computed for.
 async function openRoute() {
-  const match = location.hash.match(/^#\/(modes|simulations|comparisons)\/(\d+)$/);
-  if (!match || location.hash === shownRoute) return;
+  const target = parseJobUrl(location.hash);
+  if (!target || location.hash === shownRoute) return;
   shownRoute = location.hash;
-  const [, route, id] = match, job = Number(id);
+  const { kind, job } = target;
   const entry = await api.jobEntry(job);
-  if (!entry || ROUTE_OF_KIND[entry.kind] !== route) throw new Error(`no ${route} job ${job} on this server`);
+  if (!entry || entry.kind !== kind.kind) throw new Error(`no ${kind.route} job ${job} on this server`);
   if (entry.state !== 'done') throw new Error(`job ${job} is ${entry.state}: it has no result to show`);
   if (entry.model !== $('model').value) await loadModel(entry.model);
   const result = await api.result(job);
-  const tab = { modes: 'modes', simulations: 'simulate', comparisons: 'compare' }[route];
-  tabs.select(tab);
-  if (route === 'modes') { clearModes(); modes.showStored(job, result, entry); }
-  if (route === 'simulations') { sim.showStored(job, result, entry); show('sim'); }
-  if (route === 'comparisons') compare.showStored(job, result, entry);
+  tabs.select(kind.tab);
+  SHOW_STORED[kind.kind](job, result, entry);
 }
 window.addEventListener('hashchange', () => openRoute().catch(reportError));
 $('show-mode').addEventListener('click', () => show('mode'));

@@ -2,21 +2,17 @@
 // as points stream in, and keeps the chosen mode (generator index, point index).
 import { api } from './api.js';
 import { runJob } from './jobs.js';
-import { clearErrors, showError, checkNumbers } from './field_errors.js';
-import { ResultTag, setupLabel } from './result_tag.js';
+import { JobPanel } from './job_panel.js';
+import { setupLabel } from './result_tag.js';
+import { JOB_KINDS } from './routes.js';
 
-export class ModesPanel {
+export class ModesPanel extends JobPanel {
   constructor({ live, setup, onStart, onResult, onDone }) {
-    this.live = live;
-    this.setup = setup;
+    super({ live, setup, prefix: 'modes', ids: ['modes-form', 'generator-checks', 'max-energy', 'max-points', 'compute', 'compute-cancel',
+      'modes-summary'] });
     this.onResult = onResult; // (result, {final}) on every new point and at the end
     this.onStart = onStart; // a new computation begins: the old result leaves the screen
     this.onDone = onDone; // (job) a result is on screen
-    this.el = Object.fromEntries(['modes-form', 'generator-checks', 'max-energy', 'max-points', 'compute', 'compute-cancel',
-      'modes-progress', 'modes-percent', 'modes-message', 'modes-error', 'modes-summary', 'modes-result']
-      .map((id) => [id, document.getElementById(id)]));
-    this.tag = new ResultTag(this.el['modes-result']);
-    this.scope = document.querySelector('.sidebar');
     this.job = null;
     this.el['modes-form'].addEventListener('submit', (event) => { event.preventDefault(); this.compute(); });
     this.el['compute-cancel'].addEventListener('click', () => this.cancel());
@@ -46,17 +42,6 @@ export class ModesPanel {
     };
   }
 
-  progress(fraction, message) {
-    this.el['modes-progress'].value = fraction;
-    this.el['modes-percent'].textContent = `${Math.round(fraction * 100)} %`;
-    if (message != null) this.el['modes-message'].textContent = message;
-  }
-
-  // The form's request as a key: a result computed for another one is marked (ResultTag.check).
-  formKey() {
-    return JSON.stringify(this.request());
-  }
-
   clear() {
     this.tag.clear();
     this.el['modes-summary'].replaceChildren();
@@ -64,9 +49,8 @@ export class ModesPanel {
   }
 
   async compute() {
-    clearErrors(this.scope, this.el['modes-error']);
     document.getElementById('model-error').textContent = '';
-    if (!checkNumbers(this.scope)) { this.progress(0, 'not sent: a field beside holds no number'); return; }
+    if (!this.readyToSend()) return;
     const body = this.request(), key = JSON.stringify(body);
     const label = `${setupLabel(body, this.setup.modelName())}, up to ${body.max_energy} J`;
     const live = { equilibrium: null, linear_modes: [], generators: [] };
@@ -76,7 +60,7 @@ export class ModesPanel {
     this.el.compute.disabled = true;
     this.el['compute-cancel'].disabled = false;
     try {
-      const { job, result, cached } = await runJob(this.live, 'modes', body, {
+      const { job, result, cached } = await runJob(this.live, JOB_KINDS.modes.route, body, {
         onStarted: (job) => { this.job = job; },
         onProgress: (f, m) => this.progress(f, m),
         onPoint: (index, point) => {
@@ -94,7 +78,7 @@ export class ModesPanel {
     } catch (error) {
       this.progress(0, 'failed');
       this.tag.show('failed, nothing to show:', label, key);
-      showError(this.scope, error, this.el['modes-error']);
+      this.showError(error);
     } finally {
       this.job = null;
       this.el.compute.disabled = false;
@@ -104,13 +88,13 @@ export class ModesPanel {
 
   async cancel() {
     if (this.job === null) return;
-    try { await api.cancel(this.job); } catch (error) { showError(this.scope, error, this.el['modes-error']); }
+    try { await api.cancel(this.job); } catch (error) { this.showError(error); }
   }
 
   // A stored result reopened from the history or a URL: entry is its GET /api/jobs entry.
   showStored(job, result, entry) {
     this.progress(1, `job ${job} from the result store`);
-    this.tag.show(`job ${job}:`, `${entry.model}, ${entry.setup}`, null);
+    this.tagStored(job, entry);
     this.onResult(result, { final: true });
   }
 

@@ -1,8 +1,12 @@
 // A small canvas 2D plot: axes with "nice" ticks, labels, legend, lines, scatter, rectangles and picking.
 // Series: {type: 'line'|'scatter'|'rect', x: [...], y: [...], color, label, width, dash, radius, pickable, fill}.
 // A rect series uses x = [x0, x1], y = [y0, y1].
+import { formatNumber } from './format.js';
 
 const PAD = { left: 52, right: 12, top: 22, bottom: 36 };
+
+// A hovered point's coordinates: 3 decimals, or 4 significant figures in exponent notation.
+const readout = (v) => formatNumber(v, { small: 1e-3, exponentDigits: 3, plain: (x) => x.toFixed(3) });
 
 // Tick step of 1, 2 or 5 times a power of ten giving about `count` ticks over span.
 function niceStep(span, count) {
@@ -244,8 +248,8 @@ export class Plot {
   hover(event) {
     const best = this.nearest(event, (s) => s.type !== 'rect' && !s.marker);
     if (!best) { this.canvas.title = ''; return; }
-    const { series, index } = best, fmt = (v) => (Math.abs(v) >= 1e4 || (Math.abs(v) < 1e-3 && v !== 0) ? v.toExponential(3) : v.toFixed(3));
-    this.canvas.title = `${series.label ? `${series.label}: ` : ''}${this.options.xLabel || 'x'} ${fmt(series.x[index])}, `
-      + `${this.options.yLabel || 'y'} ${fmt(series.y[index])}`;
+    const { series, index } = best;
+    this.canvas.title = `${series.label ? `${series.label}: ` : ''}${this.options.xLabel || 'x'} ${readout(series.x[index])}, `
+      + `${this.options.yLabel || 'y'} ${readout(series.y[index])}`;
   }
 }

@@ -2,10 +2,13 @@
 // pose frames into the arm and the live plots; a finished run can be replayed with play, pause and a time slider.
 import { api } from './api.js';
 import { runJob, StoppedError } from './jobs.js';
-import { clearErrors, showError, checkNumbers } from './field_errors.js';
+import { JobPanel } from './job_panel.js';
 import { SimPlots } from './sim_plots.js';
-import { ResultTag, setupLabel } from './result_tag.js';
+import { setupLabel } from './result_tag.js';
 import { plateAboveOrbit } from './plate.js';
+import { formatNumber } from './format.js';
+import { setResultLinks } from './download_link.js';
+import { JOB_KINDS } from './routes.js';
 
 // Parameters per controller (physics.md 3); an empty value leaves the server's default.
 const PARAMETERS = {
@@ -28,11 +31,11 @@ const METRIC_UNITS = {
 };
 
 // A number to 3 significant figures, null (not defined for this run) as a dash.
-function formatNumber(value) {
-  if (Array.isArray(value)) return value.map(formatNumber).join(', ');
+function formatValue(value) {
+  if (Array.isArray(value)) return value.map(formatValue).join(', ');
   if (value === null || value === undefined) return '–';
   if (typeof value !== 'number') return String(value);
-  return value !== 0 && (Math.abs(value) < 1e-2 || Math.abs(value) >= 1e4) ? value.toExponential(2) : value.toPrecision(3);
+  return formatNumber(value);
 }
 
 // "5.00 s", "x 1.2e-5, y 3.4e-6 m²", "412 samples".
@@ -40,26 +43,21 @@ function formatMetric(key, value) {
   const unit = METRIC_UNITS[key] ?? '';
   if (key === 'palm_samples') return `${value} ${unit}`;
   if ([value].flat().every((v) => v === null || v === undefined)) return '–'; // not defined for this run
-  const text = key === 'palm_var_xy' && Array.isArray(value) ? `x ${formatNumber(value[0])}, y ${formatNumber(value[1])}`
-    : key === 'energy_error_band' && Array.isArray(value) ? `${formatNumber(value[0])} .. ${formatNumber(value[1])}` : formatNumber(value);
+  const text = key === 'palm_var_xy' && Array.isArray(value) ? `x ${formatValue(value[0])}, y ${formatValue(value[1])}`
+    : key === 'energy_error_band' && Array.isArray(value) ? `${formatValue(value[0])} .. ${formatValue(value[1])}` : formatValue(value);
   return text === '–' ? text : `${text} ${unit}`.trim();
 }
 
-export class SimPanel {
+export class SimPanel extends JobPanel {
   constructor({ live, setup, view, caption, onShowing, onDone }) {
-    this.live = live;
-    this.setup = setup;
+    super({ live, setup, prefix: 'sim', ids: ['sim-form', 'controller', 'controller-params', 'sim-generator', 'sim-energy', 'sim-initial',
+      'friction', 'impacts', 'impact-params', 'impact-z', 'impact-k', 'impact-d', 'duration', 'sample-rate', 'run', 'run-cancel',
+      'sim-metrics', 'sim-play', 'sim-time', 'sim-time-value', 'download-json', 'download-csv', 'sim-whole', 'impact-hint'] });
     this.view = view;
     this.caption = caption;
     this.onShowing = onShowing; // called when the arm should show the simulation instead of the mode
     this.onDone = onDone; // (job) a finished run is on screen
     this.plots = new SimPlots();
-    this.scope = document.querySelector('.sidebar');
-    this.el = Object.fromEntries(['sim-form', 'controller', 'controller-params', 'sim-generator', 'sim-energy', 'sim-initial',
-      'friction', 'impacts', 'impact-params', 'impact-z', 'impact-k', 'impact-d', 'duration', 'sample-rate', 'run', 'run-cancel',
-      'sim-progress', 'sim-percent', 'sim-message', 'sim-error', 'sim-metrics', 'sim-play', 'sim-time', 'sim-time-value',
-      'download-json', 'download-csv', 'sim-result', 'sim-whole', 'impact-hint'].map((id) => [id, document.getElementById(id)]));
-    this.tag = new ResultTag(this.el['sim-result']);
     this.modesResult = null; // the target mode's orbits place the impact plate
     this.zEdited = false; // a z* the user typed is kept; the default follows the target mode
     this.names = [];
@@ -184,19 +182,8 @@ export class SimPanel {
     return body;
   }
 
-  progress(fraction, message) {
-    this.el['sim-progress'].value = fraction;
-    this.el['sim-percent'].textContent = `${Math.round(fraction * 100)} %`;
-    if (message != null) this.el['sim-message'].textContent = message;
-  }
-
   plateZ() {
     return this.el.impacts.checked ? Number(this.el['impact-z'].value) : null;
-  }
-
-  // The form's request as a key: a run computed for another one is marked (ResultTag.check).
-  formKey() {
-    return JSON.stringify(this.request());
   }
 
   label(body) {
@@ -206,9 +193,8 @@ export class SimPanel {
   }
 
   async run() {
-    clearErrors(this.scope, this.el['sim-error']);
-    if (!checkNumbers(this.scope)) { this.progress(0, 'not sent: a field beside holds no number'); return; }
-    const body = this.request(), key = this.formKey(), label = this.label(body);
+    if (!this.readyToSend()) return;
+    const body = this.request(), key = JSON.stringify(body), label = this.label(body);
     this.clear();
     this.runLabel = label;
     this.runKey = key;
@@ -220,7 +206,7 @@ export class SimPanel {
     this.el['run-cancel'].disabled = false;
     this.progress(0, 'submitting…');
     try {
-      const { job, result } = await runJob(this.live, 'simulations', body, {
+      const { job, result } = await runJob(this.live, JOB_KINDS.simulation.route, body, {
         onStarted: (id) => { this.job = id; },
         onProgress: (f, m) => this.progress(f, m),
         onFrame: (frame) => this.addFrame(frame),
@@ -233,7 +219,7 @@ export class SimPanel {
       if (!(error instanceof StoppedError)) {
         this.progress(0, 'failed');
         this.tag.show('failed:', label, key);
-        showError(this.scope, error, this.el['sim-error']);
+        this.showError(error);
       }
     } finally {
       this.running = false;
@@ -256,7 +242,7 @@ export class SimPanel {
     try {
       state = (await api.cancel(job)).state;
     } catch (error) {
-      showError(this.scope, error, this.el['sim-error']);
+      this.showError(error);
       return;
     }
     this.stoppedJob = job;
@@ -281,7 +267,7 @@ export class SimPanel {
   // A stored run reopened from the history or a URL: entry is its GET /api/jobs entry.
   showStored(job, result, entry) {
     this.clear();
-    this.tag.show(`job ${job}:`, `${entry.model}, ${entry.setup}`, null);
+    this.tagStored(job, entry);
     this.finish(job, result);
   }
 
@@ -335,14 +321,7 @@ export class SimPanel {
   }
 
   setDownloads(job) {
-    for (const [id, csv] of [['download-json', false], ['download-csv', true]]) {
-      const a = this.el[id];
-      a.classList.toggle('disabled', job === null);
-      a.setAttribute('aria-disabled', String(job === null));
-      if (job === null) { a.removeAttribute('href'); continue; }
-      a.href = api.resultUrl(job, csv);
-      a.download = `nnm-simulation-${job}.${csv ? 'csv' : 'json'}`;
-    }
+    setResultLinks(job, 'simulation', [[this.el['download-json'], 'json'], [this.el['download-csv'], 'csv']]);
   }
 
   setPlaying(playing) {
