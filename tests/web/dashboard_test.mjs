@@ -79,6 +79,8 @@ async function viewShot(page, mask = []) {
 const points = (page, id) => page.$eval(`#${id}`, (el) => Number(el.dataset.points ?? 0));
 const shot = (page, name) => page.screenshot({ path: path.join(outDir, `${name}.png`) });
 const text = (page, selector) => page.$eval(selector, (el) => el.textContent);
+// Two animation frames: the page has laid out and drawn what the last action changed.
+const nextFrames = (page) => page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
 
 // Issue 12.7: the page fits the window (no horizontal scroll bar) and the given button is inside it without scrolling.
 async function checkFits(page, buttonId, size) {
@@ -113,10 +115,9 @@ try {
   });
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   const modesPosts = countPosts(page, '/api/modes');
-  // WebSocket traffic of the page: pose frames received and unsubscribe messages sent, with the time of each
-  const socket = { frames: [], unsubscribes: [] };
+  // the unsubscribe messages the page sends on its WebSocket, with the time of each
+  const socket = { unsubscribes: [] };
   page.on('websocket', (ws) => {
-    ws.on('framereceived', (f) => { if (typeof f.payload !== 'string') socket.frames.push(Date.now()); });
     ws.on('framesent', (f) => { if (typeof f.payload === 'string' && f.payload.includes('"unsubscribe"')) socket.unsubscribes.push(Date.now()); });
   });
   const consoleErrors = [];
@@ -126,7 +127,7 @@ try {
   // 1. loads with no console error; the 3D view is not blank
   await page.goto(base);
   await page.waitForSelector('body[data-ready=true]', { timeout: 30000 });
-  await page.waitForTimeout(800); // a few rendered frames with every mesh in place
+  await nextFrames(page); // the meshes are in place before data-ready: the view has drawn them once this returns
   check('page loads without console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
   const loaded = await imageStats(page, await viewShot(page));
   // a blank WebGL canvas is one colour (variance 0); the arm, grid and shading give hundreds of grey levels squared
@@ -147,7 +148,8 @@ try {
   await page.keyboard.type('8e');
   const postsBefore = modesPosts.n;
   await page.click('#compute');
-  await page.waitForTimeout(500); // a request would leave at once
+  // the page refuses before any request: once it says so, every POST of that click would have been counted
+  await page.waitForFunction(() => /^not sent/.test(document.querySelector('#modes-message').textContent), null, { timeout: 10000 });
   check('"8e" in sigma sends no request', modesPosts.n === postsBefore, `${modesPosts.n - postsBefore} POST /api/modes`);
   const sigmaNote = await page.locator('#sigma-one-row + .field-error').textContent().catch(() => '(nothing beside the field)');
   check('the sigma field says why', /not a number/.test(sigmaNote), `shown "${sigmaNote}"`);
@@ -170,7 +172,6 @@ try {
   await shot(page, '1b_elbow_error');
   // the server refuses the elbow at once (422): the browser's own report of that answer is expected, not counted later
   consoleErrors.splice(0, consoleErrors.length, ...consoleErrors.filter((e) => !/status of 422/.test(e)));
-  await page.selectOption('#setup', 'candidate 1');
 
   // 2. candidate 1 + Compute fills the generator and frequency plots; the progress bar reaches 100 %
   await page.selectOption('#setup', 'candidate 1');
@@ -189,11 +190,12 @@ try {
   check('no console errors while computing modes', consoleErrors.length === 0, consoleErrors.join(' | '));
   const modesTag = await text(page, '#modes-result');
   check('the modes result says which job and setup it is', /job \d+:.*candidate 1/.test(modesTag), `"${modesTag}"`);
-  await page.waitForTimeout(500);
+  await nextFrames(page);
   await shot(page, '2_modes_candidate_1');
 
   // 12.4: another model: no plot or summary of the old result stays; back on the arm, the cached result returns
   const otherModel = await page.$$eval('#model option', (os) => os.map((o) => o.value).find((v) => v !== 'david_arm'));
+  check('the server offers a second model to switch to', otherModel !== undefined);
   if (otherModel) {
     await page.selectOption('#model', otherModel);
     await page.waitForFunction(() => document.querySelector('#plot-generator').dataset.points === '0', null, { timeout: 30000 }).catch(() => {});
@@ -337,7 +339,7 @@ try {
   await page.click('#tab-simulate');
   await checkFits(page, 'run', '1280x720');
   await page.setViewportSize({ width: 900, height: 700 });
-  await page.waitForTimeout(500);
+  await nextFrames(page);
   await checkFits(page, 'run', '900x700');
   await shot(page, '4d_900x700');
   await page.setViewportSize({ width: 1280, height: 720 });
