@@ -6,10 +6,12 @@
 #include <numbers>
 
 #include "engine/modes/modes.hpp"
-#include "support/fixtures.hpp"
+#include "support/david_arm.hpp"
 
 namespace nnm {
 namespace {
+
+using test::david_arm;
 
 constexpr double kRad = std::numbers::pi / 180.0;
 
@@ -18,16 +20,11 @@ struct DavidSetup {
   const char* preset;                    // or nullptr: sigma 0 and q_eq (-26, 9, 7.5, 60) deg
 };
 
-const Robot& david() {
-  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
-  return robot;
-}
-
 ModesRequest request_for(const DavidSetup& setup) {
   ModesRequest request;
   if (setup.preset) {
-    request.equilibrium.sigma_rad = david().preset(setup.preset).sigma_rad;
-    request.equilibrium.q_eq_rad = david().preset(setup.preset).q_eq_rad;
+    request.equilibrium.sigma_rad = david_arm().preset(setup.preset).sigma_rad;
+    request.equilibrium.q_eq_rad = david_arm().preset(setup.preset).q_eq_rad;
   } else {
     request.equilibrium.sigma_rad = Eigen::VectorXd::Zero(4);
     request.equilibrium.q_eq_rad = Eigen::Vector4d(-26.0, 9.0, 7.5, 60.0) * kRad;
@@ -45,7 +42,7 @@ class DavidStepControl : public testing::TestWithParam<DavidSetup> {};
 TEST_P(DavidStepControl, EveryGeneratorReachesItsPhysicalEndWithin30Points) {
   ModesRequest request = request_for(GetParam());
   request.max_points = 30;
-  const ModesResult result = compute_modes(david(), request);
+  const ModesResult result = compute_modes(david_arm(), request);
   ASSERT_EQ(result.generators.size(), 4u);
   for (const GeneratorResult& g : result.generators) {
     SCOPED_TRACE("generator " + std::to_string(g.index) + ": " + g.stop_detail);
@@ -73,7 +70,7 @@ TEST(DavidBranchPoints, FlaggedAndContinuedThroughUnlessAskedToStop) {
   ModesRequest request = request_for({"Sigma0Elbow60", nullptr});
   request.generators = {2};
   request.max_points = 30;
-  const GeneratorResult through = compute_modes(david(), request).generators.at(0);
+  const GeneratorResult through = compute_modes(david_arm(), request).generators.at(0);
   EXPECT_NE(through.stop_reason, StopReason::branch_point) << through.stop_detail;
   std::size_t first_branch = through.points.size();
   for (std::size_t i = 0; i < through.points.size() && first_branch == through.points.size(); ++i)
@@ -82,7 +79,7 @@ TEST(DavidBranchPoints, FlaggedAndContinuedThroughUnlessAskedToStop) {
   EXPECT_GT(through.points.back().energy_J, 10.0 * through.points[first_branch].energy_J);
 
   request.continuation.stop_at_branch_point = true;
-  const GeneratorResult stopped = compute_modes(david(), request).generators.at(0);
+  const GeneratorResult stopped = compute_modes(david_arm(), request).generators.at(0);
   EXPECT_EQ(stopped.stop_reason, StopReason::branch_point) << stopped.stop_detail;
   ASSERT_EQ(stopped.points.size(), first_branch + 1);
   EXPECT_TRUE(stopped.points.back().branch_point);

@@ -11,17 +11,13 @@
 #include "engine/common/errors.hpp"
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
-#include "support/fixtures.hpp"
+#include "support/david_arm.hpp"
 
 namespace nnm {
 namespace {
 
+using test::david_arm;
 using json = nlohmann::json;
-
-const Robot& david() {
-  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
-  return robot;
-}
 
 // One controller object per ControllerParams alternative, in its order, every parameter away from its default.
 constexpr const char* kControllerSamples[] = {
@@ -40,7 +36,7 @@ static_assert(std::size(kControllerSamples) == std::variant_size_v<ControllerPar
 
 json canonical_with(const json& controller) {
   const json scenario = {{"preset", "candidate 1"}, {"controller", controller}};
-  return api::canonical_simulation_json(api::simulation_request_from_json(scenario, david()), "david_arm");
+  return api::canonical_simulation_json(api::simulation_request_from_json(scenario, david_arm()), "david_arm");
 }
 
 // The canonical controller written back as a scenario's controller: its SI set point in degrees, no empty fields.
@@ -73,7 +69,7 @@ TEST(ControllerJson, EveryControllerRoundTripsAndEveryParameterIsInTheCacheKey) 
     const json sample = json::parse(kControllerSamples[i]);
     SCOPED_TRACE(sample.dump());
     const SimulationRequest request =
-        api::simulation_request_from_json({{"preset", "candidate 1"}, {"controller", sample}}, david());
+        api::simulation_request_from_json({{"preset", "candidate 1"}, {"controller", sample}}, david_arm());
     EXPECT_EQ(request.controller.params.index(), i);
     EXPECT_EQ(controller_type_name(request.controller.params), sample["type"].get<std::string>());
     const json canonical = canonical_with(sample);
@@ -95,7 +91,8 @@ TEST(ControllerJson, EveryControllerRoundTripsAndEveryParameterIsInTheCacheKey) 
 
 TEST(ControllerJson, AnUnknownTypeNamesEveryKnownOne) {
   try {
-    api::simulation_request_from_json({{"preset", "candidate 1"}, {"controller", {{"type", "bang_bang"}}}}, david());
+    api::simulation_request_from_json({{"preset", "candidate 1"}, {"controller", {{"type", "bang_bang"}}}},
+                                      david_arm());
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "controller.type");

@@ -14,7 +14,7 @@
 
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
-#include "support/fixtures.hpp"
+#include "support/david_arm.hpp"
 
 namespace nnm {
 namespace {
@@ -44,7 +44,7 @@ class EnergyBalance : public ::testing::TestWithParam<Case> {};
 
 TEST_P(EnergyBalance, SuppliedEnergyMatchesTheChangeOfE) {
   const Case& c = GetParam();
-  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
+  const Robot& robot = test::david_arm();
   const Preset& preset = robot.preset("candidate 1");
   SimulationRequest request;
   request.sigma_rad = preset.sigma_rad;

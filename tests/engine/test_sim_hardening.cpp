@@ -14,38 +14,23 @@
 #include "engine/sim/scenario_setup.hpp"
 #include "engine/sundials/context.hpp"
 #include "engine/sundials/cvode.hpp"
-#include "support/fixtures.hpp"
+#include "support/david_arm.hpp"
 
 namespace nnm {
 namespace {
 
-const Robot& david() {
-  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
-  return robot;
-}
-
-// Candidate 1 at rest at its equilibrium, motors held by the PD: no modes needed.
-SimulationRequest resting_arm(double duration_s) {
-  const Preset& preset = david().preset("candidate 1");
-  SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
-  request.controller.params = PdHoldParams{};
-  request.duration_s = duration_s;
-  request.sample_rate_Hz = 100.0;
-  return request;
-}
+using test::david_arm;
 
 // The scenario past the request checks: a plate at z = 1e300 m pushes the palm with ~1e304 N from t = 0.
 PreparedScenario plate_out_of_reach(const SimulationRequest& request) {
-  PreparedScenario scenario = prepare_scenario(david(), request, ModesResult{});
+  PreparedScenario scenario = prepare_scenario(david_arm(), request, ModesResult{});
   scenario.plant.plate = ImpactParams{1e300, 6000.0, 2000.0};
   return scenario;
 }
 
 std::string failing_field(const SimulationRequest& request) {
   try {
-    check_simulation_request(david(), request);
+    check_simulation_request(david_arm(), request);
   } catch (const InputError& e) {
     return e.field();
   }
@@ -95,8 +80,8 @@ TEST(Hardening, EveryCallEndsWithinItsEvaluationBudget) {
 }
 
 TEST(Hardening, CancellingARunStopsItInsideTheFirstIntegratorCall) {
-  const SimulationRequest request = resting_arm(1.0);
-  PreparedScenario scenario = prepare_scenario(david(), request, ModesResult{});
+  const SimulationRequest request = test::candidate_1_pd_hold(1.0);
+  PreparedScenario scenario = prepare_scenario(david_arm(), request, ModesResult{});
   SimulationCallbacks callbacks;
   callbacks.cancelled = [] { return true; };
   const SimulationResult result = run_scenario(scenario, request, callbacks);
@@ -105,7 +90,7 @@ TEST(Hardening, CancellingARunStopsItInsideTheFirstIntegratorCall) {
 }
 
 TEST(Hardening, AnExplodingRunEndsAsAnIntegratorFailure) {
-  const SimulationRequest request = resting_arm(1.0);
+  const SimulationRequest request = test::candidate_1_pd_hold(1.0);
   PreparedScenario scenario = plate_out_of_reach(request);
   const SimulationResult result = run_scenario(scenario, request, {});
   EXPECT_EQ(result.stop_reason, SimulationStopReason::integrator_failure) << result.stop_message;
@@ -114,8 +99,8 @@ TEST(Hardening, AnExplodingRunEndsAsAnIntegratorFailure) {
 }
 
 TEST(Hardening, ACancelledModesShotStopsInsideItsIntegration) {
-  const Preset& preset = david().preset("candidate 1");
-  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(david(), preset.sigma_rad));
+  const Preset& preset = david_arm().preset("candidate 1");
+  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(david_arm(), preset.sigma_rad));
   const Equilibrium eq = equilibrium_from_link(*arm, preset.q_eq_rad);
   LockedMotorArm system(arm, eq.theta_rad);
   std::atomic<bool> cancel{false};
@@ -127,8 +112,8 @@ TEST(Hardening, ACancelledModesShotStopsInsideItsIntegration) {
 }
 
 TEST(Hardening, MeaninglessScenarioNumbersAreRefusedNamingTheField) {
-  EXPECT_EQ(failing_field(resting_arm(1.0)), "");
-  SimulationRequest r = resting_arm(1.0);
+  EXPECT_EQ(failing_field(test::candidate_1_pd_hold(1.0)), "");
+  SimulationRequest r = test::candidate_1_pd_hold(1.0);
   r.impacts = ImpactParams{1e300, 6000.0, 2000.0};
   EXPECT_EQ(failing_field(r), "impacts.z");
   r.impacts = ImpactParams{-2.0, 6000.0, 2000.0};  // the palm stays within about 0.9 m of the base
@@ -139,34 +124,34 @@ TEST(Hardening, MeaninglessScenarioNumbersAreRefusedNamingTheField) {
   EXPECT_EQ(failing_field(r), "impacts.d");
   r.impacts = ImpactParams{-0.5, 6000.0, 2000.0};
   EXPECT_EQ(failing_field(r), "");
-  r = resting_arm(1e300);
+  r = test::candidate_1_pd_hold(1e300);
   EXPECT_EQ(failing_field(r), "duration");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.sample_rate_Hz = 1e300;
   EXPECT_EQ(failing_field(r), "sample_rate");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.integrator.relative_tolerance = 1e-300;
   EXPECT_EQ(failing_field(r), "integrator.rtol");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.integrator.absolute_tolerance = 10.0;
   EXPECT_EQ(failing_field(r), "integrator.atol");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.integrator.max_step_s = 1e-300;
   EXPECT_EQ(failing_field(r), "integrator.max_step");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.friction.link_Nms_rad = Eigen::VectorXd::Constant(4, 1e300);
   EXPECT_EQ(failing_field(r), "friction.link");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.controller.motor_kp_Nm_rad.assign(4, 1e300);
   EXPECT_EQ(failing_field(r), "controller.kp");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.controller.params = FreeReleaseParams{-1e300, MotorHoldKind::locked};
   EXPECT_EQ(failing_field(r), "controller.d");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.initial.kind = InitialState::Kind::on_generator;
   r.initial.mode = {5, 1.0};  // 4 joints, 4 modes
   EXPECT_EQ(failing_field(r), "initial.on_generator");
-  r = resting_arm(1.0);
+  r = test::candidate_1_pd_hold(1.0);
   r.q_eq_rad(0) = 3.0;  // shoulder_1's upper limit is 2.37 rad
   EXPECT_EQ(failing_field(r), "q_eq_deg");
 }

@@ -15,17 +15,14 @@
 #include "engine/common/errors.hpp"
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
+#include "support/david_arm.hpp"
 #include "support/fixtures.hpp"
 
 namespace nnm {
 namespace {
 
+using test::david_arm;
 using json = nlohmann::json;
-
-const Robot& david() {
-  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
-  return robot;
-}
 
 json good_scenario() {
   return json::parse(R"({"model": "david_arm", "preset": "candidate 2",
@@ -37,7 +34,7 @@ json good_scenario() {
 // The InputError's field, or "" when none was thrown.
 std::string failing_field(const json& scenario) {
   try {
-    api::simulation_request_from_json(scenario, david());
+    api::simulation_request_from_json(scenario, david_arm());
   } catch (const InputError& e) {
     return e.field();
   }
@@ -45,8 +42,8 @@ std::string failing_field(const json& scenario) {
 }
 
 TEST(Scenario, MapsToTheRequestItNames) {
-  const SimulationRequest r = api::simulation_request_from_json(good_scenario(), david());
-  const Preset& preset = david().preset("candidate 2");
+  const SimulationRequest r = api::simulation_request_from_json(good_scenario(), david_arm());
+  const Preset& preset = david_arm().preset("candidate 2");
   EXPECT_EQ(r.sigma_rad, preset.sigma_rad);
   EXPECT_EQ(r.q_eq_rad, preset.q_eq_rad);
   EXPECT_EQ(r.initial.kind, InitialState::Kind::on_generator);
@@ -56,8 +53,8 @@ TEST(Scenario, MapsToTheRequestItNames) {
   EXPECT_FALSE(std::get<EnergyPumpingParams>(r.controller.params).velocity_scale_rad2_s.has_value());
   ASSERT_TRUE(r.controller.target.has_value());
   EXPECT_EQ(r.controller.target->energy_J, 2.0);
-  EXPECT_EQ(r.friction.motor_Nms_rad, 2.0 * david().motor_friction_Nms_rad);  // "doubled" (study 4.21)
-  EXPECT_EQ(r.friction.link_Nms_rad, 2.0 * david().link_friction_Nms_rad);
+  EXPECT_EQ(r.friction.motor_Nms_rad, 2.0 * david_arm().motor_friction_Nms_rad);  // "doubled" (study 4.21)
+  EXPECT_EQ(r.friction.link_Nms_rad, 2.0 * david_arm().link_friction_Nms_rad);
   EXPECT_EQ(r.duration_s, 3.0);
   EXPECT_EQ(r.sample_rate_Hz, 250.0);
   // The preset and its values (in degrees) are one computation: the same canonical request.
@@ -65,14 +62,14 @@ TEST(Scenario, MapsToTheRequestItNames) {
   explicit_values.erase("preset");
   explicit_values["sigma_deg"] = 5;
   explicit_values["q_eq_deg"] = {-30, 10, -10, 100};
-  const SimulationRequest same = api::simulation_request_from_json(explicit_values, david());
+  const SimulationRequest same = api::simulation_request_from_json(explicit_values, david_arm());
   const json canonical = api::canonical_simulation_json(r, "david_arm");
   const json canonical_same = api::canonical_simulation_json(same, "david_arm");
   // Degrees to radians rounds the same way in the model file and here: equal to the last bit.
   EXPECT_EQ(canonical.dump(), canonical_same.dump());
   json other = explicit_values;
   other["duration"] = 4;
-  EXPECT_NE(api::canonical_simulation_json(api::simulation_request_from_json(other, david()), "david_arm").dump(),
+  EXPECT_NE(api::canonical_simulation_json(api::simulation_request_from_json(other, david_arm()), "david_arm").dump(),
             canonical.dump());
 }
 
@@ -123,9 +120,9 @@ TEST(Scenario, EnergyAboveTheGeneratorsReachIsAnInputError) {
   json s = good_scenario();
   s["initial"] = {{"at", "equilibrium"}};
   s["controller"]["target"] = {{"generator", 3}, {"energy", 20.0}};
-  const SimulationRequest request = api::simulation_request_from_json(s, david());
+  const SimulationRequest request = api::simulation_request_from_json(s, david_arm());
   try {
-    simulate(david(), request, {});
+    simulate(david_arm(), request, {});
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "controller.target.energy");
@@ -139,7 +136,7 @@ TEST(Scenario, ExampleScenarioFilesAreValid) {
   for (const auto& entry : std::filesystem::directory_iterator(test::david_dir() / "scenarios")) {
     if (entry.path().extension() != ".json") continue;
     std::ifstream file(entry.path());
-    EXPECT_NO_THROW(api::simulation_request_from_json(json::parse(file), david())) << entry.path();
+    EXPECT_NO_THROW(api::simulation_request_from_json(json::parse(file), david_arm())) << entry.path();
     ++files;
   }
   EXPECT_GE(files, 8);
@@ -151,8 +148,8 @@ TEST(Scenario, ResultJsonAndCsv) {
   s["initial"] = {{"at", "equilibrium"}};
   s["duration"] = 0.5;
   s["sample_rate"] = 20;
-  const SimulationResult result = simulate(david(), api::simulation_request_from_json(s, david()), {});
-  const json out = api::simulation_result_to_json(result, david());
+  const SimulationResult result = simulate(david_arm(), api::simulation_request_from_json(s, david_arm()), {});
+  const json out = api::simulation_result_to_json(result, david_arm());
   ASSERT_EQ(out["frames"]["t"].size(), 11u);  // t = 0, 0.05, .., 0.5
   EXPECT_EQ(out["frames"]["q"][0].size(), 4u);
   EXPECT_TRUE(out["frames"]["E_d"][0].is_null());  // no target

@@ -7,28 +7,19 @@
 
 #include "engine/modes/equilibrium.hpp"
 #include "engine/sim/simulate.hpp"
-#include "support/fixtures.hpp"
+#include "support/david_arm.hpp"
 
 namespace nnm {
 namespace {
 
-const Robot& david() {
-  static const Robot robot = load_robot(test::david_dir() / "david_arm.json");
-  return robot;
-}
+using test::david_arm;
 
+// Motors held 0.1 rad off theta_0 on the first shoulder joint: the arm swings to its new rest position.
 SimulationRequest hold_request(double duration_s) {
-  const Preset& preset = david().preset("candidate 1");
-  SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
-  request.controller.params = PdHoldParams{};
-  // Motors held 0.1 rad off theta_0 on the first shoulder joint: the arm swings to its new rest position.
+  SimulationRequest request = test::candidate_1_pd_hold(duration_s);
   const Eigen::VectorXd theta_0 =
-      equilibrium_from_link(make_elastic_arm(david(), preset.sigma_rad), preset.q_eq_rad).theta_rad;
+      equilibrium_from_link(make_elastic_arm(david_arm(), request.sigma_rad), request.q_eq_rad).theta_rad;
   request.controller.hold_theta_d_rad = {theta_0(0) + 0.1, theta_0(1), theta_0(2), theta_0(3)};
-  request.duration_s = duration_s;
-  request.sample_rate_Hz = 100.0;
   return request;
 }
 
@@ -37,7 +28,7 @@ TEST(Streaming, FramesAtTheChosenRate) {
   SimulationCallbacks callbacks;
   callbacks.frame_rate_Hz = 30.0;
   callbacks.on_frame = [&](const SimulationFrame& f) { streamed.push_back(f); };
-  const SimulationResult result = simulate(david(), hold_request(1.0), callbacks);
+  const SimulationResult result = simulate(david_arm(), hold_request(1.0), callbacks);
   // t = 0, 1/30, .., 30/30: 31 frames, in order.
   ASSERT_EQ(streamed.size(), 31u);
   for (std::size_t k = 0; k < streamed.size(); ++k) EXPECT_NEAR(streamed[k].t_s, k / 30.0, 1e-12);
@@ -55,7 +46,7 @@ TEST(Streaming, CancelStopsTheRun) {
   callbacks.frame_rate_Hz = 100.0;
   callbacks.on_frame = [&](const SimulationFrame& f) { last_t = f.t_s; };
   callbacks.cancelled = [&] { return last_t >= 0.5; };
-  const SimulationResult result = simulate(david(), hold_request(10.0), callbacks);
+  const SimulationResult result = simulate(david_arm(), hold_request(10.0), callbacks);
   EXPECT_EQ(result.stop_reason, SimulationStopReason::cancelled);
   // Polled at every output time (100 Hz here): stops at the first after 0.5 s.
   EXPECT_NEAR(result.end_time_s, 0.5, 0.011);

@@ -1,19 +1,15 @@
 // Malformed HTTP over a raw TCP socket against an in-process listener: every case is answered with its status, a JSON
 // error body and Connection: close, and then the connection is closed (before, most closed without an answer).
 #include <gtest/gtest.h>
-#include <sys/socket.h>
 
-#include <boost/asio/connect.hpp>
-#include <boost/asio/write.hpp>
-#include <array>
-#include <cctype>
+#include <chrono>
 #include <fstream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "server/http/listener.hpp"
 #include "server/http/static_files.hpp"
+#include "tests/server/support/clients.hpp"
 #include "tests/server/support/server_process.hpp"
 
 namespace nnm::http {
@@ -21,55 +17,9 @@ namespace {
 
 using tcp = boost::asio::ip::tcp;
 
-// An answer as bytes arrived, and whether the server closed the connection after it.
-struct RawAnswer {
-  int status = 0;
-  std::map<std::string, std::string> headers;  // lower-case names
-  std::string body;                            // everything after the header
-  bool closed = false;
-  std::string header(const std::string& lower_case_name) const {
-    const auto found = headers.find(lower_case_name);
-    return found == headers.end() ? "" : found->second;
-  }
-};
-
-RawAnswer parse_answer(const std::string& bytes, bool closed) {
-  RawAnswer answer;
-  answer.closed = closed;
-  const std::size_t end = bytes.find("\r\n\r\n");
-  if (bytes.rfind("HTTP/1.1 ", 0) != 0 || end == std::string::npos) return answer;
-  answer.status = std::stoi(bytes.substr(9, 3));
-  std::size_t line = bytes.find("\r\n") + 2;
-  while (line < end) {
-    const std::size_t next = bytes.find("\r\n", line);
-    const std::string field = bytes.substr(line, next - line);
-    const std::size_t colon = field.find(':');
-    std::string name = field.substr(0, colon);
-    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    answer.headers[name] = field.substr(field.find_first_not_of(' ', colon + 1));
-    line = next + 2;
-  }
-  answer.body = bytes.substr(end + 4);
-  return answer;
-}
-
-// Sends the bytes on a new connection and reads until the server closes it (or 20 s pass).
-RawAnswer exchange(unsigned short port, const std::string& bytes) {
-  boost::asio::io_context io;
-  tcp::socket socket(io);
-  socket.connect({boost::asio::ip::make_address("127.0.0.1"), port});
-  const timeval timeout{20, 0};
-  setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  boost::system::error_code error;
-  boost::asio::write(socket, boost::asio::buffer(bytes), error);  // the server may refuse before reading it all
-  std::string received;
-  std::array<char, 4096> chunk{};
-  while (true) {
-    const std::size_t got = socket.read_some(boost::asio::buffer(chunk), error);
-    received.append(chunk.data(), got);
-    if (error) break;
-  }
-  return parse_answer(received, error == boost::asio::error::eof);
+// Sends the bytes on a new connection and reads the answer, then on until the server closes it (or 20 s pass).
+test::HttpAnswer exchange(unsigned short port, const std::string& bytes) {
+  return test::HttpClient(port).raw(bytes, test::RawRead::until_close, std::chrono::seconds(20));
 }
 
 class HttpMalformed : public ::testing::Test {
@@ -98,7 +48,7 @@ class HttpMalformed : public ::testing::Test {
 
   // Asserts a refusal: the status, a JSON error with that code, Connection: close, and the connection closed.
   static void expect_refused(const std::string& request, int status, const std::string& code) {
-    const RawAnswer answer = exchange(port(), request);
+    const test::HttpAnswer answer = exchange(port(), request);
     EXPECT_EQ(answer.status, status) << request.substr(0, 120);
     EXPECT_EQ(answer.header("content-type"), "application/json");
     EXPECT_EQ(answer.header("connection"), "close");
@@ -117,7 +67,7 @@ class HttpMalformed : public ::testing::Test {
 const std::string kPost = "POST /api/echo HTTP/1.1\r\nHost: x\r\n";
 
 TEST_F(HttpMalformed, AWellFormedRequestIsServed) {
-  const RawAnswer answer = exchange(port(), kPost + "Content-Length: 5\r\nConnection: close\r\n\r\nhello");
+  const test::HttpAnswer answer = exchange(port(), kPost + "Content-Length: 5\r\nConnection: close\r\n\r\nhello");
   EXPECT_EQ(answer.status, 200);
   EXPECT_EQ(answer.body, "hello");
 }
@@ -166,7 +116,7 @@ TEST_F(HttpMalformed, BareLfLineEndingsAre400) {
 }
 
 TEST_F(HttpMalformed, HeadOfAStaticFileIsItsHeaderWithoutTheBody) {
-  const RawAnswer answer = exchange(port(), "HEAD /index.html HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const test::HttpAnswer answer = exchange(port(), "HEAD /index.html HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(answer.status, 200);
   EXPECT_EQ(answer.header("content-length"), std::to_string(std::filesystem::file_size(*web_ / "index.html")));
   EXPECT_EQ(answer.header("content-type"), "text/html; charset=utf-8");

@@ -8,20 +8,17 @@
 
 #include "engine/common/errors.hpp"
 #include "server/api/modes_json.hpp"
+#include "tests/support/david_arm.hpp"
 
 namespace nnm::api {
 namespace {
 
+using test::david_arm;
 using json = nlohmann::json;
-
-const Robot& david() {
-  static const Robot robot = load_robot(std::filesystem::path(NNM_SOURCE_DIR) / "meshes/david_arm/david_arm.json");
-  return robot;
-}
 
 std::string field_of_error(const json& body) {
   try {
-    modes_request_from_json(body, david());
+    modes_request_from_json(body, david_arm());
   } catch (const InputError& e) {
     return e.field();
   }
@@ -29,7 +26,7 @@ std::string field_of_error(const json& body) {
 }
 
 TEST(ModesJson, MapsTheDocumentedRequests) {
-  const ModesRequest preset = modes_request_from_json({{"model", "david_arm"}, {"preset", "candidate 1"}}, david());
+  const ModesRequest preset = modes_request_from_json({{"model", "david_arm"}, {"preset", "candidate 1"}}, david_arm());
   EXPECT_TRUE(preset.equilibrium.q_eq_rad.has_value());
   EXPECT_FALSE(preset.equilibrium.theta_rad.has_value());
   EXPECT_NEAR((*preset.equilibrium.q_eq_rad)(3), 79.0 * std::numbers::pi / 180.0, 1e-15);
@@ -37,12 +34,12 @@ TEST(ModesJson, MapsTheDocumentedRequests) {
   const ModesRequest values = modes_request_from_json(
       json::parse(R"({"model": "david_arm", "sigma_deg": 5, "q_eq_deg": [-26, 9, 7.5, 79], "generators": "all",
                       "max_energy": 5, "max_points": 50})"),
-      david());
+      david_arm());
   EXPECT_EQ(values.max_energy_J, 5.0);
   EXPECT_EQ(values.max_points, 50);
   const ModesRequest theta = modes_request_from_json(
       json::parse(R"({"model": "david_arm", "sigma_deg": [5, 5, 6, 6], "theta_deg": [-27, 10, 7, 81], "generators": [3, 1]})"),
-      david());
+      david_arm());
   EXPECT_TRUE(theta.equilibrium.theta_rad.has_value());
   EXPECT_EQ(theta.generators, (std::vector<int>{1, 3}));
   EXPECT_NEAR(theta.equilibrium.sigma_rad(2), 6.0 * std::numbers::pi / 180.0, 1e-15);
@@ -77,19 +74,20 @@ TEST(ModesJson, CanonicalFormIsTheSameForTheSameComputation) {
   const json by_preset = {{"preset", "candidate 1"}};
   const json by_values = json::parse(R"({"sigma_deg": [5, 5, 5, 5], "q_eq_deg": [-26, 9, 7.5, 79],
                                          "generators": [4, 3, 2, 1], "max_energy": 10, "max_points": 50})");
-  const json a = canonical_modes_json(modes_request_from_json(by_preset, david()), "david_arm");
-  const json b = canonical_modes_json(modes_request_from_json(by_values, david()), "david_arm");
+  const json a = canonical_modes_json(modes_request_from_json(by_preset, david_arm()), "david_arm");
+  const json b = canonical_modes_json(modes_request_from_json(by_values, david_arm()), "david_arm");
   EXPECT_EQ(a.dump(), b.dump());
-  const json c = canonical_modes_json(modes_request_from_json({{"preset", "candidate 1"}, {"max_points", 20}}, david()),
-                                      "david_arm");
+  const json c = canonical_modes_json(
+      modes_request_from_json({{"preset", "candidate 1"}, {"max_points", 20}}, david_arm()), "david_arm");
   EXPECT_NE(a.dump(), c.dump());
-  EXPECT_NE(a.dump(), canonical_modes_json(modes_request_from_json(by_preset, david()), "other_model").dump());
+  EXPECT_NE(a.dump(), canonical_modes_json(modes_request_from_json(by_preset, david_arm()), "other_model").dump());
 }
 
 TEST(ModesJson, ResultHasTheFieldsOfIssue3) {
-  ModesRequest request = modes_request_from_json({{"preset", "candidate 1"}, {"generators", {3}}, {"max_points", 3}}, david());
-  const ModesResult result = compute_modes(david(), request);
-  const json out = modes_result_to_json(result, david());
+  ModesRequest request =
+      modes_request_from_json({{"preset", "candidate 1"}, {"generators", {3}}, {"max_points", 3}}, david_arm());
+  const ModesResult result = compute_modes(david_arm(), request);
+  const json out = modes_result_to_json(result, david_arm());
   for (const char* key : {"q", "theta", "V"}) EXPECT_TRUE(out["equilibrium"].contains(key)) << key;
   // The FSJ at sigma = 5 deg saturates at +-11.8 deg of deflection (david_arm.md, given to 0.1 deg).
   ASSERT_EQ(out["equilibrium"]["deflection_bound"].size(), 4u);

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
-#include <fstream>
 
 #include "tests/server/support/api_helpers.hpp"
+#include "tests/server/support/file_bytes.hpp"
 #include "tests/server/support/server_process.hpp"
 
 namespace nnm::test {
@@ -16,21 +16,20 @@ const std::vector<std::string> kArgs = {"--max-duration", "30000"};
 
 TEST(Restart, KillNineKeepsResultsAndTheKilledJobReadsInterrupted) {
   const std::filesystem::path data = scratch_dir("restart_kill");
-  std::int64_t done_job = 0, killed_job = 0;
-  std::string done_result;
+  FinishedSimulation done;
+  std::int64_t killed_job = 0;
   {
     ServerProcess server(data, kArgs);
     HttpClient http(server.port());
-    done_job = http.post("/api/simulations", quick_simulation(0.5, 50.0)).json()["job"];
-    ASSERT_EQ(wait_for_job(http, done_job)["state"], "done");
-    done_result = http.get("/api/results/" + std::to_string(done_job)).body;
+    done = run_simulation(http, quick_simulation(0.5, 50.0));
+    ASSERT_EQ(done.state, "done");
     killed_job = http.post("/api/simulations", long_simulation(27000.0)).json()["job"];
     ASSERT_EQ(wait_for_job(http, killed_job, "running")["state"], "running");
     EXPECT_EQ(server.stop(SIGKILL), 128 + SIGKILL);
   }
   ServerProcess server(data, kArgs);
   HttpClient http(server.port());
-  EXPECT_EQ(http.get("/api/results/" + std::to_string(done_job)).body, done_result);
+  EXPECT_EQ(http.get("/api/results/" + std::to_string(done.job)).body, done.result_body);
   const nlohmann::json killed = http.get("/api/jobs/" + std::to_string(killed_job)).json();
   EXPECT_EQ(killed["state"], "interrupted");
   EXPECT_EQ(killed["kind"], "simulation");
@@ -38,7 +37,7 @@ TEST(Restart, KillNineKeepsResultsAndTheKilledJobReadsInterrupted) {
   // The finished request is a cache hit in the new process.
   const HttpAnswer cached = http.post("/api/simulations", quick_simulation(0.5, 50.0));
   ASSERT_EQ(cached.status, 200);
-  EXPECT_EQ(cached.json()["job"], done_job);
+  EXPECT_EQ(cached.json()["job"], done.job);
   // The interrupted one runs again, as a new job.
   const HttpAnswer again = http.post("/api/simulations", long_simulation(27000.0));
   ASSERT_EQ(again.status, 202);
@@ -76,45 +75,39 @@ TEST(Restart, SigtermFinishesShortJobsInterruptsLongOnesAndExitsZero) {
 
 // Flips 50 bytes of the text in the file, in 150 bytes of it that lie there in one piece (all payload, no page pointer).
 void flip_bytes_of(const std::filesystem::path& file, const std::string& text) {
-  std::string bytes;
-  {
-    std::ifstream in(file, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = read_bytes(file);
   std::size_t at = std::string::npos;
   for (std::size_t k = 0; at == std::string::npos && k + 150 <= text.size(); k += 150) at = bytes.find(text.substr(k, 150));
   ASSERT_NE(at, std::string::npos);
   for (std::size_t i = 0; i < 50; ++i) bytes[at + 3 * i] = static_cast<char>(bytes[at + 3 * i] ^ 0xa5);
-  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+  write_bytes(file, bytes);
 }
 
 TEST(Restart, AStoredResultWithFlippedBytesIsNeverServedAndItsRequestRunsAgain) {
   const std::filesystem::path data = scratch_dir("restart_flipped");
-  std::int64_t job = 0;
-  std::string stored;
+  FinishedSimulation stored;
   {
     ServerProcess server(data, kArgs);
     HttpClient http(server.port());
-    job = http.post("/api/simulations", quick_simulation(0.5, 50.0)).json()["job"];
-    ASSERT_EQ(wait_for_job(http, job)["state"], "done");
-    stored = http.get("/api/results/" + std::to_string(job)).body;
+    stored = run_simulation(http, quick_simulation(0.5, 50.0));
+    ASSERT_EQ(stored.state, "done");
     ASSERT_EQ(server.stop(SIGTERM), 0);  // closes the store: everything is in the main file
   }
-  flip_bytes_of(data / "nnmlab.sqlite", stored);
+  flip_bytes_of(data / "nnmlab.sqlite", stored.result_body);
   ServerProcess server(data, kArgs);
   HttpClient http(server.port());
-  const HttpAnswer result = http.get("/api/results/" + std::to_string(job));
+  const HttpAnswer result = http.get("/api/results/" + std::to_string(stored.job));
   EXPECT_EQ(result.status, 404);
   EXPECT_EQ(result.header("content-type"), "application/json");
   EXPECT_EQ(nlohmann::json::parse(result.body, nullptr, false)["error"]["code"], "not_found") << result.body.substr(0, 200);
-  const nlohmann::json status = http.get("/api/jobs/" + std::to_string(job)).json();
+  const nlohmann::json status = http.get("/api/jobs/" + std::to_string(stored.job)).json();
   EXPECT_EQ(status["state"], "failed");
   EXPECT_EQ(status["error"]["code"], "damaged");
   // Not computed any more: posted again, it runs again as a new job, and its result is whole.
   const HttpAnswer again = http.post("/api/simulations", quick_simulation(0.5, 50.0));
   ASSERT_EQ(again.status, 202) << again.body.substr(0, 200);
   const std::int64_t rerun = again.json()["job"];
-  EXPECT_GT(rerun, job);
+  EXPECT_GT(rerun, stored.job);
   ASSERT_EQ(wait_for_job(http, rerun)["state"], "done");
   EXPECT_TRUE(nlohmann::json::accept(http.get("/api/results/" + std::to_string(rerun)).body));
 }

@@ -8,25 +8,20 @@
 
 #include "server/store/content_hash.hpp"
 #include "server/store/job_store.hpp"
+#include "tests/server/support/file_bytes.hpp"
 #include "tests/server/support/server_process.hpp"
 
 namespace nnm::store {
 namespace {
+
+using test::read_bytes;
+using test::write_bytes;
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 const std::string kRequest = R"({"model":"m","sigma_deg":5})";
 
 std::filesystem::path store_file(const std::filesystem::path& dir) { return dir / "nnmlab.sqlite"; }
-
-std::string read_bytes(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-}
-
-void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 // A result with a marker to find its bytes in the file, big enough to span pages.
 std::string result_json(int n) { return nlohmann::json({{"n", n}, {"marker", std::string(6000, 'm')}}).dump(); }

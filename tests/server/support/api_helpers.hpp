@@ -49,4 +49,19 @@ inline nlohmann::json wait_for_job(HttpClient& http, std::int64_t job, const std
   return status;
 }
 
+// A simulation posted and waited for: its job, its final state and, when done, the body of GET /api/results/{job}.
+struct FinishedSimulation {
+  std::int64_t job = 0;
+  std::string state;
+  std::string result_body;
+};
+
+inline FinishedSimulation run_simulation(HttpClient& http, const nlohmann::json& request) {
+  FinishedSimulation finished;
+  finished.job = http.post("/api/simulations", request).json()["job"];
+  finished.state = wait_for_job(http, finished.job).value("state", "");
+  if (finished.state == "done") finished.result_body = http.get("/api/results/" + std::to_string(finished.job)).body;
+  return finished;
+}
+
 }  // namespace nnm::test

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <boost/asio/connect.hpp>
+#include <boost/asio/read.hpp>
 #include <boost/beast/core/buffers_to_string.hpp>
 #include <boost/beast/http/read.hpp>
 #include <boost/beast/http/string_body.hpp>
@@ -109,18 +110,27 @@ HttpAnswer HttpClient::request(beast::http::verb method, const std::string& targ
   throw std::runtime_error("HTTP " + target + ": no answer");
 }
 
-HttpAnswer HttpClient::raw(const std::string& bytes, std::chrono::seconds timeout) {
+HttpAnswer HttpClient::raw(const std::string& bytes, RawRead read, std::chrono::seconds timeout) {
   beast::tcp_stream stream(io_);
   stream.connect(loopback(port_));
   beast::flat_buffer buffer;
   beast::http::response_parser<beast::http::string_body> parser;
+  if (bytes.rfind("HEAD ", 0) == 0) parser.skip(true);  // its Content-Length is the GET's, no body follows
   beast::error_code read_error;
-  bool written = false, done = false;
+  std::string after_answer;
+  bool closed = false, written = false, done = false;
   stream.expires_after(timeout);
   // Read while writing: the server may answer (413) before it has read everything.
   beast::http::async_read(stream, buffer, parser, [&](beast::error_code e, std::size_t) {
     read_error = e;
-    done = true;
+    if (e || read == RawRead::one_answer) {
+      done = true;
+      return;
+    }
+    boost::asio::async_read(stream, boost::asio::dynamic_buffer(after_answer), [&](beast::error_code e2, std::size_t) {
+      closed = e2 == boost::asio::error::eof && buffer.size() == 0 && after_answer.empty();
+      done = true;
+    });
   });
   boost::asio::async_write(stream, boost::asio::buffer(bytes), [&](beast::error_code, std::size_t) { written = true; });
   const bool answered = run_until(io_, timeout + std::chrono::seconds(1), [&] { return done; });
@@ -129,7 +139,9 @@ HttpAnswer HttpClient::raw(const std::string& bytes, std::chrono::seconds timeou
   if (!answered) throw std::runtime_error("raw HTTP: timed out");
   if (read_error) throw std::runtime_error("raw HTTP: " + read_error.message());
   beast::http::response<beast::http::string_body> response = parser.release();
-  return answer_from(response);
+  HttpAnswer answer = answer_from(response);
+  answer.closed = closed;
+  return answer;
 }
 
 WsClient::WsClient(unsigned short port, int receive_buffer_bytes) : ws_(io_) {

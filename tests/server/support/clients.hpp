@@ -18,9 +18,13 @@ struct HttpAnswer {
   int status = 0;
   std::string body;
   std::map<std::string, std::string> headers;  // lower-case names
+  bool closed = false;  // RawRead::until_close: the server closed the connection after it, sending nothing more
   nlohmann::json json() const { return nlohmann::json::parse(body); }
   std::string header(const std::string& lower_case_name) const;
 };
+
+// How far HttpClient::raw reads: one answer, or on until the server closes the connection.
+enum class RawRead { one_answer, until_close };
 
 class HttpClient {
  public:
@@ -33,8 +37,9 @@ class HttpClient {
     return request(boost::beast::http::verb::post, target, body.dump());
   }
   HttpAnswer del(const std::string& target) { return request(boost::beast::http::verb::delete_, target); }
-  // Writes raw bytes on a fresh connection and reads one response.
-  HttpAnswer raw(const std::string& bytes, std::chrono::seconds timeout = std::chrono::seconds(30));
+  // Writes raw bytes on a fresh connection and reads one response (a HEAD request's has no body), then as `read` says.
+  HttpAnswer raw(const std::string& bytes, RawRead read = RawRead::one_answer,
+                 std::chrono::seconds timeout = std::chrono::seconds(30));
 
  private:
   void connect();
