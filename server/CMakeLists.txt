@@ -30,4 +30,10 @@ add_library(nnm_server STATIC ${NNM_SERVER_SOURCES})
 # app/serve_command.cpp uses the CLI's option parser (server/cli/options.cpp, part of the nnm executable).
 target_link_libraries(nnm_server PUBLIC nnm_api nnm_net SQLite::SQLite3 assimp::assimp)
 target_compile_definitions(nnm_server PRIVATE NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# docs/openapi.json built in (GET /api/openapi.json): the served contract is the one in the repository, never a copy.
+set(NNM_OPENAPI_SOURCE ${PROJECT_SOURCE_DIR}/docs/openapi.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${NNM_OPENAPI_SOURCE})
+file(READ ${NNM_OPENAPI_SOURCE} NNM_OPENAPI_JSON)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/app/openapi_document.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp @ONLY)
+target_sources(nnm_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/openapi_document.cpp)
 target_link_libraries(nnm PRIVATE nnm_server)

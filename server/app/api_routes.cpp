@@ -5,6 +5,7 @@
 #include "engine/common/errors.hpp"
 #include "server/assets/glb_export.hpp"
 #include "server/app/jobs_listing.hpp"
+#include "server/app/openapi_document.hpp"
 
 namespace nnm::app {
 namespace {
@@ -151,6 +152,9 @@ void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> cont
   // Work::blocking: the store (SQLite), mesh conversion (assimp) or CSV rendering; never on an I/O thread.
   using http::Work;
   router.add(verb::get, "/api/health", keep([](const ApiContext& x, const Request&, const PathParams&) { return health(x); }));
+  router.add(verb::get, "/api/openapi.json", keep([](const ApiContext&, const Request&, const PathParams&) {
+               return http::json_text_response(Status::ok, std::string(openapi_document()));
+             }));
   router.add(verb::get, "/api/models", keep([](const ApiContext& x, const Request&, const PathParams&) { return models(x); }));
   router.add(verb::get, "/api/models/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) {
                return http::json_response(Status::ok, model(x, p[0]).json);

@@ -64,6 +64,22 @@ TEST_F(Api, Health) {
   EXPECT_EQ(http.get("/api/health").status, 200);
 }
 
+// The served contract is the repository's docs/openapi.json byte for byte, and it names every route the server has.
+TEST_F(Api, OpenApiDocumentIsTheRepositorysAndNamesEveryRoute) {
+  HttpClient http(port());
+  const HttpAnswer answer = http.get("/api/openapi.json");
+  ASSERT_EQ(answer.status, 200);
+  EXPECT_EQ(answer.header("content-type"), "application/json");
+  std::ifstream file(std::filesystem::path(NNM_SOURCE_DIR) / "docs" / "openapi.json");
+  const std::string repository_text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(answer.body, repository_text);
+  const nlohmann::json paths = answer.json()["paths"];
+  for (const char* route : {"/api/health", "/api/models", "/api/models/{id}", "/api/models/{id}/meshes/{path}",
+                            "/api/modes", "/api/simulations", "/api/comparisons", "/api/jobs", "/api/jobs/{id}",
+                            "/api/results/{id}", "/api/results/{id}.csv", "/api/openapi.json"})
+    EXPECT_TRUE(paths.contains(route)) << route;
+}
+
 TEST_F(Api, ModelsListsTheModelFilesById) {
   HttpClient http(port());
   const nlohmann::json models = http.get("/api/models").json()["models"];

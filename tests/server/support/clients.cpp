@@ -1,5 +1,7 @@
 #include "tests/server/support/clients.hpp"
 
+#include "tests/server/support/answer_log.hpp"
+
 #include <algorithm>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/read.hpp>
@@ -105,7 +107,9 @@ HttpAnswer HttpClient::request(beast::http::verb method, const std::string& targ
     }
     beast::http::response<beast::http::string_body> response = parser.release();
     if (!response.keep_alive()) connected_ = false;
-    return answer_from(response);
+    HttpAnswer answer = answer_from(response);
+    log_http_answer(std::string(beast::http::to_string(method)), target, answer);
+    return answer;
   }
   throw std::runtime_error("HTTP " + target + ": no answer");
 }
@@ -141,6 +145,12 @@ HttpAnswer HttpClient::raw(const std::string& bytes, RawRead read, std::chrono::
   beast::http::response<beast::http::string_body> response = parser.release();
   HttpAnswer answer = answer_from(response);
   answer.closed = closed;
+  const std::string request_line = bytes.substr(0, bytes.find_first_of("\r\n"));
+  const std::size_t method_end = request_line.find(' ');
+  const std::size_t target_end = request_line.find(' ', method_end == std::string::npos ? 0 : method_end + 1);
+  log_http_answer(request_line.substr(0, method_end),
+                  method_end == std::string::npos ? "" : request_line.substr(method_end + 1, target_end - method_end - 1),
+                  answer);
   return answer;
 }
 
@@ -184,6 +194,7 @@ std::optional<WsMessage> WsClient::read(std::chrono::milliseconds timeout) {
   }
   WsMessage message{ws_.got_binary(), beast::buffers_to_string(buffer_.data())};
   buffer_.consume(buffer_.size());
+  log_ws_message(message.binary, message.data);
   return message;
 }
 
