@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "engine/common/errors.hpp"
+#include "server/api/linear_modes_json.hpp"
 #include "server/assets/glb_export.hpp"
 #include "server/app/jobs_listing.hpp"
 
@@ -81,15 +82,20 @@ nlohmann::json parse_body(const Request& request) {
   return body;
 }
 
-Response submit(const ApiContext& context, const JobKind& kind, const Request& request) {
-  const nlohmann::json body = parse_body(request);
+// The model a request body's "model" names.
+const ModelEntry& body_model(const ApiContext& context, const nlohmann::json& body) {
   const auto model_field = body.find("model");
   if (model_field == body.end()) throw api::ApiException({400, "missing_field", "model: missing", "model"});
   if (!model_field->is_string()) throw api::ApiException({400, "wrong_type", "model: must be a string (a model id)", "model"});
   const ModelEntry* entry = context.models->find(model_field->get<std::string>());
   if (!entry)
     throw api::ApiException({422, "out_of_range", "model: no model '" + model_field->get<std::string>() + "' (see GET /api/models)", "model"});
-  jobs::JobSpec spec = kind.prepare(body, *entry, context.limits);
+  return *entry;
+}
+
+Response submit(const ApiContext& context, const JobKind& kind, const Request& request) {
+  const nlohmann::json body = parse_body(request);
+  jobs::JobSpec spec = kind.prepare(body, body_model(context, body), context.limits);
   const jobs::Submission submission = context.jobs->submit(std::move(spec));
   using Outcome = jobs::Submission::Outcome;
   switch (submission.outcome) {
@@ -114,6 +120,12 @@ Response submit(const ApiContext& context, const JobKind& kind, const Request& r
     case Outcome::stopping: break;
   }
   return http::error_response(api::shutting_down_error());
+}
+
+// Answered at once, not a job: milliseconds of engine work that must never wait behind the job queue.
+Response linear_modes(const ApiContext& context, const Request& request) {
+  const nlohmann::json body = parse_body(request);
+  return http::json_response(Status::ok, api::linear_modes_answer(body, *body_model(context, body).robot));
 }
 
 Response job_status(const ApiContext& context, const std::string& id) {
@@ -148,7 +160,7 @@ void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> cont
   auto keep = [context](auto handler) {
     return [context, handler](const Request& request, const PathParams& params) { return handler(*context, request, params); };
   };
-  // Work::blocking: the store (SQLite), mesh conversion (assimp) or CSV rendering; never on an I/O thread.
+  // Work::blocking: the store (SQLite), mesh conversion (assimp), CSV rendering or linear modes; never on an I/O thread.
   using http::Work;
   router.add(verb::get, "/api/health", keep([](const ApiContext& x, const Request&, const PathParams&) { return health(x); }));
   router.add(verb::get, "/api/models", keep([](const ApiContext& x, const Request&, const PathParams&) { return models(x); }));
@@ -161,6 +173,9 @@ void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> cont
     router.add(verb::post, context->kinds[i].path, keep([i](const ApiContext& x, const Request& request, const PathParams&) {
                  return submit(x, x.kinds[i], request);
                }), Work::blocking);
+  router.add(verb::post, "/api/linear_modes", keep([](const ApiContext& x, const Request& request, const PathParams&) {
+               return linear_modes(x, request);
+             }), Work::blocking);
   add_jobs_listing_route(router, context);
   router.add(verb::get, "/api/jobs/{}", keep([](const ApiContext& x, const Request&, const PathParams& p) { return job_status(x, p[0]); }),
              Work::blocking);
