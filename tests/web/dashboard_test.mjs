@@ -102,6 +102,22 @@ function countPosts(page, suffix) {
   return counter;
 }
 
+// Drags a range input from one fraction of its width to another in small steps, as a hand would; resolves with
+// counter() read just before the button is let go.
+async function dragSlider(page, selector, from, to, counter) {
+  const box = await page.locator(selector).boundingBox();
+  const at = (f) => page.mouse.move(box.x + box.width * f, box.y + box.height / 2);
+  await at(from);
+  await page.mouse.down();
+  for (let i = 1; i <= 12; ++i) {
+    await at(from + ((to - from) * i) / 12);
+    await page.waitForTimeout(60); // the page's timers run between moves, as between a hand's
+  }
+  const beforeRelease = counter();
+  await page.mouse.up();
+  return beforeRelease;
+}
+
 const dataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'nnm-web-test-'));
 const { server, url, log } = startServer(dataDir);
 let browser;
@@ -228,6 +244,78 @@ try {
   await page.selectOption('#setup', 'candidate 2');
   const stale = await page.$eval('#modes-result', (el) => el.classList.contains('stale') && /changed/.test(el.textContent));
   check('a result of another setup than the form\'s is marked so', stale);
+  await page.selectOption('#setup', 'candidate 1');
+
+  // Issue 12, live linear modes: moving a slider sends light requests (POST /api/linear_modes, never a job) while it
+  // moves; the table shows the endpoint's answer for the form's numbers, the newest one only; the arm goes to the
+  // equilibrium; letting go offers Compute
+  const linearPosts = countPosts(page, '/api/linear_modes');
+  const jobCount = async () => (await (await fetch(`${base}/api/jobs?limit=100`)).json()).jobs.length;
+  const jobsBeforeLive = await jobCount(), modesPostsBeforeLive = modesPosts.n;
+  const liveSettled = (timeout = 30000) => page.waitForFunction(() => document.querySelector('#live-modes').dataset.pending === 'false', null, { timeout });
+  const liveFrequencies = () => page.$$eval('#live-modes tbody .live-f', (cells) => cells.map((c) => c.textContent));
+  await liveSettled();
+  const frequenciesBefore = await liveFrequencies();
+  // the drag's first answer is held back until the later ones are on screen: it must not replace them when it comes
+  let releaseHeld, heldAnswer = null;
+  const held = new Promise((resolve) => { releaseHeld = resolve; });
+  await page.route('**/api/linear_modes', async (route) => {
+    if (heldAnswer) return route.continue();
+    heldAnswer = {};
+    const response = await route.fetch();
+    heldAnswer = await response.json();
+    await held;
+    await route.fulfill({ response }).catch(() => {}); // the page may be gone when the test fails early
+  });
+  const sentWhileMoving = await dragSlider(page, '#live-sigma', 0.5, 0.85, () => linearPosts.n);
+  await liveSettled(10000).catch(() => {}); // settles unless the held answer is the only one (checked below)
+  releaseHeld();
+  await page.waitForTimeout(500); // the held answer arrives (and must be dropped)
+  await liveSettled();
+  check('a moving slider sends linear-modes requests before it is let go', sentWhileMoving >= 2, `${sentWhileMoving} requests while moving`);
+  check('moving the sliders starts no job', modesPosts.n === modesPostsBeforeLive && (await jobCount()) === jobsBeforeLive,
+    `${modesPosts.n - modesPostsBeforeLive} POST /api/modes, ${(await jobCount()) - jobsBeforeLive} new jobs`);
+  const formNumbers = () => page.evaluate(() => ({ sigma: document.querySelector('#sigma').value, slider: document.querySelector('#live-sigma').value,
+    q_eq: [...document.querySelectorAll('#eq-values input')].map((i) => Number(i.value)) }));
+  const numbers = await formNumbers();
+  check('the sigma slider and field agree', numbers.sigma === numbers.slider && Number(numbers.sigma) > 5, JSON.stringify(numbers));
+  // the endpoint asked here, for the numbers in the form's fields
+  const answerFor = async (form) => (await (await fetch(`${base}/api/linear_modes`, { method: 'POST', headers: { 'content-type': 'application/json' },
+    body: JSON.stringify({ model: 'david_arm', sigma_deg: Number(form.sigma), q_eq_deg: form.q_eq }) })).json());
+  const expected = (await answerFor(numbers)).linear_modes?.map((m) => m.frequency_hz.toFixed(3));
+  const frequenciesAfter = await liveFrequencies();
+  check('the linear frequencies change with sigma', frequenciesAfter.length === 4 && frequenciesAfter[0] !== frequenciesBefore[0],
+    `${frequenciesBefore.join(' ')} -> ${frequenciesAfter.join(' ')} Hz`);
+  check('the frequencies shown are the endpoint\'s for the form\'s numbers', JSON.stringify(frequenciesAfter) === JSON.stringify(expected),
+    `shown ${frequenciesAfter.join(' ')}, endpoint ${expected?.join(' ')}`);
+  const heldFrequencies = heldAnswer?.linear_modes?.map((m) => m.frequency_hz.toFixed(3));
+  check('an older answer arriving last is not shown', heldFrequencies !== undefined && JSON.stringify(heldFrequencies) !== JSON.stringify(frequenciesAfter),
+    `held back ${heldFrequencies?.join(' ')}`);
+  await page.unroute('**/api/linear_modes');
+  const liveMask = [page.locator('#view-caption')];
+  await nextFrames(page);
+  const poseBefore = await viewShot(page, liveMask);
+  await dragSlider(page, '#live-q_eq_deg-3', 0.6, 0.35, () => 0);
+  await liveSettled();
+  await nextFrames(page);
+  const poseAfter = await viewShot(page, liveMask);
+  const elbow = await page.evaluate(() => ({ field: document.querySelector('#q_eq_deg-3').value, slider: document.querySelector('#live-q_eq_deg-3').value,
+    caption: document.querySelector('#view-caption').textContent }));
+  const poseMoved = await imageStats(page, poseBefore, poseAfter);
+  // the same bound as for the swinging arm: a moved forearm changes thousands of the view's pixels, a still one none
+  check('the arm moves to the new equilibrium', poseMoved.changedFraction > 1e-3 && elbow.caption.includes(`/${elbow.field} deg`),
+    `${(100 * poseMoved.changedFraction).toFixed(2)} % of the view changed; caption "${elbow.caption}"`);
+  check('the elbow slider and field agree', elbow.field === elbow.slider && Number(elbow.field) < 79, JSON.stringify(elbow));
+  const offered = await page.evaluate(() => ({ suggested: document.querySelector('#compute').classList.contains('suggested'),
+    message: document.querySelector('#modes-message').textContent }));
+  check('letting go of a slider offers Compute for the nonlinear generators', offered.suggested && /Compute/.test(offered.message), JSON.stringify(offered));
+  await page.fill('#q_eq_deg-2', '20'); // and the other way: a typed number moves its slider and asks again
+  await liveSettled();
+  const typed = await page.evaluate(() => document.querySelector('#live-q_eq_deg-2').value);
+  const typedExpected = (await answerFor(await formNumbers())).linear_modes?.map((m) => m.frequency_hz.toFixed(3));
+  check('a typed number moves its slider and the linear modes follow', typed === '20' && JSON.stringify(await liveFrequencies()) === JSON.stringify(typedExpected),
+    `slider ${typed}`);
+  await shot(page, '1c_live_sliders');
   await page.selectOption('#setup', 'candidate 1');
 
   // 12.2: impacts ticked: the plate is drawn at once, just above the palm's lowest point on the target mode's orbit

@@ -42,6 +42,8 @@ export const api = {
   model: (id) => request('GET', `/api/models/${encodeURIComponent(id)}`),
   // route: a JOB_KINDS route (routes.js); answers {job, state, result?}
   submit: (route, body) => request('POST', `/api/${route}`, body),
+  // the equilibrium and linear modes of the setup fields, answered at once (no job): {equilibrium, linear_modes, p_WTcp_m}
+  linearModes: (fields) => request('POST', '/api/linear_modes', fields),
   job: (id) => request('GET', `/api/jobs/${id}`),
   // the history, newest first: {jobs: [{job, kind, model, setup, state, created_unix_s, finished_unix_s}], next_offset}
   jobs: (offset = 0) => request('GET', `/api/jobs?offset=${offset}&limit=${HISTORY_PAGE_SIZE}`),

@@ -10,6 +10,9 @@ import { ModePlayer, generatorLabel } from './mode_player.js';
 import { SimPanel } from './sim_panel.js';
 import { ComparePanel } from './compare_panel.js';
 import { HistoryPanel } from './history_panel.js';
+import { LiveSetup } from './live_setup.js';
+import { showLinearModes } from './linear_modes_table.js';
+import { setupLabel } from './result_tag.js';
 import { JOB_KINDS, jobUrl, parseJobUrl } from './routes.js';
 import { generatorColor } from './colors.js';
 
@@ -32,10 +35,10 @@ let model = null;
 let modesResult = null;
 let selection = null;
 let userChose = false; // a user's pick survives the end of the computation; an automatic one moves up the generator
-let showing = 'mode';
+let showing = 'mode'; // what the arm shows: 'mode' (the player), 'sim', or 'live' (the equilibrium of the live sliders)
 
 const plots = new ModePlots((generator, point) => player.select({ generator, point }));
-const player = new ModePlayer({ view, caption, onSelect: (s) => { userChose = true; selectMode(s); } });
+const player = new ModePlayer({ view, caption, onSelect: (s) => { userChose = true; showing = 'mode'; selectMode(s); } });
 const jobHistory = new HistoryPanel();
 // A finished job: its URL reopens it (#/simulations/12), and the history lists it.
 const onDone = (kind) => (job) => {
@@ -46,6 +49,12 @@ const onDone = (kind) => (job) => {
 const modes = new ModesPanel({ live, setup, onStart: clearModes, onResult: (result, { final }) => showModes(result, final), onDone: onDone(JOB_KINDS.modes.kind) });
 const sim = new SimPanel({ live, setup, view, caption, onShowing: () => show('sim'), onDone: onDone(JOB_KINDS.simulation.kind) });
 const compare = new ComparePanel({ live, setup, onDone: onDone(JOB_KINDS.comparison.kind) });
+const liveModes = new LiveSetup({
+  setup,
+  onAnswer: showLive,
+  onMove: () => { if (showing !== 'live') { showing = 'live'; view.clearTrail(); } },
+  onRelease: () => modes.offerCompute(),
+});
 let shownRoute = '';
 
 // What the arm shows: the chosen mode or the simulation.
@@ -66,6 +75,16 @@ function clearModes() {
   plots.update(null, null);
   modes.summarize(null);
   sim.setModesResult(null);
+}
+
+// The live linear modes in their table; the arm at their equilibrium while the sliders move, or while no mode is shown.
+function showLive(answer, fields) {
+  showLinearModes($('live-modes'), answer, model);
+  if (!answer || !(showing === 'live' || (showing === 'mode' && !modesResult))) return;
+  view.setPose(answer.equilibrium.q);
+  const palm = answer.p_WTcp_m ? `\npalm at (${answer.p_WTcp_m.map((x) => (1000 * x).toFixed(0)).join(', ')}) mm` : '';
+  caption.textContent = `equilibrium of ${setupLabel(fields, model.name)}\n`
+    + `linear modes ${answer.linear_modes.map((m) => m.frequency_hz.toFixed(2)).join(' / ')} Hz${palm}`;
 }
 
 function showSetupPose() {
@@ -113,6 +132,7 @@ function showModes(result, final) {
   plots.update(result, selection, { choosePair: final || first });
   modes.summarize(result, model, selection, generatorColor);
   if (final) {
+    if (showing === 'live') show('mode'); // the computed modes of the live setup take the arm back
     fillGeneratorChoices(result);
     sim.setModesResult(result);
     if (showing === 'mode') player.select(selection, { fromUser: false });
@@ -135,6 +155,7 @@ async function loadModel(id) {
   $('model-error').textContent = failures.length ? `meshes not loaded: ${failures.join('; ')}` : '';
   showSetupPose();
   caption.textContent = `${model.name}: choose a setup and press Compute`;
+  liveModes.setModel(model); // its first answer poses the arm at the setup's equilibrium and captions its modes
 }
 
 const tabs = tablist(document.querySelector('.tabs'), (name) => {

@@ -48,7 +48,15 @@ export class ModesPanel extends JobPanel {
     this.progress(0, '');
   }
 
+  // A live slider was let go: the linear modes on screen are the setup's, Compute traces its nonlinear generators.
+  offerCompute() {
+    if (this.el.compute.disabled) return; // a computation runs: its own progress stays on the line
+    this.el.compute.classList.add('suggested');
+    this.progress(0, 'linear modes of this setup shown: Compute traces its nonlinear generators');
+  }
+
   async compute() {
+    this.el.compute.classList.remove('suggested');
     document.getElementById('model-error').textContent = '';
     if (!this.readyToSend()) return;
     const body = this.request(), key = JSON.stringify(body);

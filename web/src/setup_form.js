@@ -1,6 +1,7 @@
 // The model box: model, preset or custom stiffness (one sigma or one per joint) and equilibrium (q_eq or theta,
 // degrees). Gives the request fields shared by modes, simulations and comparisons.
 const CUSTOM = '__custom__';
+const numbers = (container) => [...container.querySelectorAll('input')].map((input) => Number(input.value));
 
 function jointInputs(container, joints, field, values, step) {
   container.replaceChildren(...joints.map((joint, i) => {
@@ -21,9 +22,19 @@ export class SetupForm {
     this.el = Object.fromEntries(['model', 'setup', 'custom-setup', 'sigma-mode', 'sigma-one-row', 'sigma', 'sigma-each',
       'eq-mode', 'eq-values'].map((id) => [id, document.getElementById(id)]));
     this.model = null;
-    this.el.setup.addEventListener('change', () => { this.sync(); onChange(); });
-    this.el['sigma-mode'].addEventListener('change', () => this.sync());
-    this.el['eq-mode'].addEventListener('change', () => this.fillEquilibrium());
+    this.el.setup.addEventListener('change', () => {
+      const preset = this.preset();
+      if (preset) this.customFrom(preset);
+      this.sync();
+      onChange();
+    });
+    this.el['sigma-mode'].addEventListener('change', () => {
+      // one sigma for all joints becomes each joint's, so that the setup stays what it was
+      if (this.el['sigma-mode'].value === 'each') for (const input of this.el['sigma-each'].querySelectorAll('input')) input.value = this.el.sigma.value;
+      this.sync();
+    });
+    // the same angles under the other name: the form changes no value the user did not touch
+    this.el['eq-mode'].addEventListener('change', () => this.fillEquilibrium(numbers(this.el['eq-values'])));
   }
 
   setModels(models) {
@@ -39,14 +50,36 @@ export class SetupForm {
     this.el.sigma.value = String(sigma[0]);
     this.el.sigma.title = `allowed ${lo} .. ${hi} deg`;
     jointInputs(this.el['sigma-each'], model.joints, 'sigma_deg', sigma, '0.1');
-    this.fillEquilibrium();
+    const preset = this.preset();
+    if (preset) this.customFrom(preset);
+    else this.fillEquilibrium(model.joints.map(() => 0));
     this.sync();
   }
 
-  fillEquilibrium() {
-    const preset = this.model.presets[0];
-    jointInputs(this.el['eq-values'], this.model.joints, this.el['eq-mode'].value,
-      preset ? preset.q_eq_deg : this.model.joints.map(() => 0), '0.5');
+  // The equilibrium inputs of the eq-mode's kind (q_eq_deg or theta_deg), holding values_deg.
+  fillEquilibrium(values_deg) {
+    jointInputs(this.el['eq-values'], this.model.joints, this.el['eq-mode'].value, values_deg, '0.5');
+  }
+
+  // The custom fields hold the chosen preset's values: a custom setup (or a live slider) starts from it.
+  customFrom(preset) {
+    const each = preset.sigma_deg.some((s) => s !== preset.sigma_deg[0]);
+    this.el['sigma-mode'].value = each ? 'each' : 'one';
+    this.el.sigma.value = String(Number(preset.sigma_deg[0].toFixed(3)));
+    jointInputs(this.el['sigma-each'], this.model.joints, 'sigma_deg', preset.sigma_deg, '0.1');
+    this.el['eq-mode'].value = 'q_eq_deg';
+    this.fillEquilibrium(preset.q_eq_deg);
+  }
+
+  // The same setup as custom values: the fields already hold the preset's (customFrom), so nothing else changes.
+  makeCustom() {
+    if (this.el.setup.value === CUSTOM) return;
+    this.el.setup.value = CUSTOM;
+    this.sync();
+  }
+
+  preset() {
+    return this.model?.presets.find((p) => p.name === this.el.setup.value) ?? null;
   }
 
   sync() {
@@ -69,7 +102,6 @@ export class SetupForm {
   fields() {
     const model = this.el.model.value;
     if (this.el.setup.value !== CUSTOM) return { model, preset: this.el.setup.value };
-    const numbers = (container) => [...container.querySelectorAll('input')].map((input) => Number(input.value));
     const sigma = this.el['sigma-mode'].value === 'each' ? numbers(this.el['sigma-each']) : Number(this.el.sigma.value);
     return { model, sigma_deg: sigma, [this.el['eq-mode'].value]: numbers(this.el['eq-values']) };
   }
