@@ -250,7 +250,7 @@ try {
   // moves; the table shows the endpoint's answer for the form's numbers, the newest one only; the arm goes to the
   // equilibrium; letting go offers Compute
   const linearPosts = countPosts(page, '/api/linear_modes');
-  const jobCount = async () => (await (await fetch(`${base}/api/jobs?limit=100`)).json()).jobs.length;
+  const jobCount = async () => (await (await fetch(new URL('/api/jobs?limit=100', base))).json()).jobs.length;
   const jobsBeforeLive = await jobCount(), modesPostsBeforeLive = modesPosts.n;
   const liveSettled = (timeout = 30000) => page.waitForFunction(() => document.querySelector('#live-modes').dataset.pending === 'false', null, { timeout });
   const liveFrequencies = () => page.$$eval('#live-modes tbody .live-f', (cells) => cells.map((c) => c.textContent));
@@ -280,7 +280,7 @@ try {
   const numbers = await formNumbers();
   check('the sigma slider and field agree', numbers.sigma === numbers.slider && Number(numbers.sigma) > 5, JSON.stringify(numbers));
   // the endpoint asked here, for the numbers in the form's fields
-  const answerFor = async (form) => (await (await fetch(`${base}/api/linear_modes`, { method: 'POST', headers: { 'content-type': 'application/json' },
+  const answerFor = async (form) => (await (await fetch(new URL('/api/linear_modes', base), { method: 'POST', headers: { 'content-type': 'application/json' },
     body: JSON.stringify({ model: 'david_arm', sigma_deg: Number(form.sigma), q_eq_deg: form.q_eq }) })).json());
   const expected = (await answerFor(numbers)).linear_modes?.map((m) => m.frequency_hz.toFixed(3));
   const frequenciesAfter = await liveFrequencies();
