@@ -37,7 +37,7 @@ export class LiveSetup {
     this.lastSent_ms = -Infinity;
     this.sentKey = null;
     this.asked = 0; // requests sent so far; each answer carries its number
-    this.shown = 0; // the number of the answer on screen: an older one arriving later is dropped
+    this.shown = 0; // answers up to this number are on screen or dropped: one arriving later is not shown
     this.box.addEventListener('change', (event) => {
       if (['setup', 'sigma-mode', 'eq-mode'].includes(event.target.id)) { this.build(); this.schedule(); }
     });
@@ -134,7 +134,9 @@ export class LiveSetup {
     clearErrors(this.box, this.el['live-error']);
     if (!checkNumbers(this.box)) {
       this.sentKey = null; // the same numbers again, once fixed, are asked again
-      this.settle(this.asked, null, null);
+      this.shown = this.asked; // and no answer still on its way is shown over the refusal
+      this.onAnswer(null, null);
+      this.settled();
       return;
     }
     const fields = this.setup.fields(), key = JSON.stringify(fields);
@@ -149,9 +151,10 @@ export class LiveSetup {
     }
   }
 
-  // Answer `number` arrived (answer, or the error refusing it): shown unless a newer one is on screen.
+  // Answer `number` arrived (answer, or the error refusing it): shown unless a newer one is on screen, or the form was
+  // refused or the model changed since it was asked.
   settle(number, fields, answer, error = null) {
-    if (number < this.shown) return;
+    if (number <= this.shown) return;
     this.shown = number;
     if (error) showError(this.box, error, this.el['live-error']);
     this.onAnswer(answer, fields);
