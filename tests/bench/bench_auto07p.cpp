@@ -146,11 +146,13 @@ double nnm_period_error(const nnm::ModesResult& result) {
 
 // ---- AUTO-07p ----
 
+// The AUTO executables CMake built, one per backbone; none when it found no AUTO-07p, or when they are gone since.
 std::vector<std::string> auto_executables() {
   std::vector<std::string> executables;
   std::istringstream list(NNM_AUTO07P_EXES);
   for (std::string path; std::getline(list, path, ',');) executables.push_back(path);
-  return executables;
+  const bool all_there = std::all_of(executables.begin(), executables.end(), [](auto& path) { return fs::exists(path); });
+  return all_there ? executables : std::vector<std::string>();
 }
 
 // The environment with OpenMP on one thread: AUTO parallelizes over mesh intervals, and its idle threads spin on a
