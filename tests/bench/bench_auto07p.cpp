@@ -264,8 +264,6 @@ double auto_period_error(const AutoRuns& runs, int& steps) {
   return error;
 }
 
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
 // Wall and CPU time of a run; the CPU time tells the work apart from the shared machine's waiting.
 struct Timing {
   double wall_s = INFINITY;
@@ -284,6 +282,26 @@ struct Timing {
   }
 };
 
+// Both AUTO backbones one after the other: wall time, and CPU time of the AUTO processes.
+Timing run_autos(const AutoRuns& runs) {
+  const Timing start = Timing::now();
+  double cpu_s = 0.0;
+  for (std::size_t k = 0; k < runs.dirs.size(); ++k) cpu_s += run_auto(runs.executables[k], runs.dirs[k], runs.environment);
+  return {(Timing::now() - start).wall_s, cpu_s};
+}
+
+void report_auto(benchmark::State& state, const AutoRuns& auto_runs, const Timing& nnm_best, const Timing& auto_best) {
+  int auto_steps = 0;
+  const double auto_error = auto_period_error(auto_runs, auto_steps);
+  state.counters["auto_period_err"] = auto_error;
+  state.counters["auto_ms"] = 1e3 * auto_best.wall_s;
+  state.counters["auto_cpu_ms"] = 1e3 * auto_best.cpu_s;
+  state.counters["auto_points"] = auto_steps;
+  state.counters["nnm_over_auto"] = nnm_best.wall_s / auto_best.wall_s;
+  state.counters["nnm_over_auto_cpu"] = nnm_best.cpu_s / auto_best.cpu_s;
+  if (std::max(auto_error, state.counters["nnm_period_err"].value) > 1e-7) state.SetLabel("a period error above 1e-7");
+}
+
 void BM_DoublePendulumBackbones(benchmark::State& state) {
   const nnm::Robot robot = nnm::load_robot(nnm::test::source_dir() / "tests/fixtures/double_pendulum.json");
   const double equation_error = closed_form_error_against_engine(robot.rigid);
@@ -295,36 +313,30 @@ void BM_DoublePendulumBackbones(benchmark::State& state) {
   const AutoRuns auto_runs = prepare_auto_runs();
   Timing nnm_best, auto_best;
   nnm::ModesResult result;
-  for (auto _ : state) {
-    const Timing nnm_start = Timing::now();
-    result = nnm::compute_modes(robot, request);
-    const Timing nnm_run = Timing::now() - nnm_start;
-    const Clock::time_point auto_start = Clock::now();
-    Timing auto_run{0.0, 0.0};
-    for (std::size_t k = 0; k < auto_runs.dirs.size(); ++k)
-      auto_run.cpu_s += run_auto(auto_runs.executables[k], auto_runs.dirs[k], auto_runs.environment);
-    auto_run.wall_s = seconds_since(auto_start);
-    state.SetIterationTime(nnm_run.wall_s);
-    nnm_best.keep_faster(nnm_run);
-    auto_best.keep_faster(auto_run);
+  try {
+    for (auto _ : state) {
+      const Timing nnm_start = Timing::now();
+      result = nnm::compute_modes(robot, request);
+      const Timing nnm_run = Timing::now() - nnm_start;
+      const Timing auto_run = run_autos(auto_runs);
+      state.SetIterationTime(nnm_run.wall_s);
+      nnm_best.keep_faster(nnm_run);
+      auto_best.keep_faster(auto_run);
+    }
+    state.counters["closed_form_error"] = equation_error;
+    state.counters["nnm_ms"] = 1e3 * nnm_best.wall_s;
+    state.counters["nnm_cpu_ms"] = 1e3 * nnm_best.cpu_s;
+    state.counters["nnm_points"] = result.points;
+    state.counters["nnm_period_err"] = nnm_period_error(result);
+    if (auto_runs.dirs.empty())
+      state.SetLabel("AUTO-07p not installed (Debian auto-07p, gfortran): nnm alone, no ratio");
+    else
+      report_auto(state, auto_runs, nnm_best, auto_best);
+  } catch (const std::exception& error) {  // AUTO failed or its output is not what this reads
+    state.SkipWithError(error.what());
   }
-  state.counters["closed_form_error"] = equation_error;
-  state.counters["nnm_ms"] = 1e3 * nnm_best.wall_s;
-  state.counters["nnm_cpu_ms"] = 1e3 * nnm_best.cpu_s;
-  state.counters["nnm_points"] = result.points;
-  state.counters["nnm_period_err"] = nnm_period_error(result);
-  if (auto_runs.dirs.empty()) {
-    state.SetLabel("AUTO-07p not installed (Debian auto-07p, gfortran): nnm alone, no ratio");
-    return;
-  }
-  int auto_steps = 0;
-  state.counters["auto_period_err"] = auto_period_error(auto_runs, auto_steps);
-  state.counters["auto_ms"] = 1e3 * auto_best.wall_s;
-  state.counters["auto_cpu_ms"] = 1e3 * auto_best.cpu_s;
-  state.counters["auto_points"] = auto_steps;
-  state.counters["nnm_over_auto"] = nnm_best.wall_s / auto_best.wall_s;
-  state.counters["nnm_over_auto_cpu"] = nnm_best.cpu_s / auto_best.cpu_s;
 }
+
 BENCHMARK(BM_DoublePendulumBackbones)
     ->Arg(1)
     ->Arg(0)
