@@ -223,25 +223,27 @@ std::vector<AutoSolution> read_auto_solutions(const fs::path& fort8) {
   return solutions;
 }
 
+// AUTO's working directories (one per backbone, each with its fort.2), removed with their output at the end.
 struct AutoRuns {
-  std::vector<fs::path> dirs;  // one per backbone, each with its fort.2
-  std::vector<std::string> executables;
-  std::vector<std::string> environment;
+  fs::path scratch = nnm::test::process_scratch_dir("bench_auto07p");
+  std::vector<std::string> executables = auto_executables();
+  std::vector<std::string> environment = auto_environment();
+  std::vector<fs::path> dirs;
+
+  AutoRuns() {
+    for (std::size_t k = 0; k < executables.size(); ++k) {
+      dirs.push_back(scratch / ("backbone" + std::to_string(k + 1)));
+      fs::create_directories(dirs.back());
+      fs::copy_file(nnm::test::source_dir() / "tests/bench/auto07p/c.double_pendulum", dirs.back() / "fort.2",
+                    fs::copy_options::overwrite_existing);
+    }
+  }
+  AutoRuns(const AutoRuns&) = delete;
+  AutoRuns& operator=(const AutoRuns&) = delete;
+  ~AutoRuns() { fs::remove_all(scratch); }
 };
 
-AutoRuns prepare_auto_runs() {
-  AutoRuns runs{{}, auto_executables(), auto_environment()};
-  const fs::path scratch = nnm::test::process_scratch_dir("bench_auto07p");
-  for (std::size_t k = 0; k < runs.executables.size(); ++k) {
-    runs.dirs.push_back(scratch / ("backbone" + std::to_string(k + 1)));
-    fs::create_directories(runs.dirs.back());
-    fs::copy_file(nnm::test::source_dir() / "tests/bench/auto07p/c.double_pendulum", runs.dirs.back() / "fort.2",
-                  fs::copy_options::overwrite_existing);
-  }
-  return runs;
-}
-
-// Largest period error of AUTO's orbits at the check energies on both backbones; counts AUTO's continuation steps into steps.
+// Largest period error of AUTO's orbits at the check energies on both backbones; AUTO's continuation steps into steps.
 double auto_period_error(const AutoRuns& runs, int& steps) {
   double error = 0.0;
   steps = 0;
@@ -310,7 +312,7 @@ void BM_DoublePendulumBackbones(benchmark::State& state) {
     return;
   }
   const nnm::ModesRequest request = nnm_request(robot, static_cast<int>(state.range(0)));
-  const AutoRuns auto_runs = prepare_auto_runs();
+  const AutoRuns auto_runs;
   Timing nnm_best, auto_best;
   nnm::ModesResult result;
   try {
