@@ -130,6 +130,7 @@ nnm::ModesRequest nnm_request(const nnm::Robot& robot, int threads) {
 double nnm_period_error(const nnm::ModesResult& result) {
   double error = 0.0;
   for (const nnm::GeneratorResult& generator : result.generators) {
+    if (generator.points.empty()) throw std::runtime_error("nnm found no point on a backbone");
     for (const double energy_J : kCheckEnergies_J) {
       const auto nearest = std::min_element(generator.points.begin(), generator.points.end(), [&](auto& a, auto& b) {
         return std::abs(a.energy_J - energy_J) < std::abs(b.energy_J - energy_J);
@@ -151,7 +152,8 @@ std::vector<std::string> auto_executables() {
   std::vector<std::string> executables;
   std::istringstream list(NNM_AUTO07P_EXES);
   for (std::string path; std::getline(list, path, ',');) executables.push_back(path);
-  const bool all_there = std::all_of(executables.begin(), executables.end(), [](auto& path) { return fs::exists(path); });
+  const bool all_there =
+      std::all_of(executables.begin(), executables.end(), [](auto& path) { return fs::exists(path); });
   return all_there ? executables : std::vector<std::string>();
 }
 
@@ -192,8 +194,8 @@ double run_auto(const std::string& executable, const fs::path& dir, const std::v
 
 // One labelled orbit of AUTO's solution file (fort.8).
 struct AutoSolution {
-  int point = 0;        // NTOT, the continuation step it was found at
-  State x0{};           // the orbit's state at AUTO's t = 0 (anywhere on the orbit: AUTO's phase is integral)
+  int point = 0;  // NTOT, the continuation step it was found at
+  State x0{};     // the orbit's state at AUTO's t = 0 (anywhere on the orbit: AUTO's phase is integral)
   double energy_J = 0.0;
   double period_s = 0.0;
 };
@@ -258,8 +260,8 @@ double auto_period_error(const AutoRuns& runs, int& steps) {
                        [&](double energy_J) { return std::abs(solution.energy_J - energy_J) < 1e-3 * energy_J; }))
         continue;
       const double solution_error = relative_period_error(solution.x0, solution.period_s);
-      std::fprintf(stderr, "AUTO backbone %zu  E = %.6f J  T = %.12f s  period error %.2e\n", k + 1,
-                   solution.energy_J, solution.period_s, solution_error);
+      std::fprintf(stderr, "AUTO backbone %zu  E = %.6f J  T = %.12f s  period error %.2e\n", k + 1, solution.energy_J,
+                   solution.period_s, solution_error);
       error = std::max(error, solution_error);
     }
   }
@@ -288,7 +290,8 @@ struct Timing {
 Timing run_autos(const AutoRuns& runs) {
   const Timing start = Timing::now();
   double cpu_s = 0.0;
-  for (std::size_t k = 0; k < runs.dirs.size(); ++k) cpu_s += run_auto(runs.executables[k], runs.dirs[k], runs.environment);
+  for (std::size_t k = 0; k < runs.dirs.size(); ++k)
+    cpu_s += run_auto(runs.executables[k], runs.dirs[k], runs.environment);
   return {(Timing::now() - start).wall_s, cpu_s};
 }
 

@@ -18,7 +18,7 @@ int func(integer ndim, const doublereal *u, const integer *icp, const doublereal
   return 0;
 }
 
-/* The small-amplitude orbit a phi cos(2 pi t), t in [0, 1] the time over the period, with E = omega^2 a^2 phi'M phi/2. */
+/* The small orbit a phi cos(2 pi t), t in [0, 1] the time over the period, with E = omega^2 a^2 phi'M phi / 2. */
 int stpnt(integer ndim, doublereal t, doublereal *u, doublereal *par) {
   (void)ndim;
   const double omega_rad_s = dp_linear_omega_rad_s(NNM_AUTO07P_MODE);
