@@ -304,6 +304,9 @@ void report_auto(benchmark::State& state, const AutoRuns& auto_runs, const Timin
   state.counters["auto_points"] = auto_steps;
   state.counters["nnm_over_auto"] = nnm_best.wall_s / auto_best.wall_s;
   state.counters["nnm_over_auto_cpu"] = nnm_best.cpu_s / auto_best.cpu_s;
+  std::fprintf(stderr, "nnm %.1f ms (CPU %.1f), AUTO-07p %.1f ms (CPU %.1f): nnm / AUTO = %.2f wall, %.2f CPU\n",
+               1e3 * nnm_best.wall_s, 1e3 * nnm_best.cpu_s, 1e3 * auto_best.wall_s, 1e3 * auto_best.cpu_s,
+               nnm_best.wall_s / auto_best.wall_s, nnm_best.cpu_s / auto_best.cpu_s);
   if (std::max(auto_error, state.counters["nnm_period_err"].value) > 1e-7) state.SetLabel("a period error above 1e-7");
 }
 
