@@ -1,7 +1,7 @@
 # The engine's folders form a stack, each a static library that links only folders below it:
 #
 #   sim
-#   control
+#   control, design
 #   modes
 #   plant, inspect
 #   dynamics
@@ -12,6 +12,10 @@
 # Each folder's headers are reachable as engine/<folder>/... only through its own include root (build/engine/layers/
 # <folder>/engine/<folder> links to the folder), which a target sees only by linking that folder: an include of a
 # folder above or beside fails to compile ("No such file"), it does not just link. tests/layering checks that it does.
+
+# NLopt (the design's local polish) and Boost.Random's Sobol sequence (headers only) for engine/design.
+find_package(NLopt REQUIRED)
+find_package(Boost 1.74 REQUIRED)
 
 # SUNDIALS (CVODES with forward sensitivities, dense linear algebra) for engine/sundials.
 find_library(NNM_SUNDIALS_CVODES sundials_cvodes REQUIRED)
@@ -42,9 +46,10 @@ nnm_engine_layer(inspect LINKS nnm_dynamics)
 nnm_engine_layer(plant LINKS nnm_dynamics)
 nnm_engine_layer(modes LINKS nnm_plant nnm_sundials Threads::Threads)
 nnm_engine_layer(control LINKS nnm_modes)
+nnm_engine_layer(design LINKS nnm_modes NLopt::nlopt Boost::headers)
 nnm_engine_layer(sim LINKS nnm_control nnm_metrics)
 
 # The whole engine for server/ and tests/, which include their own headers by path from the project root.
 add_library(nnm_engine INTERFACE)
-target_link_libraries(nnm_engine INTERFACE nnm_sim nnm_inspect)
+target_link_libraries(nnm_engine INTERFACE nnm_sim nnm_inspect nnm_design)
 target_include_directories(nnm_engine INTERFACE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,244 @@
+#include "engine/design/design.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "engine/common/errors.hpp"
+#include "engine/design/design_evaluation.hpp"
+#include "engine/design/design_polish.hpp"
+#include "engine/design/design_space.hpp"
+
+namespace nnm {
+namespace {
+
+// Runs task(0 .. count-1) on `threads` threads (the caller's too), taking tasks from a shared counter; rethrows the
+// first exception.
+template <class Task>
+void parallel_for(int count, int threads, const Task& task) {
+  std::atomic<int> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  auto work = [&] {
+    try {
+      for (int i = next++; i < count; i = next++) task(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+// Serializes the callbacks and keeps the best score seen (for on_best).
+class Reporter {
+ public:
+  Reporter(const DesignCallbacks& callbacks, int budget) : callbacks_(callbacks), budget_(budget) {}
+  void report(const DesignSample& sample) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++evaluated_;
+    if (sample.mode && (!best_ || sample.mode->score < *best_)) {
+      best_ = sample.mode->score;
+      if (callbacks_.on_best) callbacks_.on_best(sample);
+    }
+    if (callbacks_.on_progress) callbacks_.on_progress({evaluated_, budget_, &sample});
+  }
+
+ private:
+  const DesignCallbacks& callbacks_;
+  int budget_;
+  std::mutex mutex_;
+  int evaluated_ = 0;
+  std::optional<double> best_;
+};
+
+bool cancelled(const DesignCallbacks& callbacks) { return callbacks.cancel && callbacks.cancel->load(); }
+
+// Order by score, then by index: the same order on any number of threads.
+template <class Score>
+void sort_by(std::vector<const DesignSample*>& samples, const Score& score) {
+  std::sort(samples.begin(), samples.end(), [&](const DesignSample* a, const DesignSample* b) {
+    return score(*a) != score(*b) ? score(*a) < score(*b) : a->index < b->index;
+  });
+}
+
+// The global sample with each setup's best generator by the screen.
+std::vector<DesignSample> screen(const Robot& robot, const DesignSpec& spec, const DesignVariables& variables,
+                                 int threads, Reporter& reporter, const DesignCallbacks& callbacks) {
+  const std::vector<Eigen::VectorXd> points = sobol_sample(variables.count(), spec.samples, spec.seed);
+  std::vector<DesignSample> samples(points.size());
+  parallel_for(static_cast<int>(points.size()), threads, [&](int i) {
+    if (cancelled(callbacks)) return;
+    DesignSample& s = samples[i];
+    s.index = i;
+    s.setup = variables.setup_at(points[i]);
+    try {
+      const std::vector<DesignEvaluation> evaluations = screen_setup(robot, spec.target, s.setup);
+      s.screen = *std::min_element(evaluations.begin(), evaluations.end(),
+                                   [](const DesignEvaluation& a, const DesignEvaluation& b) { return a.score < b.score; });
+    } catch (const InputError& e) {
+      s.failure = "no equilibrium: " + std::string(e.what());
+    }
+    reporter.report(s);
+  });
+  return samples;
+}
+
+int continued_count(const DesignSpec& spec) {
+  return spec.continued > 0 ? spec.continued : std::max(spec.refine, spec.samples / 4);
+}
+
+}  // namespace
+
+namespace {
+
+std::string range_text(const DesignInterval& r, double unit) {
+  return "[" + std::to_string(r.lower * unit) + ", " + std::to_string(r.upper * unit) + "]";
+}
+
+// Each interval non-empty and inside [lower, upper] (the joint limits or the element's sigma range), in degrees.
+void check_interval(const DesignInterval& r, double lower, double upper, const std::string& field, const std::string& what) {
+  constexpr double kDegPerRad = 57.29577951308232;
+  if (!std::isfinite(r.lower) || !std::isfinite(r.upper)) throw InputError(field, "must be finite");
+  if (r.lower > r.upper) throw InputError(field, "empty range " + range_text(r, kDegPerRad) + " (lower above upper)");
+  if (r.lower < lower || r.upper > upper)
+    throw InputError(field, range_text(r, kDegPerRad) + " deg is outside " + what + " " +
+                                range_text({lower, upper}, kDegPerRad) + " deg");
+}
+
+void validate_space(const Robot& robot, const DesignSpace& space) {
+  const int n = robot.dof();
+  const bool link = space.equilibrium == DesignEquilibrium::link;
+  const std::string eq_field = link ? "q_eq_deg" : "theta_deg";
+  if (static_cast<int>(space.sigma_rad.size()) != n) throw InputError("sigma_deg", "one range per joint expected");
+  if (static_cast<int>(space.equilibrium_rad.size()) != n) throw InputError(eq_field, "one entry per joint expected");
+  for (int i = 0; i < n; ++i) {
+    const std::string sigma_field = space.sigma_shared ? "sigma_deg" : "sigma_deg[" + std::to_string(i) + "]";
+    const SigmaRange range = sigma_range(robot.elastic[i]);
+    if (range.has_effect()) check_interval(space.sigma_rad[i], range.lower_rad, range.upper_rad, sigma_field,
+                                           "the sigma range of joint '" + robot.rigid.bodies[i].joint_name + "'");
+    else if (!space.sigma_rad[i].fixed())
+      throw InputError(sigma_field, "joint '" + robot.rigid.bodies[i].joint_name + "' has an element sigma does not change: give one number");
+    const Body& body = robot.rigid.bodies[i];
+    check_interval(space.equilibrium_rad[i], body.lower, body.upper, eq_field + "[" + std::to_string(i) + "]",
+                   "the limits of joint '" + body.joint_name + "'");
+  }
+}
+
+void validate_target(const Robot& robot, const DesignTarget& target) {
+  if (!(target.energy_J > 0.0) || !std::isfinite(target.energy_J))
+    throw InputError("target.energy", "must be a positive number of joules");
+  if (target.frequency_hz && !(*target.frequency_hz > 0.0 && std::isfinite(*target.frequency_hz)))
+    throw InputError("target.frequency_hz", "must be a positive number of hertz");
+  if (target.palm_direction_W && !(target.palm_direction_W->norm() > 0.0 && target.palm_direction_W->allFinite()))
+    throw InputError("target.palm_direction", "must be a non-zero finite 3-vector");
+  if (target.min_stroke_m && !(*target.min_stroke_m > 0.0 && std::isfinite(*target.min_stroke_m)))
+    throw InputError("target.min_stroke_m", "must be a positive number of metres");
+  if ((target.palm_direction_W || target.min_stroke_m) && robot.tcp_frame < 0)
+    throw InputError(target.palm_direction_W ? "target.palm_direction" : "target.min_stroke_m",
+                     "the model has no TCP (palm) frame");
+  for (std::size_t i = 0; i < target.generators.size(); ++i)
+    if (target.generators[i] < 1 || target.generators[i] > robot.dof())
+      throw InputError("target.generators[" + std::to_string(i) + "]",
+                       "mode " + std::to_string(target.generators[i]) + " does not exist (1.." + std::to_string(robot.dof()) + ")");
+  const DesignWeights& w = target.weights;
+  for (const auto& [name, weight] : {std::pair{"frequency", w.frequency}, {"direction", w.direction}, {"stroke", w.stroke},
+                                     {"straightness", w.straightness}, {"stable", w.stable}})
+    if (!(weight >= 0.0) || !std::isfinite(weight))
+      throw InputError(std::string("target.weights.") + name, "must be a finite number >= 0");
+}
+
+}  // namespace
+
+void validate_design_spec(const Robot& robot, const DesignSpec& spec) {
+  validate_space(robot, spec.space);
+  validate_target(robot, spec.target);
+  if (spec.samples < 1) throw InputError("samples", "must be at least 1");
+  if (spec.continued < 0) throw InputError("continued", "must be 0 (automatic) or more");
+  if (spec.refine < 0) throw InputError("refine", "must be 0 or more");
+  if (spec.candidates < 1) throw InputError("candidates", "must be at least 1");
+  if (spec.polish_evaluations < 0) throw InputError("polish_evaluations", "must be 0 or more");
+}
+
+namespace {
+
+// The best screened setups continued on their best generator to the target energy.
+void continue_best(const Robot& robot, const DesignSpec& spec, std::vector<DesignSample>& samples, int threads,
+                   Reporter& reporter, const DesignCallbacks& callbacks) {
+  std::vector<const DesignSample*> screened;
+  for (const DesignSample& s : samples)
+    if (s.screen) screened.push_back(&s);
+  sort_by(screened, [](const DesignSample& s) { return s.screen->score; });
+  screened.resize(std::min<std::size_t>(screened.size(), continued_count(spec)));
+  parallel_for(static_cast<int>(screened.size()), threads, [&](int i) {
+    if (cancelled(callbacks)) return;
+    DesignSample& s = samples[screened[i]->index];
+    s.continued = true;
+    auto outcome = continue_setup(robot, spec.target, s.setup, s.screen->generator, callbacks.cancel);
+    if (auto* e = std::get_if<DesignEvaluation>(&outcome)) s.mode = *e;
+    else s.failure = std::get<std::string>(outcome);
+    reporter.report(s);
+  });
+}
+
+std::vector<const DesignSample*> ranked_modes(const std::vector<DesignSample>& samples) {
+  std::vector<const DesignSample*> ranked;
+  for (const DesignSample& s : samples)
+    if (s.mode) ranked.push_back(&s);
+  sort_by(ranked, [](const DesignSample& s) { return s.mode->score; });
+  return ranked;
+}
+
+// The best `refine` continued setups polished, their evaluations appended to samples in index order.
+void polish_best(const Robot& robot, const DesignSpec& spec, const DesignVariables& variables,
+                 std::vector<DesignSample>& samples, int threads, Reporter& reporter, const DesignCallbacks& callbacks) {
+  std::vector<const DesignSample*> best = ranked_modes(samples);
+  best.resize(std::min<std::size_t>(best.size(), spec.refine));
+  std::vector<std::vector<DesignSample>> runs(best.size());
+  const int first_index = static_cast<int>(samples.size());
+  parallel_for(static_cast<int>(best.size()), threads, [&](int r) {
+    runs[r] = polish(robot, spec, variables, *best[r], first_index + r * spec.polish_evaluations,
+                     [&](const DesignSample& s) { reporter.report(s); }, callbacks.cancel);
+  });
+  for (std::vector<DesignSample>& run : runs)
+    for (DesignSample& s : run) samples.push_back(std::move(s));
+}
+
+std::string no_candidate_reason(const DesignSpec& spec, const std::vector<DesignSample>& samples) {
+  std::string reason = "no evaluated setup reaches the target energy " + std::to_string(spec.target.energy_J) +
+                       " J within joint limits and deflection bounds";
+  for (const DesignSample& s : samples)
+    if (!s.failure.empty()) return reason + " (e.g. sample " + std::to_string(s.index) + ": " + s.failure + ")";
+  return reason;
+}
+
+}  // namespace
+
+DesignResult run_design(const Robot& robot, const DesignSpec& spec, const DesignCallbacks& callbacks) {
+  const auto start = std::chrono::steady_clock::now();
+  validate_design_spec(robot, spec);
+  const DesignVariables variables(spec.space);
+  const int threads = spec.threads > 0 ? spec.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Reporter reporter(callbacks, spec.samples + continued_count(spec) + spec.refine * spec.polish_evaluations);
+  DesignResult result;
+  result.samples = screen(robot, spec, variables, threads, reporter, callbacks);
+  continue_best(robot, spec, result.samples, threads, reporter, callbacks);
+  if (variables.count() > 0) polish_best(robot, spec, variables, result.samples, threads, reporter, callbacks);
+  for (const DesignSample* s : ranked_modes(result.samples)) {
+    if (static_cast<int>(result.candidates.size()) == spec.candidates) break;
+    result.candidates.push_back(*s);
+  }
+  for (const DesignSample& s : result.samples) result.evaluations += s.continued;
+  if (result.candidates.empty()) result.failure = no_candidate_reason(spec, result.samples);
+  result.cancelled = cancelled(callbacks);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace nnm
