@@ -7,6 +7,7 @@
 #include "engine/common/errors.hpp"
 #include "server/app/serve_command.hpp"
 #include "server/cli/compare_command.hpp"
+#include "server/cli/design_command.hpp"
 #include "server/cli/inspect_command.hpp"
 #include "server/cli/modes_command.hpp"
 #include "server/cli/pendulum_command.hpp"
@@ -31,6 +32,8 @@ const Subcommand kSubcommands[] = {
      nnm::cli::run_simulate_command},
     {"compare", "Energy Pumping vs ESP tracking vs a non-modal baseline on one mode (the study's table 4.2)",
      nnm::cli::run_compare_command},
+    {"design", "stiffness presets and equilibria whose mode meets a target frequency and palm direction (JSON)",
+     nnm::cli::run_design_command},
     {"serve", "serve the dashboard: REST + WebSocket API on one port (docs/api.md)", nnm::app::run_serve_command},
 };
 

@@ -1,0 +1,202 @@
+#include "server/api/design_json.hpp"
+
+#include <numbers>
+#include <string>
+
+#include "engine/common/errors.hpp"
+#include "engine/model/json_fields.hpp"
+#include "server/api/simulation_json.hpp"
+
+namespace nnm::api {
+namespace {
+
+namespace jf = json_fields;
+using json = nlohmann::json;
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string at(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+// A number (fixed) or a range [lo, hi], in degrees, as radians.
+DesignInterval interval_deg(const json& value, const std::string& path) {
+  if (value.is_number()) {
+    const double x = kRadPerDeg * jf::number(value, path);
+    return {x, x};
+  }
+  if (!value.is_array() || value.size() != 2) throw InputError(path, "must be a number or a range [lo, hi]");
+  return {kRadPerDeg * jf::number(value[0], at(path, 0)), kRadPerDeg * jf::number(value[1], at(path, 1))};
+}
+
+// One number or range per joint.
+std::vector<DesignInterval> per_joint_deg(const json& value, const std::string& path, int n) {
+  if (!value.is_array() || static_cast<int>(value.size()) != n)
+    throw InputError(path, "must be an array of " + std::to_string(n) + " numbers or ranges [lo, hi], one per joint");
+  std::vector<DesignInterval> out;
+  for (std::size_t i = 0; i < value.size(); ++i) out.push_back(interval_deg(value[i], at(path, i)));
+  return out;
+}
+
+void read_sigma(const json& body, const Robot& robot, DesignSpace& space) {
+  const int n = robot.dof();
+  if (!body.contains("sigma_deg")) {
+    for (int i = 0; i < n; ++i) space.sigma_rad.push_back({robot.sigma_default_rad(i), robot.sigma_default_rad(i)});
+    return;
+  }
+  const json& sigma = body["sigma_deg"];
+  // A number or two numbers: one value or range for all joints; otherwise one entry per joint.
+  const bool shared = sigma.is_number() || (sigma.is_array() && sigma.size() == 2 && sigma[0].is_number() && sigma[1].is_number());
+  if (shared) {
+    space.sigma_shared = true;
+    space.sigma_rad.assign(n, interval_deg(sigma, "sigma_deg"));
+  } else {
+    space.sigma_rad = per_joint_deg(sigma, "sigma_deg", n);
+  }
+}
+
+void read_equilibrium(const json& body, const Robot& robot, DesignSpace& space) {
+  if (body.contains("q_eq_deg") == body.contains("theta_deg"))
+    throw InputError("q_eq_deg", "give exactly one of q_eq_deg and theta_deg");
+  space.equilibrium = body.contains("q_eq_deg") ? DesignEquilibrium::link : DesignEquilibrium::motors;
+  const char* key = body.contains("q_eq_deg") ? "q_eq_deg" : "theta_deg";
+  space.equilibrium_rad = per_joint_deg(body[key], key, robot.dof());
+}
+
+std::vector<int> generators(const json& value, const std::string& path) {
+  if (value.is_string() && value.get<std::string>() == "all") return {};
+  if (!value.is_array() || value.empty()) throw InputError(path, "must be \"all\" or a non-empty array of mode numbers");
+  std::vector<int> out;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const int k = mode_number(value[i], at(path, i));
+    if (std::find(out.begin(), out.end(), k) != out.end()) throw InputError(at(path, i), "mode " + std::to_string(k) + " is listed twice");
+    out.push_back(k);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+DesignWeights weights(const json& value, const std::string& path) {
+  jf::require_keys_within(value, path, {"frequency", "direction", "stroke", "straightness", "stable"});
+  DesignWeights w;
+  for (auto [key, field] : {std::pair{"frequency", &w.frequency}, {"direction", &w.direction}, {"stroke", &w.stroke},
+                            {"straightness", &w.straightness}, {"stable", &w.stable}})
+    if (value.contains(key)) *field = jf::number(value[key], join(path, key));
+  return w;
+}
+
+DesignTarget target(const json& value) {
+  const std::string path = "target";
+  jf::require_keys_within(value, path,
+                          {"energy", "frequency_hz", "palm_direction", "min_stroke_m", "stable", "generators", "weights"});
+  DesignTarget t;
+  t.energy_J = jf::positive_number(jf::member(value, path, "energy"), "target.energy");
+  if (value.contains("frequency_hz")) t.frequency_hz = jf::positive_number(value["frequency_hz"], "target.frequency_hz");
+  if (value.contains("palm_direction"))
+    t.palm_direction_W = Eigen::Vector3d(jf::number_array(value["palm_direction"], "target.palm_direction", 3));
+  if (value.contains("min_stroke_m")) t.min_stroke_m = jf::positive_number(value["min_stroke_m"], "target.min_stroke_m");
+  if (value.contains("stable")) {
+    if (!value["stable"].is_boolean()) throw InputError("target.stable", "must be true or false");
+    t.stable = value["stable"].get<bool>();
+  }
+  if (value.contains("generators")) t.generators = generators(value["generators"], "target.generators");
+  if (value.contains("weights")) t.weights = weights(value["weights"], "target.weights");
+  return t;
+}
+
+// An integer option within [lowest, highest].
+void read_count(const json& body, const char* key, int lowest, int highest, int& out) {
+  if (!body.contains(key)) return;
+  out = jf::integer(body[key], key);
+  if (out < lowest || out > highest)
+    throw InputError(key, "must be " + std::to_string(lowest) + ".." + std::to_string(highest));
+}
+
+}  // namespace
+
+DesignSpec design_spec_from_json(const json& body, const Robot& robot) {
+  jf::require_keys_within(body, "",
+                          {"model", "sigma_deg", "q_eq_deg", "theta_deg", "target", "samples", "continued", "refine",
+                           "candidates", "polish_evaluations", "seed", "threads"});
+  DesignSpec spec;
+  read_sigma(body, robot, spec.space);
+  read_equilibrium(body, robot, spec.space);
+  spec.target = target(jf::member(body, "", "target"));
+  read_count(body, "samples", 1, kMaxDesignSamples, spec.samples);
+  read_count(body, "continued", 0, kMaxDesignSamples, spec.continued);
+  read_count(body, "refine", 0, kMaxDesignSamples, spec.refine);
+  read_count(body, "candidates", 1, kMaxDesignSamples, spec.candidates);
+  read_count(body, "polish_evaluations", 0, kMaxDesignPolishEvaluations, spec.polish_evaluations);
+  read_count(body, "threads", 0, 1024, spec.threads);
+  int seed = static_cast<int>(spec.seed);
+  read_count(body, "seed", 0, std::numeric_limits<int>::max(), seed);
+  spec.seed = static_cast<std::uint32_t>(seed);
+  validate_design_spec(robot, spec);
+  return spec;
+}
+
+namespace {
+
+json degrees_or_null(const Eigen::VectorXd& rad) {
+  if (rad.size() == 0) return nullptr;
+  json out = json::array();
+  for (double x : rad) out.push_back(x * kDegPerRad);
+  return out;
+}
+
+json setup_json(const DesignSetup& setup) {
+  return {{"sigma_deg", degrees_or_null(setup.sigma_rad)},
+          {"q_eq_deg", degrees_or_null(setup.q_eq_rad)},
+          {"theta_deg", degrees_or_null(setup.theta_rad)}};
+}
+
+json evaluation_json(const DesignEvaluation& e) {
+  const DesignTerms& t = e.terms;
+  return {{"generator", e.generator},
+          {"energy", e.energy_J},
+          {"frequency_hz", e.frequency_hz},
+          {"palm_direction", {e.palm_direction_W.x(), e.palm_direction_W.y(), e.palm_direction_W.z()}},
+          {"direction_error_deg", e.direction_error_deg},
+          {"stroke_m", e.stroke_m},
+          {"straightness", e.straightness},
+          {"stable", e.stable},
+          {"score", e.score},
+          {"terms", {{"frequency", t.frequency}, {"direction_rad", t.direction_rad}, {"stroke", t.stroke},
+                     {"straightness", t.straightness}, {"stable", t.stable}}}};
+}
+
+}  // namespace
+
+json design_sample_to_json(const DesignSample& s) {
+  json out = setup_json(s.setup);
+  out["index"] = s.index;
+  out["continued"] = s.continued;
+  out["screen"] = s.screen ? evaluation_json(*s.screen) : json(nullptr);
+  out["mode"] = s.mode ? evaluation_json(*s.mode) : json(nullptr);
+  out["failure"] = s.failure;
+  return out;
+}
+
+json design_candidate_to_json(const DesignSample& candidate) {
+  json out = evaluation_json(candidate.mode.value());
+  out.update(setup_json(candidate.setup));
+  out["index"] = candidate.index;
+  return out;
+}
+
+json design_result_to_json(const DesignResult& result, const Robot& robot) {
+  json joints = json::array();
+  for (const Body& body : robot.rigid.bodies) joints.push_back(body.joint_name);
+  json candidates = json::array(), samples = json::array();
+  for (const DesignSample& c : result.candidates) candidates.push_back(design_candidate_to_json(c));
+  for (const DesignSample& s : result.samples) samples.push_back(design_sample_to_json(s));
+  return {{"joints", joints},
+          {"found", !result.candidates.empty()},
+          {"message", result.failure},
+          {"candidates", candidates},
+          {"samples", samples},
+          {"timing", {{"seconds", result.seconds}, {"evaluations", result.evaluations}, {"processes", result.processes}}},
+          {"cancelled", result.cancelled}};
+}
+
+}  // namespace nnm::api
