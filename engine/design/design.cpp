@@ -195,9 +195,11 @@ std::vector<const DesignSample*> ranked_modes(const std::vector<DesignSample>& s
   return ranked;
 }
 
-// The best `refine` continued setups polished, their evaluations appended to samples in index order.
-void polish_best(const Robot& robot, const DesignSpec& spec, const DesignVariables& variables,
-                 std::vector<DesignSample>& samples, int threads, Reporter& reporter, const DesignCallbacks& callbacks) {
+// The best `refine` continued setups polished, their evaluations appended to samples in index order. Returns the
+// indices that stand for a polish as candidates: each run's best replaces its start and its other evaluations.
+std::vector<int> polish_best(const Robot& robot, const DesignSpec& spec, const DesignVariables& variables,
+                             std::vector<DesignSample>& samples, int threads, Reporter& reporter,
+                             const DesignCallbacks& callbacks) {
   std::vector<const DesignSample*> best = ranked_modes(samples);
   best.resize(std::min<std::size_t>(best.size(), spec.refine));
   std::vector<std::vector<DesignSample>> runs(best.size());
@@ -206,8 +208,18 @@ void polish_best(const Robot& robot, const DesignSpec& spec, const DesignVariabl
     runs[r] = polish(robot, spec, variables, *best[r], first_index + r * spec.polish_evaluations,
                      [&](const DesignSample& s) { reporter.report(s); }, callbacks.cancel);
   });
+  std::vector<int> superseded;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    // A run without a mode (cancelled at once) leaves its start standing.
+    const std::vector<const DesignSample*> ranked = ranked_modes(runs[r]);
+    const DesignSample* run_best = ranked.empty() ? nullptr : ranked.front();
+    if (run_best) superseded.push_back(best[r]->index);
+    for (const DesignSample& s : runs[r])
+      if (&s != run_best) superseded.push_back(s.index);
+  }
   for (std::vector<DesignSample>& run : runs)
     for (DesignSample& s : run) samples.push_back(std::move(s));
+  return superseded;
 }
 
 std::string no_candidate_reason(const DesignSpec& spec, const std::vector<DesignSample>& samples) {
@@ -229,10 +241,12 @@ DesignResult run_design(const Robot& robot, const DesignSpec& spec, const Design
   DesignResult result;
   result.samples = screen(robot, spec, variables, threads, reporter, callbacks);
   continue_best(robot, spec, result.samples, threads, reporter, callbacks);
-  if (variables.count() > 0) polish_best(robot, spec, variables, result.samples, threads, reporter, callbacks);
+  const std::vector<int> superseded =
+      variables.count() > 0 ? polish_best(robot, spec, variables, result.samples, threads, reporter, callbacks)
+                            : std::vector<int>{};
   for (const DesignSample* s : ranked_modes(result.samples)) {
     if (static_cast<int>(result.candidates.size()) == spec.candidates) break;
-    result.candidates.push_back(*s);
+    if (std::find(superseded.begin(), superseded.end(), s->index) == superseded.end()) result.candidates.push_back(*s);
   }
   for (const DesignSample& s : result.samples) result.evaluations += s.continued;
   if (result.candidates.empty()) result.failure = no_candidate_reason(spec, result.samples);
