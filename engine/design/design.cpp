@@ -91,7 +91,7 @@ std::vector<DesignSample> screen(const Robot& robot, const DesignSpec& spec, con
 }
 
 int continued_count(const DesignSpec& spec) {
-  return spec.continued > 0 ? spec.continued : std::max(spec.refine, spec.samples / 4);
+  return spec.continued > 0 ? spec.continued : std::max({1, spec.refine, spec.samples / 4});
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ struct DesignSpec {
   DesignSpace space;
   DesignTarget target;
   int samples = 64;              // setups of the global sample
-  int continued = 0;             // best screened setups continued to the target energy; 0 = max(refine, samples / 4)
+  int continued = 0;             // best screened setups continued to the target energy; 0 = max(1, refine, samples / 4)
   int refine = 3;                // best candidates polished locally
   int candidates = 10;           // candidates the result lists
   std::uint32_t seed = 1;        // the same seed gives the same result on any number of threads or processes
