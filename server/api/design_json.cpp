@@ -1,6 +1,8 @@
 #include "server/api/design_json.hpp"
 
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "engine/common/errors.hpp"
@@ -197,6 +199,57 @@ json design_result_to_json(const DesignResult& result, const Robot& robot) {
           {"samples", samples},
           {"timing", {{"seconds", result.seconds}, {"evaluations", result.evaluations}, {"processes", result.processes}}},
           {"cancelled", result.cancelled}};
+}
+
+namespace {
+
+json intervals_json(const std::vector<DesignInterval>& intervals) {
+  json out = json::array();
+  for (const DesignInterval& r : intervals) out.push_back({r.lower, r.upper});
+  return out;
+}
+
+json optional_json(const auto& value) { return value ? json(*value) : json(nullptr); }
+
+}  // namespace
+
+json canonical_design_json(const DesignSpec& spec, const std::string& model_id) {
+  const DesignTarget& t = spec.target;
+  const DesignWeights& w = t.weights;
+  const json direction = t.palm_direction_W ? json({t.palm_direction_W->x(), t.palm_direction_W->y(), t.palm_direction_W->z()})
+                                            : json(nullptr);
+  return {{"model", model_id},
+          {"sigma_rad", intervals_json(spec.space.sigma_rad)},
+          {"sigma_shared", spec.space.sigma_shared},
+          {spec.space.equilibrium == DesignEquilibrium::link ? "q_eq_rad" : "theta_rad", intervals_json(spec.space.equilibrium_rad)},
+          {"target", {{"energy_J", t.energy_J}, {"frequency_hz", optional_json(t.frequency_hz)}, {"palm_direction", direction},
+                      {"min_stroke_m", optional_json(t.min_stroke_m)}, {"stable", optional_json(t.stable)},
+                      {"generators", t.generators},
+                      {"weights", {{"frequency", w.frequency}, {"direction", w.direction}, {"stroke", w.stroke},
+                                   {"straightness", w.straightness}, {"stable", w.stable}}}}},
+          {"samples", spec.samples}, {"continued", spec.continued}, {"refine", spec.refine},
+          {"candidates", spec.candidates}, {"polish_evaluations", spec.polish_evaluations}, {"seed", spec.seed}};
+}
+
+std::string design_csv(const json& result) {
+  const json& joints = result.at("joints");
+  std::ostringstream out;
+  out << std::setprecision(12);
+  out << "rank,index,generator,energy,frequency_hz,direction_error_deg,stroke_m,straightness,stable,score";
+  for (const char* vector : {"sigma_deg", "q_eq_deg", "theta_deg"})
+    for (const json& joint : joints) out << "," << vector << "_" << joint.get<std::string>();
+  out << "\n";
+  int rank = 1;
+  for (const json& c : result.at("candidates")) {
+    out << rank++ << "," << c.at("index").get<int>() << "," << c.at("generator").get<int>();
+    for (const char* number : {"energy", "frequency_hz", "direction_error_deg", "stroke_m", "straightness"})
+      out << "," << c.at(number).get<double>();
+    out << "," << (c.at("stable").get<bool>() ? 1 : 0) << "," << c.at("score").get<double>();
+    for (const char* vector : {"sigma_deg", "q_eq_deg", "theta_deg"})
+      for (const json& value : c.at(vector)) out << "," << value.get<double>();
+    out << "\n";
+  }
+  return out.str();
 }
 
 }  // namespace nnm::api

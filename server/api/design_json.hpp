@@ -2,6 +2,7 @@
 // The design spec of `nnm design` and POST /api/designs (issue 11, docs/api.md) -> DesignSpec, and the result as JSON.
 // Degrees only where a key ends in _deg; everything else SI.
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "engine/design/design.hpp"
 #include "engine/model/robot.hpp"
@@ -22,6 +23,14 @@ inline constexpr int kMaxDesignPolishEvaluations = 1000;
 // Strict: an unknown key, a wrong type or a non-finite number throws InputError naming the JSON path; ranges, limits and
 // the target are then checked by validate_design_spec.
 DesignSpec design_spec_from_json(const nlohmann::json& body, const Robot& robot);
+
+// Every field resolved (defaults filled, ranges in radians), keys sorted: specs that compute the same thing dump to the
+// same string. threads is left out: it changes the speed, not the result.
+nlohmann::json canonical_design_json(const DesignSpec& spec, const std::string& model_id);
+
+// One row per candidate of a design result JSON: rank, index, generator, energy, frequency_hz, direction_error_deg,
+// stroke_m, straightness, stable, score, sigma_deg_*, q_eq_deg_*, theta_deg_*.
+std::string design_csv(const nlohmann::json& result);
 
 // One evaluated setup as in the result's "samples" (and the WebSocket's design_sample messages): index, sigma_deg,
 // q_eq_deg, theta_deg (null when the equilibrium was not found), screen, mode (evaluations or null), failure.

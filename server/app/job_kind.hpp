@@ -29,10 +29,11 @@ struct JobKind {
   std::function<std::string(const nlohmann::json& result)> csv;
 };
 
-// POST /api/modes, /api/simulations, /api/comparisons.
+// POST /api/modes, /api/simulations, /api/comparisons, /api/designs.
 JobKind modes_job_kind();
 JobKind simulation_job_kind();
 JobKind comparison_job_kind();
+JobKind design_job_kind();
 
 // Every kind the server offers.
 std::vector<JobKind> job_kinds();
