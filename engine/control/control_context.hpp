@@ -28,6 +28,8 @@ struct ControllerDefaults {
   std::optional<S> link_damping(const ControlContext<S>&) const {
     return std::nullopt;
   }
+  // A damping the controller sets inside its law (not the plant's), for the frames' d.
+  std::optional<double> reported_link_damping_Nms_rad() const { return std::nullopt; }
 };
 
 }  // namespace nnm

@@ -35,6 +35,9 @@ class EspLaw {
   // CVODE's Newton iteration does not need (they are not stiff; the PD-free closed loop is mild).
   AdVector input(const ControlContext<AdScalar>& c, const Eigen::Ref<const Eigen::MatrixXd>& desired);
 
+  // The link damping D of the following inputs (the energy-regulating hybrid changes it online).
+  void set_link_damping(double damping_Nms_rad) { gains_.link_damping_Nms_rad = damping_Nms_rad; }
+
   // tau_c and its first two time derivatives at the last input() (columns 0..2), for tests.
   const Eigen::MatrixXd& compensation_jet() const { return tau_c_jet_; }
 

@@ -7,6 +7,7 @@
 #include "engine/metrics/energy_error.hpp"
 #include "engine/metrics/mechanical_power.hpp"
 #include "engine/metrics/palm_consistency.hpp"
+#include "engine/metrics/saturation.hpp"
 
 namespace nnm {
 namespace {
@@ -24,12 +25,14 @@ Eigen::Matrix3Xd palm_points(const std::vector<PalmMark>& marks, PalmMark::Kind 
 
 SimulationMetrics simulation_metrics(const std::vector<SimulationFrame>& frames, const std::vector<PalmMark>& marks,
                                      const MetricWindows& windows, double energy_target_J,
-                                     const Eigen::MatrixXd& orbit_vertices_rad, bool impacts) {
+                                     const Eigen::MatrixXd& orbit_vertices_rad, bool impacts,
+                                     const std::vector<SaturationInterval>& saturation) {
   SimulationMetrics metrics;
   metrics.settle_time_s = windows.settle_time_s;
   const Eigen::Index count = static_cast<Eigen::Index>(frames.size());
   if (count == 0) return metrics;
   const Eigen::Index n = frames.front().q_rad.size();
+  saturation_totals(saturation, static_cast<int>(n), metrics.saturated_time_s, metrics.saturation_count);
   Eigen::VectorXd t(count), energy(count);
   Eigen::MatrixXd u(n, count), thetad(n, count);
   double balance = 0.0;

@@ -10,9 +10,10 @@ namespace nnm {
 
 // energy_target_J NaN: no energy error; orbit_vertices_rad empty: no distance to the mode. With impacts the palm
 // is sampled at the downward crossings of z*, else at the modal rest points on the side where the palm is lower
-// (where a hammer hits); both after the settling time.
+// (where a hammer hits); both after the settling time. saturation: the intervals at a torque limit.
 SimulationMetrics simulation_metrics(const std::vector<SimulationFrame>& frames, const std::vector<PalmMark>& marks,
                                      const MetricWindows& windows, double energy_target_J,
-                                     const Eigen::MatrixXd& orbit_vertices_rad, bool impacts);
+                                     const Eigen::MatrixXd& orbit_vertices_rad, bool impacts,
+                                     const std::vector<SaturationInterval>& saturation = {});
 
 }  // namespace nnm

@@ -31,6 +31,13 @@ struct PalmMark {
   Eigen::VectorXd q_rad;
 };
 
+// An interval in which the input of one motor sat at its torque limit (the end of the run closes an open one).
+struct SaturationInterval {
+  int joint = 0;
+  double begin_s = 0.0;
+  double end_s = 0.0;
+};
+
 // Where the steady state starts and the mechanical-power window (study 4.19: 5 .. 10 s).
 struct MetricWindows {
   double settle_time_s = 5.0;
@@ -51,6 +58,8 @@ struct SimulationMetrics {
   double mechanical_power_W = kNoEnergyTarget;        // mean of sum |u_i theta_i'| over the power window
   double energy_balance_error_J = 0.0;                // max |E(t) - E(0) - supplied(t)|: integration accuracy
   double final_energy_J = 0.0;
+  Eigen::VectorXd saturated_time_s;                   // per joint: time with the input at its torque limit
+  Eigen::VectorXi saturation_count;                   // per joint: how many times it reached the limit
 };
 
 }  // namespace nnm

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <numbers>
 
 #include "engine/common/errors.hpp"
@@ -139,7 +140,8 @@ const Preset& Robot::preset(const std::string& preset_name) const {
 Robot load_robot(const std::filesystem::path& model_path) {
   const nlohmann::json file = read_json_file(model_path);
   jf::require_keys_within(file, "", {"name", "urdf", "package_paths", "joints", "locked", "gravity", "elastic",
-                                     "sigma_deg", "motor_inertia", "friction", "motor_pd", "tcp", "presets"});
+                                     "sigma_deg", "motor_inertia", "motor_torque_limit", "friction", "motor_pd", "tcp",
+                                     "presets"});
   Robot robot;
   robot.model_path = std::filesystem::absolute(model_path);
   const std::filesystem::path model_dir = robot.model_path.parent_path();
@@ -153,6 +155,10 @@ Robot load_robot(const std::filesystem::path& model_path) {
   robot.elastic = elastic_specs(file, options.dynamic_joints);
   robot.sigma_default_rad = kRadPerDeg * jf::scalar_or_array(jf::member(file, "", "sigma_deg"), "sigma_deg", n);
   robot.motor_inertia_kgm2 = positive(jf::scalar_or_array(jf::member(file, "", "motor_inertia"), "motor_inertia", n), "motor_inertia");
+  robot.motor_torque_limit_Nm =
+      file.contains("motor_torque_limit")
+          ? positive(jf::scalar_or_array(file["motor_torque_limit"], "motor_torque_limit", n), "motor_torque_limit")
+          : Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
   const nlohmann::json& friction = jf::member(file, "", "friction");
   jf::require_keys_within(friction, "friction", {"motor", "link"});
   robot.motor_friction_Nms_rad = non_negative(jf::scalar_or_array(jf::member(friction, "friction", "motor"), "friction.motor", n), "friction.motor");

@@ -28,6 +28,7 @@ struct Robot {
   std::vector<ElasticSpec> elastic;            // one per joint, in q order
   Eigen::VectorXd sigma_default_rad;
   Eigen::VectorXd motor_inertia_kgm2;          // B, diagonal
+  Eigen::VectorXd motor_torque_limit_Nm;       // |u_i| bound of the simulation; infinite unless the file gives one
   Eigen::VectorXd motor_friction_Nms_rad;      // D_m, diagonal
   Eigen::VectorXd link_friction_Nms_rad;       // D_l, diagonal
   Eigen::VectorXd motor_kp_Nm_rad;

@@ -1,6 +1,7 @@
 #include "engine/sim/closed_loop.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "engine/control/time_jet.hpp"
 #include "engine/dynamics/crba.hpp"
@@ -8,6 +9,11 @@
 #include "engine/dynamics/rnea.hpp"
 
 namespace nnm {
+namespace {
+
+constexpr double kUnlimited = std::numeric_limits<double>::infinity();
+
+}  // namespace
 
 template <class S>
 LoopWorkspace<S>::LoopWorkspace(const ElasticArm& arm)
@@ -15,6 +21,7 @@ LoopWorkspace<S>::LoopWorkspace(const ElasticArm& arm)
       energy_data(arm),
       context(arm.dof()),
       tau_ext_Nm(Eigen::VectorX<S>::Zero(arm.dof())),
+      u_demand_Nm(Eigen::VectorX<S>::Zero(arm.dof())),
       u_Nm(Eigen::VectorX<S>::Zero(arm.dof())),
       thetadd(Eigen::VectorX<S>::Zero(arm.dof())) {
   contact.tau_ext_Nm = Eigen::VectorX<S>::Zero(arm.dof());
@@ -38,6 +45,8 @@ ClosedLoop::ClosedLoop(const ElasticArm& arm, PlantParameters plant, std::vector
       jerk_a_(arm.dof()),
       jerk_(Eigen::VectorXd::Zero(arm.dof())) {
   const int n = arm.dof();
+  if (plant_.torque_limit_Nm.size() == 0) plant_.torque_limit_Nm = Eigen::VectorXd::Constant(n, kUnlimited);
+  saturation_.assign(n, Saturation::none);
   for (int k = 1; k < phase_count(); ++k) roots_.push_back({RootKind::phase_switch, k});
   if (plant_.plate) {
     roots_.push_back({RootKind::plate_surface, -1});
@@ -53,6 +62,11 @@ ClosedLoop::ClosedLoop(const ElasticArm& arm, PlantParameters plant, std::vector
     if (std::isfinite(arm.deflection_bounds[i].upper_rad)) roots_.push_back({RootKind::deflection_upper, i});
   }
   if (modal_direction_.size() == n) roots_.push_back({RootKind::rest_point, -1});
+  for (int i = 0; i < n; ++i)
+    if (std::isfinite(plant_.torque_limit_Nm(i))) {
+      roots_.push_back({RootKind::torque_upper, i});
+      roots_.push_back({RootKind::torque_lower, i});
+    }
 }
 
 bool ClosedLoop::motors_locked() const {
@@ -96,9 +110,17 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
           if constexpr (std::is_same_v<S, double>) c.qddd = link_jerk(ws);
           else c.qddd = ws_.context.qddd;  // jacobian() evaluated the values first
         }
-        ws.u_Nm = controller.template motor_input<S>(c);
+        ws.u_demand_Nm = controller.template motor_input<S>(c);
       },
       phase.controller);
+  ws.u_Nm = ws.u_demand_Nm;
+  for (int i = 0; i < n; ++i) {
+    switch (saturation_[i]) {
+      case Saturation::none: break;
+      case Saturation::upper: ws.u_Nm(i) = S(plant_.torque_limit_Nm(i)); break;
+      case Saturation::lower: ws.u_Nm(i) = S(-plant_.torque_limit_Nm(i)); break;
+    }
+  }
   // Motor side, eq. (2); locked motors stay at theta_0 and u is the torque that holds them.
   if (motors_locked()) {
     ws.thetadd.setZero();
@@ -198,8 +220,11 @@ SimulationFrame ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::Vector
   f.energy_J = has_energy ? ws_.context.energy_J : energy(x);
   f.energy_target_J = energy_target_J_;
   f.supplied_energy_J = x(layout_.supplied());
+  const std::optional<double> law_damping = std::visit(
+      [](const auto& controller) { return controller.reported_link_damping_Nms_rad(); }, phases_[phase_].controller);
   f.link_damping_Nms_rad = ws_.damping_override ? ws_.link_damping_Nms_rad
-                                                : (plant_.link_friction_Nms_rad.size() ? plant_.link_friction_Nms_rad(0) : 0.0);
+                           : law_damping       ? *law_damping
+                                               : (plant_.link_friction_Nms_rad.size() ? plant_.link_friction_Nms_rad(0) : 0.0);
   f.p_WTcp_W = frame_placement<double>(arm_.model(), ws_.energy_data.dynamics, c.q, arm_.robot.tcp_frame).translation;
   f.contact_force_N = plant_.plate ? ws_.contact.force_N : 0.0;
   return f;
@@ -212,8 +237,8 @@ void ClosedLoop::init_plate_flags(const Eigen::Ref<const Eigen::VectorXd>& x) {
   PlateContact<double>& contact = ws_.contact;
   plate_contact<double>(arm_.model(), ws_.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
                         x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false, contact);
-  below_plate_ = contact.height_m < plant_.plate->plate_height_m;
-  plate_pushing_ = contact.push_N > 0.0;
+  below_plate_ = contact.distance_m < 0.0;
+  plate_pushing_ = contact.push_sign > 0.0;
 }
 
 void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) {
@@ -221,7 +246,7 @@ void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& 
   const auto q = x.segment(layout_.q(), n);
   const auto qd = x.segment(layout_.qd(), n);
   const auto theta = x.segment(layout_.theta(), n);
-  bool contact_done = false;
+  bool contact_done = false, demand_done = false;
   for (std::size_t k = 0; k < roots_.size(); ++k) {
     const RootSpec& root = roots_[k];
     switch (root.kind) {
@@ -237,8 +262,7 @@ void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& 
                                 ws_.contact);
           contact_done = true;
         }
-        g(k) = root.kind == RootKind::plate_surface ? ws_.contact.height_m - plant_.plate->plate_height_m
-                                                    : ws_.contact.push_N;
+        g(k) = root.kind == RootKind::plate_surface ? ws_.contact.distance_m : ws_.contact.push_sign;
         break;
       case RootKind::joint_lower:
         g(k) = q(root.index) - arm_.model().bodies[root.index].lower;
@@ -255,8 +279,35 @@ void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& 
       case RootKind::rest_point:
         g(k) = modal_direction_.dot(qd);
         break;
+      case RootKind::torque_upper:
+      case RootKind::torque_lower: {
+        if (!demand_done) {
+          x_values_ = x;
+          evaluate<double>(t, x_values_, ws_, false);
+          demand_done = true;
+        }
+        // Locked motors have no limit: a constant positive g never crosses.
+        const double demand = motors_locked() ? 0.0 : ws_.u_demand_Nm(root.index);
+        const double limit = plant_.torque_limit_Nm(root.index);
+        g(k) = root.kind == RootKind::torque_upper ? limit - demand : demand + limit;
+        break;
+      }
     }
   }
+}
+
+std::vector<Saturation> ClosedLoop::saturation_at(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const int n = layout_.n;
+  std::vector<Saturation> wanted(n, Saturation::none);
+  if (motors_locked()) return wanted;
+  x_values_ = x;
+  evaluate<double>(t, x_values_, ws_, false);
+  for (int i = 0; i < n; ++i) {
+    const double limit = plant_.torque_limit_Nm(i), demand = ws_.u_demand_Nm(i);
+    if (demand > limit) wanted[i] = Saturation::upper;
+    else if (demand < -limit) wanted[i] = Saturation::lower;
+  }
+  return wanted;
 }
 
 template struct LoopWorkspace<double>;

@@ -10,6 +10,7 @@
 
 #include "engine/control/control_context.hpp"
 #include "engine/control/energy_pumping.hpp"
+#include "engine/control/esp_damping_regulation.hpp"
 #include "engine/control/esp_tracking.hpp"
 #include "engine/control/free_release.hpp"
 #include "engine/control/link_damping_regulation.hpp"
@@ -23,8 +24,8 @@
 
 namespace nnm {
 
-using Controller =
-    std::variant<FreeRelease, LinkDampingRegulation, PdHold, Startup, EnergyPumping, EspTracking, NonModal>;
+using Controller = std::variant<FreeRelease, LinkDampingRegulation, PdHold, Startup, EnergyPumping, EspTracking,
+                                NonModal, EspDampingRegulation>;
 
 // A controller and the time it takes over; its clock (ControlContext::t_s) starts there.
 struct ControllerPhase {
@@ -38,8 +39,9 @@ struct PlantParameters {
   Eigen::VectorXd motor_inertia_kgm2;
   Eigen::VectorXd motor_friction_Nms_rad;            // D_m
   Eigen::VectorXd link_friction_Nms_rad;             // D_l, unless a controller sets the link damping
-  std::optional<ImpactParams> plate;
+  std::optional<ImpactParams> plate;                 // its plane's normal of unit length
   double potential_at_equilibrium_J = 0.0;           // V_eq of (3)
+  Eigen::VectorXd torque_limit_Nm;                   // |u_i| bound of driven motors; infinite = none
 };
 
 // x = (q, q', theta, theta', w): w is the supplied energy, the integral of psi^T theta' - q'^T D_l q' + q'^T tau_ext,
@@ -56,8 +58,13 @@ struct StateLayout {
 
 // What a root function watches; index = the joint (limits, bounds) or the phase it starts.
 enum class RootKind {
-  phase_switch, plate_surface, plate_push, joint_lower, joint_upper, deflection_lower, deflection_upper, rest_point
+  phase_switch, plate_surface, plate_push, joint_lower, joint_upper, deflection_lower, deflection_upper, rest_point,
+  torque_upper, torque_lower
 };
+
+// Whether a motor's input sits at its torque limit: a discrete state switched at the roots of L - u and u + L, so that
+// f stays smooth between them (the demand u is what the controller asks for).
+enum class Saturation { none, upper, lower };
 struct RootSpec {
   RootKind kind = RootKind::phase_switch;
   int index = -1;
@@ -72,7 +79,8 @@ struct LoopWorkspace {
   ControlContext<S> context;
   PlateContact<S> contact;
   Eigen::VectorX<S> tau_ext_Nm;          // contact torque plus a controller's link damping torque -d q'
-  Eigen::VectorX<S> u_Nm, thetadd;
+  Eigen::VectorX<S> u_demand_Nm;         // the controller's input before the torque limits
+  Eigen::VectorX<S> u_Nm, thetadd;       // the input applied
   S link_damping_Nms_rad = S(0);         // d of controllers 1 and 2
   bool damping_override = false;
   S power_W = S(0);
@@ -109,6 +117,12 @@ class ClosedLoop {
   bool below_plate() const { return below_plate_; }
   bool plate_pushing() const { return plate_pushing_; }
   bool motors_locked() const;
+  Saturation saturation(int joint) const { return saturation_[joint]; }
+  void set_saturation(int joint, Saturation state) { saturation_[joint] = state; }
+  // The state each joint's demand at (t, x) calls for under the current phase and contact (none for locked motors
+  // and unlimited joints).
+  std::vector<Saturation> saturation_at(double t, const Eigen::Ref<const Eigen::VectorXd>& x);
+  double torque_limit_Nm(int joint) const { return plant_.torque_limit_Nm(joint); }
 
   long rhs_evaluations() const { return rhs_evaluations_; }
   long jacobian_evaluations() const { return jacobian_evaluations_; }
@@ -130,6 +144,7 @@ class ClosedLoop {
   std::vector<RootSpec> roots_;
   int phase_ = 0;
   bool below_plate_ = false, plate_pushing_ = false;
+  std::vector<Saturation> saturation_;
   LoopWorkspace<double> ws_;
   LoopWorkspace<AdScalar> ws_ad_;
   Eigen::VectorXd x_values_;

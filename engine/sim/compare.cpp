@@ -26,9 +26,10 @@ ComparisonResult compare(const Robot& robot, const ComparisonRequest& request, c
   base.sample_rate_Hz = request.sample_rate_Hz;
   base.metric_windows = request.metric_windows;
 
-  // One modes computation serves the three runs.
+  // One modes computation serves every run.
   const ModesResult modes = compute_needed_modes(robot, base, modes_needed(robot, base), callbacks.cancelled);
-  const ControllerParams controllers[] = {EnergyPumpingParams{}, EspTrackingParams{}, NonModalParams{}};
+  const ControllerParams controllers[] = {EnergyPumpingParams{}, EspTrackingParams{}, NonModalParams{},
+                                          EspDampingRegulationParams{}};
   ComparisonResult result;
   result.friction = request.friction;
   result.metric_windows = request.metric_windows;

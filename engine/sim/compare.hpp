@@ -1,5 +1,6 @@
 #pragma once
-// The study's comparison (4.2): EP, ESP tracking and the non-modal baseline on the same target mode.
+// The study's comparison (4.2): EP, ESP tracking and the non-modal baseline on the same target mode, and the hybrid
+// of its 5.2 (ESP with energy-regulating damping).
 #include <string>
 #include <vector>
 
@@ -22,7 +23,7 @@ struct ComparisonRequest {
 };
 
 struct ComparisonRow {
-  std::string controller;                             // "energy_pumping", "esp_tracking", "non_modal"
+  std::string controller;                             // "energy_pumping", "esp_tracking", "non_modal", "esp_damping_regulation"
   SimulationMetrics metrics;
   SimulationStopReason stop_reason = SimulationStopReason::completed;
   double wall_time_s = 0.0;

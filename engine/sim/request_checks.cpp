@@ -80,12 +80,24 @@ struct ControllerParameterChecks {
   }
   void operator()(const EspTrackingParams& p) const { check_esp_gains(p.gains, "controller"); }
   void operator()(const NonModalParams&) const {}
+  void operator()(const EspDampingRegulationParams& p) const {
+    check_positive_up_to(p.gain_K_E_Nms_rad, B::max_damping_gain_Nms_rad, "controller.K_E", " N m s/rad");
+    check_esp_gains(p.gains, "controller");
+  }
 };
 
 void check_controller(const ControllerSpec& spec, int n) {
   std::visit(ControllerParameterChecks{}, spec.params);
   check_joint_values(spec.motor_kp_Nm_rad, n, B::max_stiffness_gain_Nm_rad, "controller.kp", " N m/rad");
   check_joint_values(spec.motor_kd_Nms_rad, n, B::max_damping_gain_Nms_rad, "controller.kd", " N m s/rad");
+}
+
+// Empty (the model's) or n limits, each > 0 (infinite: unlimited).
+void check_torque_limits(const Eigen::VectorXd& limits_Nm, int n) {
+  if (limits_Nm.size() == 0) return;
+  if (limits_Nm.size() != n) throw InputError("torque_limit_Nm", "must have " + std::to_string(n) + " entries");
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!(limits_Nm(i) > 0.0)) throw InputError("torque_limit_Nm", "must be positive, not " + number_text(limits_Nm(i)));
 }
 
 void check_startup(const StartupParams& startup) {
@@ -121,17 +133,42 @@ double reach_bound_m(const Model& model, int frame) {
   return reach_m;
 }
 
+void check_contact_law(const ImpactParams& plate) {
+  switch (plate.law) {
+    case ContactLaw::linear:
+      check_positive_up_to(plate.stiffness_N_m, B::max_plate_stiffness_N_m, "impacts.K", " N/m");
+      check_within(plate.damping_Ns_m, 0.0, B::max_plate_damping_Ns_m, "impacts.d", " N s/m");
+      return;
+    case ContactLaw::hunt_crossley: {
+      const HuntCrossleyParams& hc = plate.hunt_crossley;
+      check_positive_up_to(hc.stiffness_N_mn, B::max_hunt_crossley_stiffness_N_mn, "impacts.K", " N/m^n");
+      check_within(hc.damping_Ns_mn1, 0.0, B::max_hunt_crossley_damping_Ns_mn1, "impacts.lambda", " N s/m^(n+1)");
+      check_within(hc.exponent, 1.0, B::max_hunt_crossley_exponent, "impacts.n", "");
+      return;
+    }
+  }
+}
+
 void check_plate(const Robot& robot, const ImpactParams& plate) {
   if (robot.tcp_frame < 0) throw InputError("impacts", "the model has no TCP frame for the plate to touch");
   const double reach_m = reach_bound_m(robot.rigid, robot.tcp_frame);
   const double farthest_m = reach_m + B::plate_reach_margin_m;
-  if (!std::isfinite(plate.plate_height_m)) throw InputError("impacts.z", "must be finite");
-  if (std::abs(plate.plate_height_m) > farthest_m)
-    throw InputError("impacts.z", "a plate at " + number_text(plate.plate_height_m) +
-                                      " m is beyond the arm's reach: the TCP stays within " + number_text(reach_m) +
-                                      " m of the base, so |z| must be at most " + number_text(farthest_m) + " m");
-  check_positive_up_to(plate.stiffness_N_m, B::max_plate_stiffness_N_m, "impacts.K", " N/m");
-  check_within(plate.damping_Ns_m, 0.0, B::max_plate_damping_Ns_m, "impacts.d", " N s/m");
+  const std::string field = plate.oriented ? "impacts.point" : "impacts.z";
+  if (plate.oriented) {
+    if (!plate.plane.point_W.allFinite()) throw InputError("impacts.point", "must be finite");
+    if (!plate.plane.normal_W.allFinite()) throw InputError("impacts.normal", "must be finite");
+    if (!(plate.plane.normal_W.norm() > 0.0)) throw InputError("impacts.normal", "must not be zero");
+  } else if (!std::isfinite(plate.plate_height_m)) {
+    throw InputError("impacts.z", "must be finite");
+  }
+  const PlatePlane plane = plate_plane(plate);
+  const double base_distance_m = std::abs(plane.normal_W.dot(plane.point_W));
+  if (base_distance_m > farthest_m)
+    throw InputError(field, "a plate " + number_text(base_distance_m) +
+                                " m from the base is beyond the arm's reach: the TCP stays within " +
+                                number_text(reach_m) + " m of the base, so the plate must come within " +
+                                number_text(farthest_m) + " m of it");
+  check_contact_law(plate);
 }
 
 }  // namespace
@@ -154,6 +191,7 @@ void check_simulation_request(const Robot& robot, const SimulationRequest& reque
   if (request.startup) check_startup(*request.startup);
   check_joint_values(request.friction.motor_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.motor", " N m s/rad");
   check_joint_values(request.friction.link_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.link", " N m s/rad");
+  check_torque_limits(request.torque_limit_Nm, n);
   if (request.impacts) check_plate(robot, *request.impacts);
   check_metric_windows(request.metric_windows);
   check_integrator(request.integrator);

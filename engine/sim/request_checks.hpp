@@ -21,7 +21,10 @@ struct ScenarioBounds {
   static constexpr double min_max_step_s = 1e-6, max_max_step_s = 1.0;
   static constexpr double max_plate_stiffness_N_m = 1e7;          // impacts.K: K > 0
   static constexpr double max_plate_damping_Ns_m = 1e5;           // impacts.d: d >= 0
-  static constexpr double plate_reach_margin_m = 0.1;             // |impacts.z| <= the TCP's reach + this
+  static constexpr double plate_reach_margin_m = 0.1;             // the plate's distance from the base <= reach + this
+  static constexpr double max_hunt_crossley_stiffness_N_mn = 1e12;  // impacts.K of Hunt-Crossley: k > 0
+  static constexpr double max_hunt_crossley_damping_Ns_mn1 = 1e12;  // impacts.lambda >= 0
+  static constexpr double max_hunt_crossley_exponent = 3.0;       // impacts.n within 1 .. 3
   static constexpr double max_stiffness_gain_Nm_rad = 1e7;        // kp, K_theta
   static constexpr double max_damping_gain_Nms_rad = 1e5;         // kd, D, D_theta, friction
   static constexpr double max_link_damping_Nms_rad = 1e3;         // |d| of free release, K_E

@@ -27,6 +27,41 @@ std::string at_time(double t_s) {
   return out.str();
 }
 
+std::string newton_metres(double torque_Nm) {
+  std::ostringstream out;
+  out.precision(6);
+  out << torque_Nm << " N m";
+  return out.str();
+}
+
+// Moves a joint's saturation to `state`, reporting its begin or end; returns whether it changed.
+bool switch_saturation(ClosedLoop& loop, int joint, Saturation state, double t, SimulationResult& result) {
+  const Saturation before = loop.saturation(joint);
+  if (before == state) return false;
+  loop.set_saturation(joint, state);
+  const std::string name = "the motor of joint '" + loop.arm().model().bodies[joint].joint_name + "'";
+  const double limit = loop.torque_limit_Nm(joint);
+  if (before != Saturation::none)
+    result.events.push_back({t, SimulationEventKind::saturation_end, joint,
+                             name + " leaves its torque limit" + at_time(t)});
+  if (state != Saturation::none)
+    result.events.push_back({t, SimulationEventKind::saturation_begin, joint,
+                             name + " saturates at " + newton_metres(state == Saturation::upper ? limit : -limit) +
+                                 at_time(t)});
+  return true;
+}
+
+// The saturation of every joint not in `settled` from its demand at (t, x): at the start and where the phase or the
+// contact changed (the demand may jump there). Returns whether any changed.
+bool refresh_saturation(ClosedLoop& loop, double t, const Eigen::VectorXd& x, const std::vector<bool>& settled,
+                        SimulationResult& result) {
+  const std::vector<Saturation> wanted = loop.saturation_at(t, x);
+  bool changed = false;
+  for (std::size_t i = 0; i < wanted.size(); ++i)
+    if (!settled[i]) changed = switch_saturation(loop, static_cast<int>(i), wanted[i], t, result) || changed;
+  return changed;
+}
+
 // Reacts to the roots CVODE found at (t, x): events, discrete-state switches, palm marks. Returns true when the
 // dynamics changed (the integrator restarts there) and sets stop for a hard stop.
 bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, const Eigen::VectorXd& x,
@@ -34,7 +69,9 @@ bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, con
   const bool was_active = loop.contact_active();
   const int phase_before = loop.phase();
   bool below = loop.below_plate(), pushing = loop.plate_pushing();
+  bool saturation_changed = false;
   const Model& model = loop.arm().model();
+  std::vector<bool> saturation_root(model.bodies.size(), false);
   const auto mark = [&](PalmMark::Kind kind) {
     const SimulationFrame f = loop.frame(t, x);
     result.palm_marks.push_back({kind, t, f.p_WTcp_W, f.q_rad});
@@ -79,15 +116,44 @@ bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, con
       case RootKind::rest_point:
         mark(rising ? PalmMark::Kind::rest_minus : PalmMark::Kind::rest_plus);
         break;
+      case RootKind::torque_upper:
+      case RootKind::torque_lower: {
+        // g = L - u or u + L falls through zero as the demand passes the limit outward, rises as it comes back.
+        const Saturation side = root.kind == RootKind::torque_upper ? Saturation::upper : Saturation::lower;
+        saturation_changed = switch_saturation(loop, root.index, rising ? Saturation::none : side, t, result) ||
+                             saturation_changed;
+        saturation_root[root.index] = true;
+        break;
+      }
     }
   }
   loop.set_plate_flags(below, pushing);
-  if (loop.contact_active() != was_active)
+  const bool contact_changed = loop.contact_active() != was_active;
+  if (contact_changed)
     result.events.push_back({t, loop.contact_active() ? SimulationEventKind::contact_begin
                                                       : SimulationEventKind::contact_end,
                              -1, std::string(loop.contact_active() ? "contact with the plate" : "contact ends") +
                                      at_time(t)});
-  return loop.contact_active() != was_active || loop.phase() != phase_before;
+  const bool phase_changed = loop.phase() != phase_before;
+  if (contact_changed || phase_changed)
+    saturation_changed = refresh_saturation(loop, t, x, saturation_root, result) || saturation_changed;
+  return contact_changed || phase_changed || saturation_changed;
+}
+
+// The intervals between each joint's saturation_begin and saturation_end events; one still open ends at end_s.
+std::vector<SaturationInterval> saturation_intervals(const std::vector<SimulationEvent>& events, int n, double end_s) {
+  std::vector<SaturationInterval> intervals;
+  std::vector<double> open_since(n, kNever);
+  for (const SimulationEvent& e : events) {
+    if (e.kind == SimulationEventKind::saturation_begin) open_since[e.joint] = e.t_s;
+    if (e.kind == SimulationEventKind::saturation_end && std::isfinite(open_since[e.joint])) {
+      intervals.push_back({e.joint, open_since[e.joint], e.t_s});
+      open_since[e.joint] = kNever;
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    if (std::isfinite(open_since[i])) intervals.push_back({i, open_since[i], end_s});
+  return intervals;
 }
 
 CvodeOptions integrator_options(const IntegratorSettings& settings) {
@@ -163,7 +229,8 @@ void finish(const PreparedScenario& scenario, const SimulationRequest& request, 
   result.solver.jacobian_evaluations = loop.jacobian_evaluations();
   result.metrics = simulation_metrics(result.frames, result.palm_marks, request.metric_windows,
                                       scenario.energy_target_J, scenario.orbit_vertices_rad,
-                                      scenario.plant.plate.has_value());
+                                      scenario.plant.plate.has_value(),
+                                      saturation_intervals(result.events, loop.layout().n, result.end_time_s));
 }
 
 }  // namespace
@@ -190,6 +257,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
                   [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef g) { loop.root_values(t, x, g); });
   cvode.reset(0.0, scenario.x0);
   loop.init_plate_flags(scenario.x0);
+  refresh_saturation(loop, 0.0, scenario.x0, std::vector<bool>(loop.layout().n, false), result);
 
   const double duration = request.duration_s;
   FrameOutput output(request, callbacks, size);

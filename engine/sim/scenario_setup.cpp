@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -185,6 +186,9 @@ PlantParameters plant_parameters(const Robot& robot, const SimulationRequest& re
                                                 "friction.link");
   plant.plate = request.impacts;
   plant.potential_at_equilibrium_J = eq.potential_J;
+  plant.torque_limit_Nm = request.torque_limit_Nm.size() > 0 ? request.torque_limit_Nm : robot.motor_torque_limit_Nm;
+  if (plant.torque_limit_Nm.size() == 0)
+    plant.torque_limit_Nm = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
   return plant;
 }
 
@@ -278,6 +282,13 @@ class ControllerBuilder {
     const GeneratorPoint& target = required_target(s_, params.kType);
     require_springs(arm_, "controller.type");
     return EspTracking(esp_model(s_), params.gains, target.fourier);
+  }
+
+  Controller operator()(const EspDampingRegulationParams& params) const {
+    required_target(s_, params.kType);
+    require_positive(params.gain_K_E_Nms_rad, "controller.K_E");
+    require_springs(arm_, "controller.type");
+    return EspDampingRegulation(esp_model(s_), params.gains, params.gain_K_E_Nms_rad, s_.energy_target_J, eq_.q_rad);
   }
 
   Controller operator()(const NonModalParams& params) const {

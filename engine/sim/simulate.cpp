@@ -25,6 +25,11 @@ SimulationResult simulate(const Robot& robot, const SimulationRequest& request, 
   return result;
 }
 
+PlatePlane plate_plane(const ImpactParams& plate) {
+  if (!plate.oriented) return {Eigen::Vector3d(0.0, 0.0, plate.plate_height_m), Eigen::Vector3d::UnitZ()};
+  return {plate.plane.point_W, plate.plane.normal_W.normalized()};
+}
+
 const char* stop_reason_name(SimulationStopReason reason) {
   switch (reason) {
     case SimulationStopReason::completed: return "completed";
@@ -43,6 +48,8 @@ const char* event_kind_name(SimulationEventKind kind) {
     case SimulationEventKind::joint_limit_reached: return "joint_limit_reached";
     case SimulationEventKind::joint_limit_left: return "joint_limit_left";
     case SimulationEventKind::deflection_bound: return "deflection_bound";
+    case SimulationEventKind::saturation_begin: return "saturation_begin";
+    case SimulationEventKind::saturation_end: return "saturation_end";
   }
   return "unknown";
 }

@@ -77,15 +77,24 @@ struct NonModalParams {
   static constexpr const char* kType = "non_modal";
 };
 
+// 8. ESP with energy-regulating damping (the study's 5.2): ESP regulation at q_eq whose link damping D follows
+// D = K_E tanh(2 (E - E_d)); gains.link_damping_Nms_rad is unused (D is set online).
+struct EspDampingRegulationParams {
+  static constexpr const char* kType = "esp_damping_regulation";
+  double gain_K_E_Nms_rad = 20.0;
+  EspGains gains;
+};
+
 // Every alternative holds plain numbers only (per-joint values live in ControllerSpec), so that requests copy and
 // reassign without allocation. Each names its scenario "type" (kType); the API reads and writes, and the simulation
 // builds, each alternative by an overload of its own, so that a new one fails to compile until all three exist.
 using ControllerParams = std::variant<FreeReleaseParams, LinkDampingRegulationParams, PdHoldParams,
-                                      EnergyPumpingParams, EspTrackingParams, NonModalParams>;
+                                      EnergyPumpingParams, EspTrackingParams, NonModalParams,
+                                      EspDampingRegulationParams>;
 
 struct ControllerSpec {
   ControllerParams params;
-  std::optional<ModeTarget> target;                   // required by 2, 5, 6, 7; for 1 and 3 it only feeds the metrics
+  std::optional<ModeTarget> target;                   // required by 2, 5, 6, 7, 8; for 1 and 3 it only feeds the metrics
   // The motor PD of controllers 3, 5, 7 and of every hold (also after a start-up), one per joint; empty = the model
   // file's motor_pd.
   std::vector<double> motor_kp_Nm_rad;
@@ -103,12 +112,44 @@ struct StartupParams {
   EspGains gains;
 };
 
-// A horizontal plate at z = plate_height_m in the base frame (physics.md 4): F_z = max(0, -K (z - z*) - d z') below it.
-struct ImpactParams {
-  double plate_height_m = -0.375;
-  double stiffness_N_m = 6000.0;
-  double damping_Ns_m = 2000.0;
+// Hunt-Crossley contact (Hunt & Crossley 1975; Marhefka & Orin 1999): F = k delta^n + lambda delta^n delta' for a
+// penetration delta > 0; nonlinear and dissipative, zero at the surface at any speed.
+struct HuntCrossleyParams {
+  double stiffness_N_mn = 6.0e4;                      // k [N/m^n]: 6000 N/m times (1 cm)^(1 - n), the linear plate's at 1 cm
+  double damping_Ns_mn1 = 4.5e4;                      // lambda [N s/m^(n+1)]: restitution e = 0.66 at 1 m/s
+  double exponent = 1.5;                              // n (Hertz: 3/2), >= 1
 };
+
+// The plate's plane: through point_W with the normal normal_W (base frame; towards the free side, any length > 0).
+struct PlatePlane {
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_W = Eigen::Vector3d::UnitZ();
+};
+
+// How the plate pushes: the linear spring-damper of physics.md 4 or Hunt-Crossley.
+enum class ContactLaw { linear, hunt_crossley };
+
+// A plate (physics.md 4): horizontal at z = plate_height_m in the base frame unless oriented in `plane`. The TCP's
+// penetration delta = -n^T (p - p0) and its rate delta' give the push along n: linear K delta + d delta', or
+// Hunt-Crossley; F = max(0, push) while delta > 0. (Plain members rather than nested optionals: GCC 12 warns
+// maybe-uninitialized on an optional inside the request's optional.)
+struct ImpactParams {
+  ImpactParams() = default;
+  // The linear horizontal plate of physics.md 4.
+  ImpactParams(double plate_height, double stiffness, double damping)
+      : plate_height_m(plate_height), stiffness_N_m(stiffness), damping_Ns_m(damping) {}
+
+  double plate_height_m = -0.375;
+  double stiffness_N_m = 6000.0;                      // linear K
+  double damping_Ns_m = 2000.0;                       // linear d
+  ContactLaw law = ContactLaw::linear;
+  HuntCrossleyParams hunt_crossley;                   // the law's parameters when law is hunt_crossley
+  bool oriented = false;                              // the plate lies in `plane`, not at plate_height_m
+  PlatePlane plane;
+};
+
+// The plane of a plate: its own, or the horizontal one through (0, 0, z*); the normal of unit length.
+PlatePlane plate_plane(const ImpactParams& plate);
 
 // Overrides of the model file's viscous friction; empty = the model's.
 struct FrictionOverride {
@@ -133,6 +174,9 @@ struct SimulationRequest {
   std::optional<StartupParams> startup;
   FrictionOverride friction;
   std::optional<ImpactParams> impacts;
+  // |u_i| <= torque_limit_Nm(i) on every motor the controller drives (locked motors are an idealisation without a
+  // limit); empty = the model file's motor_torque_limit, infinite (unlimited) where the model gives none.
+  Eigen::VectorXd torque_limit_Nm;
   double duration_s = 10.0;
   double sample_rate_Hz = 1000.0;                     // frames in the result
   MetricWindows metric_windows;
@@ -140,13 +184,14 @@ struct SimulationRequest {
 };
 
 enum class SimulationEventKind {
-  contact_begin, contact_end, controller_switch, joint_limit_reached, joint_limit_left, deflection_bound
+  contact_begin, contact_end, controller_switch, joint_limit_reached, joint_limit_left, deflection_bound,
+  saturation_begin, saturation_end                    // a motor's input reaches (leaves) its torque limit
 };
 
 struct SimulationEvent {
   double t_s = 0.0;
   SimulationEventKind kind = SimulationEventKind::contact_begin;
-  int joint = -1;                                     // for limit and bound events
+  int joint = -1;                                     // for limit, bound and saturation events
   std::string message;
 };
 

@@ -20,6 +20,7 @@ const char* row_title(const std::string& controller) {
   if (controller == "energy_pumping") return "Energy Pumping";
   if (controller == "esp_tracking") return "ESP tracking";
   if (controller == "non_modal") return "non-modal baseline";
+  if (controller == "esp_damping_regulation") return "ESP with energy-regulating damping";
   return controller.c_str();
 }
 

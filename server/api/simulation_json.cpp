@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -151,6 +152,15 @@ NonModalParams read_params(std::type_identity<NonModalParams>, const json& c, co
   return {};
 }
 
+EspDampingRegulationParams read_params(std::type_identity<EspDampingRegulationParams>, const json& c,
+                                       const std::string& path, int, ControllerSpec&) {
+  jf::require_keys_within(c, path, {"type", "K_E", "K_theta", "D_theta", "compensate_friction", "target"});
+  EspDampingRegulationParams params;
+  params.gain_K_E_Nms_rad = positive_or(c, path, "K_E", params.gain_K_E_Nms_rad);
+  params.gains = esp_gains(c, path);
+  return params;
+}
+
 // "free, link_damping_regulation, ...": every ControllerParams alternative's type name.
 template <std::size_t... I>
 std::string known_controller_types(std::index_sequence<I...>) {
@@ -236,18 +246,89 @@ FrictionOverride friction(const json& value, const Robot& robot) {
   return out;
 }
 
+json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+Eigen::Vector3d vector3(const json& value, const std::string& path) {
+  return jf::number_array(value, path, 3);
+}
+
+// The plate: "z" (horizontal) or "point" with "normal"; the law "linear" (K, d) or "hunt_crossley" (K, lambda, n).
 ImpactParams impacts(const json& value) {
   const std::string path = "impacts";
-  jf::require_keys_within(value, path, {"z", "K", "d"});
+  jf::require_keys_within(value, path, {"z", "point", "normal", "law", "K", "d", "lambda", "n"});
   ImpactParams plate;
+  if (value.contains("point") || value.contains("normal")) {
+    if (value.contains("z")) throw InputError("impacts.z", "give either z or point and normal, not both");
+    plate.oriented = true;
+    plate.plane = PlatePlane{vector3(jf::member(value, path, "point"), "impacts.point"),
+                             vector3(jf::member(value, path, "normal"), "impacts.normal")};
+  }
   plate.plate_height_m = number_or(value, path, "z", plate.plate_height_m);
-  plate.stiffness_N_m = positive_or(value, path, "K", plate.stiffness_N_m);
-  plate.damping_Ns_m = non_negative_or(value, path, "d", plate.damping_Ns_m);
+  const std::string law = value.contains("law") ? jf::text(value["law"], "impacts.law") : "linear";
+  if (law == "linear") {
+    if (value.contains("lambda") || value.contains("n"))
+      throw InputError(value.contains("n") ? "impacts.n" : "impacts.lambda", "belongs to the law \"hunt_crossley\"");
+    plate.stiffness_N_m = positive_or(value, path, "K", plate.stiffness_N_m);
+    plate.damping_Ns_m = non_negative_or(value, path, "d", plate.damping_Ns_m);
+  } else if (law == "hunt_crossley") {
+    if (value.contains("d")) throw InputError("impacts.d", "belongs to the law \"linear\": Hunt-Crossley damps by lambda");
+    plate.law = ContactLaw::hunt_crossley;
+    HuntCrossleyParams& hc = plate.hunt_crossley;
+    hc.stiffness_N_mn = positive_or(value, path, "K", hc.stiffness_N_mn);
+    hc.damping_Ns_mn1 = non_negative_or(value, path, "lambda", hc.damping_Ns_mn1);
+    hc.exponent = positive_or(value, path, "n", hc.exponent);
+  } else {
+    throw InputError("impacts.law", "must be \"linear\" or \"hunt_crossley\", not \"" + law + "\"");
+  }
   return plate;
 }
 
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+json impacts_json(const ImpactParams& plate) {
+  const PlatePlane plane = plate_plane(plate);
+  json out = {{"point", vector_json(plane.point_W)}, {"normal", vector_json(plane.normal_W)}};
+  switch (plate.law) {
+    case ContactLaw::linear:
+      out["law"] = "linear";
+      out["K"] = plate.stiffness_N_m;
+      out["d"] = plate.damping_Ns_m;
+      break;
+    case ContactLaw::hunt_crossley:
+      out["law"] = "hunt_crossley";
+      out["K"] = plate.hunt_crossley.stiffness_N_mn;
+      out["lambda"] = plate.hunt_crossley.damping_Ns_mn1;
+      out["n"] = plate.hunt_crossley.exponent;
+      break;
+  }
+  return out;
+}
+
+// torque_limit_Nm: one positive number for every joint, one per joint, or {joint name: number} over the model's
+// motor_torque_limit (infinite where it gives none).
+Eigen::VectorXd torque_limits(const json& value, const Robot& robot) {
+  const std::string path = "torque_limit_Nm";
+  const int n = robot.dof();
+  Eigen::VectorXd limits = robot.motor_torque_limit_Nm.size() == n
+                               ? robot.motor_torque_limit_Nm
+                               : Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  if (!value.is_object()) {
+    limits = jf::scalar_or_array(value, path, n);
+  } else {
+    for (const auto& [joint, limit] : value.items()) {
+      const int index = robot.rigid.body_index_of_joint(joint);
+      if (index < 0) throw InputError(join(path, joint), "is not an elastic joint of the model");
+      limits(index) = jf::number(limit, join(path, joint));
+    }
+  }
+  if (!(limits.array() > 0.0).all()) throw InputError(path, "must be positive");
+  return limits;
+}
+
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json vector_or_nulls(const Eigen::VectorXd& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(number_or_null(v(i)));
+  return out;
+}
 
 json mode_target_json(const std::optional<ModeTarget>& target) {
   if (!target) return nullptr;
@@ -280,6 +361,12 @@ json params_json(const EnergyPumpingParams& p) {
 }
 json params_json(const EspTrackingParams& p) { return esp_gains_json(p.gains); }
 json params_json(const NonModalParams&) { return json::object(); }
+json params_json(const EspDampingRegulationParams& p) {
+  json out = esp_gains_json(p.gains);
+  out.erase("D");  // set online
+  out["K_E"] = p.gain_K_E_Nms_rad;
+  return out;
+}
 
 json controller_json(const ControllerSpec& spec) {
   json c = std::visit([](const auto& params) { return params_json(params); }, spec.params);
@@ -349,7 +436,7 @@ EquilibriumFields equilibrium_fields_from_json(const json& body, const Robot& ro
 SimulationRequest simulation_request_from_json(const json& scenario, const Robot& robot) {
   jf::require_keys_within(scenario, "",
                           {"model", "sigma_deg", "q_eq_deg", "theta_deg", "preset", "initial", "controller", "startup",
-                           "friction", "impacts", "duration", "sample_rate", "metrics", "integrator"});
+                           "friction", "impacts", "torque_limit_Nm", "duration", "sample_rate", "metrics", "integrator"});
   SimulationRequest request;
   const EquilibriumFields equilibrium = equilibrium_fields_from_json(scenario, robot);
   request.sigma_rad = equilibrium.sigma_rad;
@@ -361,6 +448,8 @@ SimulationRequest simulation_request_from_json(const json& scenario, const Robot
   request.friction = scenario.contains("friction") ? friction(scenario["friction"], robot)
                                                    : FrictionOverride{robot.motor_friction_Nms_rad, robot.link_friction_Nms_rad};
   if (scenario.contains("impacts")) request.impacts = impacts(scenario["impacts"]);
+  request.torque_limit_Nm = scenario.contains("torque_limit_Nm") ? torque_limits(scenario["torque_limit_Nm"], robot)
+                                                                : robot.motor_torque_limit_Nm;
   request.duration_s = positive_or(scenario, "", "duration", request.duration_s);
   request.sample_rate_Hz = positive_or(scenario, "", "sample_rate", request.sample_rate_Hz);
   if (scenario.contains("metrics")) {
@@ -403,9 +492,8 @@ json canonical_simulation_json(const SimulationRequest& r, const std::string& mo
     c["startup"] = nullptr;
   }
   c["friction"] = {{"motor", vector_json(r.friction.motor_Nms_rad)}, {"link", vector_json(r.friction.link_Nms_rad)}};
-  c["impacts"] = r.impacts ? json{{"z", r.impacts->plate_height_m}, {"K", r.impacts->stiffness_N_m},
-                                  {"d", r.impacts->damping_Ns_m}}
-                           : json(nullptr);
+  c["impacts"] = r.impacts ? impacts_json(*r.impacts) : json(nullptr);
+  c["torque_limit_Nm"] = vector_or_nulls(r.torque_limit_Nm);  // null: unlimited
   c["duration"] = r.duration_s;
   c["sample_rate"] = r.sample_rate_Hz;
   c["metrics"] = {{"settle_time", r.metric_windows.settle_time_s},
@@ -425,7 +513,10 @@ json simulation_metrics_to_json(const SimulationMetrics& m) {
           {"palm_samples", m.palm_samples},
           {"mechanical_power", number_or_null(m.mechanical_power_W)},
           {"energy_balance_error", m.energy_balance_error_J},
-          {"final_energy", m.final_energy_J}};
+          {"final_energy", m.final_energy_J},
+          {"saturated_time", vector_json(m.saturated_time_s)},
+          {"saturation_count", std::vector<int>(m.saturation_count.data(),
+                                                m.saturation_count.data() + m.saturation_count.size())}};
 }
 
 json simulation_result_to_json(const SimulationResult& result, const Robot& robot) {

@@ -14,7 +14,8 @@ namespace {
 
 const CommandSpec kCompare{
     "compare",
-    "Runs Energy Pumping, ESP tracking and the non-modal baseline on one target mode from rest at its q+ and prints "
+    "Runs Energy Pumping, ESP tracking, the non-modal baseline and ESP with energy-regulating damping (the study's "
+    "5.2) on one target mode from rest at its q+ and prints "
     "the study's comparison (4.2) as a Markdown table: distance to the mode, palm variance at the rest points, "
     "mechanical power (t = 5..10 s) and the energy error.",
     {{"model", "FILE", "model file (JSON next to its URDF)", true},

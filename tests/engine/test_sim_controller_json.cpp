@@ -30,6 +30,8 @@ constexpr const char* kControllerSamples[] = {
     R"({"type": "esp_tracking", "D": 7, "K_theta": 300, "D_theta": 15, "compensate_friction": false,
         "target": {"generator": 3, "energy": 0.25}})",
     R"({"type": "non_modal", "kp": 7000, "kd": 90, "target": {"generator": 3, "energy": 0.25}})",
+    R"({"type": "esp_damping_regulation", "K_E": 12, "K_theta": 300, "D_theta": 15, "compensate_friction": false,
+        "target": {"generator": 1, "energy": 0.5}})",
 };
 static_assert(std::size(kControllerSamples) == std::variant_size_v<ControllerParams>,
               "a sample for every controller");

@@ -397,9 +397,9 @@ TEST_F(Api, ComparisonJobAndItsErrors) {
   ASSERT_EQ(status["state"], "done") << status.dump();
   EXPECT_EQ(status["kind"], "comparison");
   const nlohmann::json result = http.get("/api/results/" + std::to_string(job)).json();
-  ASSERT_EQ(result["rows"].size(), 3u);  // energy pumping, ESP tracking, non-modal
+  ASSERT_EQ(result["rows"].size(), 4u);  // energy pumping, ESP tracking, non-modal, ESP with damping regulation
   const std::string csv = http.get("/api/results/" + std::to_string(job) + ".csv").body;
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 rows
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5);  // header + 4 rows
 }
 
 // Issue 9, finding 5: every kind checks its request against the model before it becomes a job, and reads integers
