@@ -45,10 +45,10 @@ TEST_P(EspDampingRegulationRun, EnergyReachesTheTargetBand) {
     ASSERT_NEAR(std::tanh(2.0 * (f.energy_J - start.target_J)) * params.gain_K_E_Nms_rad, f.link_damping_Nms_rad,
                 1e-6 * params.gain_K_E_Nms_rad);
   }
-  // From an error of 0.4 J to the band: the steady D balances ESP's own losses (D_theta on eta~'), about
-  // -D_theta (k / (k + K_theta))^2 ~ -1 .. -4 N m s/rad for the elbow's k ~ 100 .. 300 N m/rad, so that
-  // E - E_d = atanh(D / K_E) / 2 ~ -0.03 .. -0.1 J at K_E = 20; within a period the motors move the springs' energy
-  // by a few 0.01 J. 0.15 J (the study's EP band) bounds both.
+  // From an error of 0.4 J to the band: the steady D balances ESP's own losses (D_theta on eta~'), so that E settles
+  // at E_d + atanh(D / K_E) / 2, and within a period the motors move the springs' energy by a few 0.01 J (measured:
+  // mean -0.008 J, RMS 0.026 J, extremes +-0.05 J, from both sides). The bound is the study's EP band, 0.15 J: the
+  // hybrid must regulate at least as well as the controller it is to replace.
   const double initial_error_J = std::abs(start.initial_J - start.target_J);
   EXPECT_LT(std::abs(result.metrics.energy_error_ss_mean_J), 0.15);
   EXPECT_LT(result.metrics.energy_error_ss_rms_J, 0.15);

@@ -94,7 +94,9 @@ TEST(HuntCrossley, RestitutionOfOneImpactMatchesTheClosedForm) {
     const double after_J = result.frames.back().energy_J;
     for (const SimulationFrame& f : result.frames) {
       EXPECT_GE(f.contact_force_N, 0.0);
-      if (f.t_s > contact_end_s) EXPECT_NEAR(f.energy_J, after_J, 1e-7) << "conservative after the hit";
+      if (f.t_s > contact_end_s) {
+        EXPECT_NEAR(f.energy_J, after_J, 1e-7) << "conservative after the hit";
+      }
     }
     const double e_measured = std::sqrt(after_J / before_J);
     // The closed form holds for the contact alone; spring and gravity add 171 N m/rad * 2e-3 rad = 0.3 N m to the

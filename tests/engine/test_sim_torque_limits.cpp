@@ -18,16 +18,15 @@ namespace {
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kGravityTorqueScale_Nm = 10.0 * 9.81 * 0.5;  // m g l
 
-// At rest at q = 0 (theta_0 = 0), the PD holding theta_d, friction raised so that 8 s settle to 1e-9 rad (the slow
-// mode decays at about (D_m + D_l) / (2 I) = 22 / 5.4 = 4 /s).
-SimulationRequest pendulum_hold(const Robot& robot, double theta_d_rad, double limit_Nm) {
+// At rest at q = 0 (theta_0 = 0), the PD holding theta_d, with the link friction D_l given (the motor's D_m = 20).
+SimulationRequest pendulum_hold(const Robot& robot, double theta_d_rad, double limit_Nm, double link_friction_Nms_rad) {
   SimulationRequest request;
   request.sigma_rad = robot.sigma_default_rad;
   request.q_eq_rad = Eigen::VectorXd::Zero(1);
   request.controller.params = PdHoldParams{};
   request.controller.hold_theta_d_rad = {theta_d_rad};
   request.friction.motor_Nms_rad = Eigen::VectorXd::Constant(1, 20.0);
-  request.friction.link_Nms_rad = Eigen::VectorXd::Constant(1, 2.0);
+  request.friction.link_Nms_rad = Eigen::VectorXd::Constant(1, link_friction_Nms_rad);
   request.torque_limit_Nm = Eigen::VectorXd::Constant(1, limit_Nm);
   request.duration_s = 8.0;
   request.sample_rate_Hz = 200.0;
@@ -39,7 +38,9 @@ Robot fsj_pendulum() { return load_robot(test::source_dir() / "tests" / "fixture
 TEST(TorqueLimits, SaturatedHoldSettlesWhereTheLimitBalancesGravity) {
   const Robot robot = fsj_pendulum();
   const double limit_Nm = 10.0;  // the hold at 30 deg needs about 20 N m
-  const SimulationRequest request = pendulum_hold(robot, 30.0 * kRadPerDeg, limit_Nm);
+  // Saturated, motor and link swing together under the constant L: D_m + D_l = 22 against I + B = 3 kg m^2 and the
+  // stiffness m g l cos q = 48 N m/rad damps that swing at about 22 / (2 * 3) = 3.7 /s, e^-29 in 8 s.
+  const SimulationRequest request = pendulum_hold(robot, 30.0 * kRadPerDeg, limit_Nm, 2.0);
   const SimulationResult result = simulate(robot, request, {});
   ASSERT_EQ(result.stop_reason, SimulationStopReason::completed) << result.stop_message;
   // The PD asks for about 8000 * 0.25 N m throughout: saturated from t = 0 to the end, the input exactly the limit.
@@ -62,7 +63,9 @@ TEST(TorqueLimits, SaturatedHoldSettlesWhereTheLimitBalancesGravity) {
 TEST(TorqueLimits, TransientSaturationEndsAndTheHoldReachesItsSetPoint) {
   const Robot robot = fsj_pendulum();
   const double limit_Nm = 30.0;  // the hold at 10 deg needs about 6 N m at rest, the step asks for 1400 N m
-  const SimulationRequest request = pendulum_hold(robot, 10.0 * kRadPerDeg, limit_Nm);
+  // Unsaturated, the link swings against a motor the PD holds still: only D_l damps it, at D_l / (2 I) = 20 / 5.4 =
+  // 3.7 /s, e^-30 in 8 s (the model's D_l = 0.1 would keep 5 % of the swing).
+  const SimulationRequest request = pendulum_hold(robot, 10.0 * kRadPerDeg, limit_Nm, 20.0);
   const SimulationResult result = simulate(robot, request, {});
   ASSERT_EQ(result.stop_reason, SimulationStopReason::completed) << result.stop_message;
   // Begin and end alternate, every interval has positive length and the metrics sum them.
@@ -91,7 +94,9 @@ TEST(TorqueLimits, TransientSaturationEndsAndTheHoldReachesItsSetPoint) {
   for (const SimulationFrame& f : result.frames) {
     EXPECT_LE(std::abs(f.u_Nm(0)), limit_Nm) << "t = " << f.t_s;
     for (const auto& [begin_s, end_s] : intervals)
-      if (f.t_s > begin_s && f.t_s < end_s) EXPECT_EQ(std::abs(f.u_Nm(0)), limit_Nm) << "t = " << f.t_s;
+      if (f.t_s > begin_s && f.t_s < end_s) {
+        EXPECT_EQ(std::abs(f.u_Nm(0)), limit_Nm) << "t = " << f.t_s;
+      }
   }
   // Unsaturated at the end: the hold's static point, theta = theta_d and psi(theta_d - q) = m g l sin q.
   const SimulationFrame& last = result.frames.back();
