@@ -85,6 +85,7 @@ INSTANTIATE_TEST_SUITE_P(
                            short_startup()),
                       Case("energy_pumping", EnergyPumpingParams{}, 1.3), Case("esp_tracking", EspTrackingParams{}, 1.0),
                       Case("non_modal", NonModalParams{}, 1.0),
+                      Case("esp_damping_regulation", EspDampingRegulationParams{}, 1.3),
                       Case("energy_pumping_impacts", EnergyPumpingParams{}, 1.0, std::nullopt, true)),
     [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
