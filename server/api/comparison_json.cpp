@@ -125,7 +125,10 @@ std::string comparison_markdown(const json& result) {
       << " s |\n";
   out << "|---|---|---|---|---|---|\n";
   for (const json& row : result.at("rows")) {
-    out << "| " << row_title(row.at("controller").get<std::string>()) << " | " << cell(row.at("distance_to_mode"))
+    const std::string stop = row.at("stop_reason").get<std::string>();
+    // A run that stopped early has no steady state: say why beside its n/a cells.
+    out << "| " << row_title(row.at("controller").get<std::string>()) << (stop == "completed" ? "" : " (stopped: " + stop + ")")
+        << " | " << cell(row.at("distance_to_mode"))
         << " | " << cell(row.at("palm_var_xy")[0]) << " | " << cell(row.at("palm_var_xy")[1]) << " | "
         << cell(row.at("mechanical_power")) << " | " << cell(row.at("energy_error")) << " |\n";
   }
