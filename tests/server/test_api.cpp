@@ -76,7 +76,7 @@ TEST_F(Api, OpenApiDocumentIsTheRepositorysAndNamesEveryRoute) {
   const nlohmann::json paths = answer.json()["paths"];
   for (const char* route : {"/api/health", "/api/models", "/api/models/{id}", "/api/models/{id}/meshes/{path}",
                             "/api/modes", "/api/simulations", "/api/comparisons", "/api/jobs", "/api/jobs/{id}",
-                            "/api/results/{id}", "/api/results/{id}.csv", "/api/openapi.json"})
+                            "/api/results/{id}", "/api/results/{id}.csv", "/api/openapi.json", "/api/linear_modes", "/api/designs"})
     EXPECT_TRUE(paths.contains(route)) << route;
 }
 

@@ -7,6 +7,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { createRequire } from 'node:module';
 import { fileURLToPath } from 'node:url';
+import * as contract from '../schema/api_contract.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const argv = process.argv.slice(2);
@@ -21,9 +22,32 @@ const { chromium } = require('playwright-core'); // installed by `npm ci` in web
 fs.mkdirSync(outDir, { recursive: true });
 
 let passed = 0, failed = 0;
+const answerChecks = [];  // one promise per API answer the page received (checkAnswer)
 function check(name, ok, detail = '') {
   if (ok) ++passed; else ++failed;
   console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? `: ${detail}` : ''}`);
+}
+
+// One answer of the server, as the API contract reads it; answers whose body the browser no longer has are skipped.
+async function checkAnswer(response) {
+  const url = new URL(response.url());
+  if (!url.pathname.startsWith('/api/')) return;
+  const method = response.request().method();
+  const contentType = response.headers()['content-type'] ?? '';
+  let bytes;
+  try { bytes = await response.body(); } catch { return; }
+  let body = null;
+  if (contentType.startsWith('application/json') && method !== 'HEAD') {
+    try { body = JSON.parse(bytes.toString('utf8')); } catch { body = '<not JSON>'; }
+  }
+  contract.checkHttp({ method, target: url.pathname + url.search, status: response.status(), content_type: contentType,
+    body, body_bytes: bytes.length });
+}
+
+function checkWsFrame(payload) {
+  if (typeof payload === 'string') { contract.checkWs(JSON.parse(payload)); return; }
+  const frame = Buffer.from(payload);
+  contract.checkFrame({ bytes: frame.length, magic: frame.readUInt32LE(0), version: frame.readUInt16LE(4), joints: frame.readUInt16LE(6) });
 }
 
 // `nnm serve --port 0` with a fresh data directory; resolves with the URL it prints.
@@ -135,7 +159,10 @@ try {
   const socket = { unsubscribes: [] };
   page.on('websocket', (ws) => {
     ws.on('framesent', (f) => { if (typeof f.payload === 'string' && f.payload.includes('"unsubscribe"')) socket.unsubscribes.push(Date.now()); });
+    ws.on('framereceived', (f) => checkWsFrame(f.payload));
   });
+  // Every API answer the page receives is checked against docs/openapi.json (tests/schema/api_contract.mjs).
+  page.on('response', (r) => answerChecks.push(checkAnswer(r)));
   const consoleErrors = [];
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
@@ -456,6 +483,9 @@ try {
 } catch (error) {
   check('test ran to the end', false, `${error.stack}\n--- nnm serve output ---\n${log()}`);
 } finally {
+  await Promise.allSettled(answerChecks);
+  check('every API answer and WebSocket message the page received is what docs/openapi.json and docs/ws.schema.json say',
+    contract.failures.length === 0 && contract.checked > 0, `${contract.checked} checked; ${contract.failures.join(' | ')}`);
   await browser?.close();
   server.kill('SIGTERM');
   fs.rmSync(dataDir, { recursive: true, force: true });
