@@ -4,6 +4,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
+#include "engine/model/per_joint.hpp"
 
 namespace nnm {
 namespace {
@@ -23,6 +24,20 @@ double number_member(const json& object, const std::string& path, const char* ke
   return jf::number(jf::member(object, path, key), join(path, key));
 }
 
+// The joint a shared element is read for; nullptr joints: the element is one joint's own, its numbers plain.
+struct JointSlot {
+  const std::vector<std::string>* joints = nullptr;
+  int index = 0;
+};
+
+// A scalar parameter, which a shared element may give per joint.
+double parameter(const json& object, const std::string& path, const char* key, const JointSlot& slot) {
+  if (!slot.joints) return number_member(object, path, key);
+  std::string entry_path;
+  const json& entry = per_joint_entry(jf::member(object, path, key), join(path, key), *slot.joints, slot.index, entry_path);
+  return jf::number(entry, entry_path);
+}
+
 TableRow parse_row(const json& j, const std::string& path) {
   jf::require_keys_within(j, path, {"sigma_deg", "points"});
   TableRow row;
@@ -36,14 +51,14 @@ TableRow parse_row(const json& j, const std::string& path) {
   return row;
 }
 
-ElasticSpec parse_parameters(const json& j, const std::string& path, const std::string& type) {
+ElasticSpec parse_parameters(const json& j, const std::string& path, const std::string& type, const JointSlot& slot) {
   if (type == "linear") {
     jf::require_keys_within(j, path, {"type", "k"});
-    return LinearSpring{number_member(j, path, "k")};
+    return LinearSpring{parameter(j, path, "k", slot)};
   }
   if (type == "fsj") {
     jf::require_keys_within(j, path, {"type", "R", "a", "x00", "x0_max", "x_max", "sigma_max_deg"});
-    const auto get = [&](const char* key) { return number_member(j, path, key); };
+    const auto get = [&](const char* key) { return parameter(j, path, key, slot); };
     return FloatingSpringJoint{get("R"), get("a"), get("x00"), get("x0_max"), get("x_max"), get("sigma_max_deg")};
   }
   if (type == "table") {
@@ -69,14 +84,21 @@ ElasticSpec parse_parameters(const json& j, const std::string& path, const std::
                    "unknown elastic element type '" + type + "' (known: linear, fsj, table, polynomial, none)");
 }
 
-}  // namespace
-
-ElasticSpec parse_elastic_spec(const json& j, const std::string& field) {
+ElasticSpec parse_spec(const json& j, const std::string& field, const JointSlot& slot) {
   if (!j.is_object()) throw InputError(field, "must be a JSON object");
   const std::string type = jf::text(jf::member(j, field, "type"), join(field, "type"));
-  ElasticSpec spec = parse_parameters(j, field, type);
+  ElasticSpec spec = parse_parameters(j, field, type, slot);
   validate_elastic_spec(spec, field);
   return spec;
+}
+
+}  // namespace
+
+ElasticSpec parse_elastic_spec(const json& j, const std::string& field) { return parse_spec(j, field, JointSlot{}); }
+
+ElasticSpec parse_elastic_spec_for_joint(const json& j, const std::string& field, const std::vector<std::string>& joints,
+                                         int index) {
+  return parse_spec(j, field, JointSlot{&joints, index});
 }
 
 }  // namespace nnm

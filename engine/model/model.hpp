@@ -45,6 +45,11 @@ struct Visual {
   std::string mesh_path;                                     // absolute path it resolves to, empty when not found
   Eigen::Vector3d size = Eigen::Vector3d::Ones();            // mesh scale, box sides, (radius, length, -) or (radius, -, -)
   Eigen::Vector4d rgba = Eigen::Vector4d(0.7, 0.7, 0.7, 1.0);
+  // A mesh that was not found is drawn as this box instead: the link's equivalent box of uniform density (its mass and
+  // principal moments) at its centre of mass, along its principal axes; a 5 cm cube at the visual for a massless link.
+  Eigen::Isometry3d X_BPlaceholder = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d placeholder_size_m = Eigen::Vector3d::Zero();
+  bool mesh_missing() const { return shape == Shape::mesh && mesh_path.empty(); }
 };
 
 // Bodies are in topological order: parent < index for every body.

@@ -2,9 +2,12 @@
 // An elastic-joint robot as its model file (JSON next to the URDF) describes it.
 #include <Eigen/Core>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/common/errors.hpp"
+#include "engine/common/warnings.hpp"
 #include "engine/elastic/elastic.hpp"
 #include "engine/model/model.hpp"
 
@@ -33,12 +36,26 @@ struct Robot {
   Eigen::VectorXd motor_kp_Nm_rad;
   Eigen::VectorXd motor_kd_Nms_rad;
   std::vector<Preset> presets;
+  std::vector<InputWarning> warnings;             // what the file left to a default or got close to a bound
+  std::vector<InputWarning> simulation_defaults;  // defaults only a simulation uses (motors, friction, PD gains)
   int dof() const { return rigid.dof(); }
   // The preset of that name; throws InputError("preset") listing the known ones.
   const Preset& preset(const std::string& preset_name) const;
 };
 
-// Reads a model file and its URDF; throws InputError naming the JSON key or URDF element at fault.
+// Everything wrong with a model file at once: each error names its field; robot is set only when there is none.
+struct ModelCheck {
+  std::optional<Robot> robot;
+  std::vector<InputError> errors;
+  std::vector<InputWarning> warnings;  // the robot's warnings and simulation defaults (also when it has errors)
+};
+
+// Reads a model file and its URDF, collecting every problem (an unknown key, a wrong value, a preset outside the
+// joint limits, ...) rather than stopping at the first. Defaults (README "Model files"): sigma_deg where no element
+// depends on it, gravity, motor_inertia, friction, motor_pd, tcp.
+ModelCheck check_model_file(const std::filesystem::path& model_path);
+
+// check_model_file's robot; throws its first InputError.
 Robot load_robot(const std::filesystem::path& model_path);
 
 // The elastic elements at a stiffness preset (one sigma per joint); throws InputError("sigma_deg") out of range.

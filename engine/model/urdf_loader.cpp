@@ -12,6 +12,8 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/model/inertia_merge.hpp"
+#include "engine/model/placeholder_box.hpp"
+#include "engine/model/xacro_check.hpp"
 
 namespace nnm {
 namespace {
@@ -160,8 +162,9 @@ Visual make_visual(const urdf::Visual& visual, const std::string& link_name, int
 // Depth-first walk that turns links into bodies, merging every link not moved by a dynamic joint into its parent.
 class ModelBuilder {
  public:
-  ModelBuilder(const urdf::ModelInterface& urdf, const std::filesystem::path& base_dir, const UrdfOptions& options)
-      : urdf_(urdf), base_dir_(base_dir), options_(options) {
+  ModelBuilder(const urdf::ModelInterface& urdf, const std::filesystem::path& base_dir, const UrdfOptions& options,
+               std::vector<InputWarning>& warnings)
+      : urdf_(urdf), base_dir_(base_dir), options_(options), warnings_(warnings) {
     dynamic_.insert(options.dynamic_joints.begin(), options.dynamic_joints.end());
   }
 
@@ -239,7 +242,7 @@ class ModelBuilder {
       target = combine_inertia(target, transform_inertia(inertia_L, X_BL));
     }
     for (const urdf::VisualSharedPtr& visual : link.visual_array)
-      if (visual && visual->geometry) model_.visuals.push_back(make_visual(*visual, link.name, body, X_BL, base_dir_, options_));
+      if (visual && visual->geometry) add_visual(*visual, link.name, body, X_BL, inertia_L);
     for (const urdf::JointSharedPtr& joint : link.child_joints) {
       const urdf::LinkConstSharedPtr child = urdf_.getLink(joint->child_link_name);
       if (!child) throw InputError("joint '" + joint->name + "'", "no child link '" + joint->child_link_name + "'");
@@ -252,9 +255,41 @@ class ModelBuilder {
       } else {
         const auto locked = options_.locked.find(joint->name);
         const double value = locked == options_.locked.end() ? 0.0 : locked->second;
+        if (is_movable(*joint)) warn_locked(*joint, locked != options_.locked.end(), value, body, link.name);
         visit(*child, body, is_movable(*joint) ? X_BJ * joint_motion(*joint, value) : X_BJ);
       }
     }
+  }
+
+  // Says which movable joint was locked and the body its link was merged into (the root for body -1).
+  void warn_locked(const urdf::Joint& joint, bool listed, double value, int body, const std::string& parent_link) {
+    const std::string into = body >= 0 ? model_.bodies[body].link_name : urdf_.getRoot()->name;
+    const std::string at = std::to_string(value) + (joint.type == urdf::Joint::PRISMATIC ? " m" : " rad");
+    warnings_.push_back(
+        {listed ? "locked." + joint.name : "joints",
+         "joint '" + joint.name + "' is " + (listed ? "locked at " + at : "in neither joints nor locked: locked at 0") +
+             ", its link '" + joint.child_link_name + "' merged into '" + into + "'" +
+             (into == parent_link ? "" : " (through '" + parent_link + "')")});
+  }
+
+  void add_visual(const urdf::Visual& visual, const std::string& link_name, int body, const Eigen::Isometry3d& X_BL,
+                  const BodyInertia& inertia_L) {
+    Visual out = make_visual(visual, link_name, body, X_BL, base_dir_, options_);
+    if (out.mesh_missing()) {
+      set_placeholder_box(out, inertia_L, X_BL);
+      if (warned_meshes_.insert(out.mesh_uri).second)
+        warnings_.push_back({"link '" + link_name + "' visual",
+                             "mesh '" + out.mesh_uri + "' not found (" + search_note(out.mesh_uri) +
+                                 "): drawn as a box from the link's inertia"});
+    }
+    model_.visuals.push_back(std::move(out));
+  }
+
+  std::string search_note(const std::string& uri) const {
+    if (uri.rfind("package://", 0) != 0) return "relative to '" + base_dir_.string() + "'";
+    std::string dirs;
+    for (const std::filesystem::path& dir : options_.package_paths) dirs += "'" + dir.string() + "', ";
+    return "searched " + dirs + "then '" + base_dir_.string() + "' and its parents, each as NAME/... or a directory NAME";
   }
 
   Body make_body(const urdf::Joint& joint, int parent, const Eigen::Isometry3d& X_PJ) const {
@@ -304,6 +339,8 @@ class ModelBuilder {
   const urdf::ModelInterface& urdf_;
   std::filesystem::path base_dir_;
   const UrdfOptions& options_;
+  std::vector<InputWarning>& warnings_;
+  std::set<std::string> warned_meshes_;  // mesh URIs already reported missing
   std::set<std::string> dynamic_;
   std::set<std::string> visited_;  // links
   Model model_;
@@ -311,17 +348,31 @@ class ModelBuilder {
 
 }  // namespace
 
-Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir, const UrdfOptions& options) {
+Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir, const UrdfOptions& options,
+                        std::vector<InputWarning>& warnings) {
+  refuse_xacro(urdf_xml, "");
   const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(urdf_xml);
-  return ModelBuilder(*urdf, base_dir, options).build();
+  return ModelBuilder(*urdf, base_dir, options, warnings).build();
 }
 
-Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options) {
+Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir, const UrdfOptions& options) {
+  std::vector<InputWarning> ignored;
+  return load_urdf_string(urdf_xml, base_dir, options, ignored);
+}
+
+Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options,
+                     std::vector<InputWarning>& warnings) {
   std::ifstream file(urdf_path);
   if (!file) throw InputError("urdf", "cannot read '" + urdf_path.string() + "'");
   std::stringstream text;
   text << file.rdbuf();
-  return load_urdf_string(text.str(), urdf_path.parent_path(), options);
+  refuse_xacro(text.str(), urdf_path.string());
+  return load_urdf_string(text.str(), urdf_path.parent_path(), options, warnings);
+}
+
+Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options) {
+  std::vector<InputWarning> ignored;
+  return load_urdf_file(urdf_path, options, ignored);
 }
 
 }  // namespace nnm

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/common/warnings.hpp"
 #include "engine/model/model.hpp"
 
 namespace nnm {
@@ -20,10 +21,15 @@ struct UrdfOptions {
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);
 };
 
-// Loads a URDF file; throws InputError naming the URDF element on any defect.
+// Loads a URDF file; throws InputError naming the URDF element on any defect, and for xacro (saying how to expand it).
+// Appends to `warnings` each movable joint it locked (and the link it merged into) and each mesh not found (once).
+Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options,
+                     std::vector<InputWarning>& warnings);
 Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options = {});
 
 // Loads URDF text; relative mesh paths resolve against base_dir.
+Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir, const UrdfOptions& options,
+                       std::vector<InputWarning>& warnings);
 Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir,
                        const UrdfOptions& options = {});
 

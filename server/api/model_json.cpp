@@ -31,6 +31,9 @@ nlohmann::json visual_json(const Visual& visual, const MeshUrl& mesh_url) {
       const std::optional<std::string> url = mesh_url(visual);
       out["mesh_url"] = url ? nlohmann::json(*url) : nlohmann::json(nullptr);
       out["scale"] = vector_json(visual.size);
+      if (visual.mesh_missing())  // drawn instead of the mesh, so the link is never invisible
+        out["placeholder"] = {{"shape", "box"}, {"size", vector_json(visual.placeholder_size_m)},
+                              {"origin", pose_json(visual.X_BPlaceholder)}};
       break;
     }
     case Visual::Shape::box: out["size"] = vector_json(visual.size); break;
@@ -50,7 +53,14 @@ nlohmann::json pose_json(const Eigen::Isometry3d& X) {
   return {{"xyz", vector_json(X.translation())}, {"quat_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
 }
 
-nlohmann::json model_json(const Robot& robot, const std::string& id, const MeshUrl& mesh_url) {
+nlohmann::json warnings_json(const std::vector<InputWarning>& warnings) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const InputWarning& warning : warnings) out.push_back({{"field", warning.field}, {"message", warning.message}});
+  return out;
+}
+
+nlohmann::json model_json(const Robot& robot, const std::string& id, const MeshUrl& mesh_url,
+                          const std::vector<InputWarning>& warnings) {
   const Model& model = robot.rigid;
   nlohmann::json joints = nlohmann::json::array(), bodies = nlohmann::json::array();
   for (int i = 0; i < robot.dof(); ++i) {
@@ -89,7 +99,8 @@ nlohmann::json model_json(const Robot& robot, const std::string& id, const MeshU
           {"bodies", bodies},
           {"frames", frames},
           {"visuals", visuals},
-          {"gravity", vector_json(model.gravity_W)}};
+          {"gravity", vector_json(model.gravity_W)},
+          {"warnings", warnings_json(warnings)}};
 }
 
 }  // namespace nnm::api

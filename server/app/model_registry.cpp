@@ -5,6 +5,7 @@
 
 #include "engine/common/errors.hpp"
 #include "server/api/model_json.hpp"
+#include "server/api/preset_checks.hpp"
 #include "server/http/safe_path.hpp"
 #include "server/http/static_files.hpp"
 #include "server/store/content_hash.hpp"
@@ -28,10 +29,21 @@ std::string mesh_key(const std::filesystem::path& directory, const std::string& 
   return relative.generic_string();
 }
 
+// The robot's warnings, its simulation defaults and its presets'; a preset the modes would refuse refuses the model.
+std::vector<InputWarning> all_warnings(const Robot& robot) {
+  std::vector<InputWarning> warnings = robot.warnings;
+  warnings.insert(warnings.end(), robot.simulation_defaults.begin(), robot.simulation_defaults.end());
+  const api::PresetCheck presets = api::check_presets(robot);
+  if (!presets.errors.empty()) throw presets.errors.front();
+  warnings.insert(warnings.end(), presets.warnings.begin(), presets.warnings.end());
+  return warnings;
+}
+
 ModelEntry make_entry(const std::string& id, const std::filesystem::path& model_file) {
   ModelEntry entry;
   entry.id = id;
   entry.robot = std::make_shared<const Robot>(load_robot(model_file));
+  entry.warnings = all_warnings(*entry.robot);
   entry.directory = model_file.parent_path();
   for (const Visual& visual : entry.robot->rigid.visuals) {
     if (visual.shape != Visual::Shape::mesh || visual.mesh_path.empty()) continue;
@@ -43,7 +55,7 @@ ModelEntry make_entry(const std::string& id, const std::filesystem::path& model_
     const std::string key = mesh_key(entry.directory, visual.mesh_path);
     if (key.empty()) return std::nullopt;
     return mesh_url(id, key);
-  });
+  }, entry.warnings);
   const std::string model_bytes = http::read_file_bytes(model_file).value_or("");
   const std::string urdf_bytes = http::read_file_bytes(entry.robot->urdf_path).value_or("");
   entry.fingerprint = store::content_hash(model_bytes + "\n" + urdf_bytes);

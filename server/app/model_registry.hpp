@@ -17,6 +17,7 @@ struct ModelEntry {
   std::shared_ptr<const Robot> robot;
   std::filesystem::path directory;                      // canonical directory of the model file
   std::map<std::string, std::filesystem::path> meshes;  // mesh path under `directory` without extension -> its file
+  std::vector<InputWarning> warnings;                   // the robot's, its simulation defaults and its presets'
   nlohmann::json json;                                  // GET /api/models/{id}
   std::string fingerprint;                              // hash of the model file and its URDF: part of every cache key
 };

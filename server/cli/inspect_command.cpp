@@ -7,6 +7,7 @@
 #include "engine/inspect/robot_summary.hpp"
 #include "server/api/inspect_json.hpp"
 #include "server/cli/options.hpp"
+#include "server/cli/warnings_output.hpp"
 
 namespace nnm::cli {
 namespace {
@@ -41,6 +42,7 @@ int run_inspect_command(const std::vector<std::string>& args) {
   }
   if (options->has("q-deg") && options->has("q")) throw InputError("--q", "give --q or --q-deg, not both");
   const Robot robot = load_robot(options->value("model"));
+  print_warnings("inspect", robot.warnings);
   const int n = robot.dof();
   constexpr double kRadPerDeg = std::numbers::pi / 180.0;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n), qd = Eigen::VectorXd::Zero(n);

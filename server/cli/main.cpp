@@ -11,6 +11,7 @@
 #include "server/cli/modes_command.hpp"
 #include "server/cli/pendulum_command.hpp"
 #include "server/cli/simulate_command.hpp"
+#include "server/cli/validate_command.hpp"
 
 namespace {
 
@@ -23,6 +24,8 @@ struct Subcommand {
 const Subcommand kSubcommands[] = {
     {"inspect", "print a model's joints, masses, M(q), g(q), h(q, q'), TCP pose, energy and elastic elements (JSON)",
      nnm::cli::run_inspect_command},
+    {"validate", "every problem of a model file at once, and its warnings (exit 2 on any error)",
+     nnm::cli::run_validate_command},
     {"modes", "equilibrium, linear modes and nonlinear-mode generators of a model at a stiffness preset (JSON)",
      nnm::cli::run_modes_command},
     {"pendulum-inertia", "moment of inertia from a measured pendulum period (study eqs. 2.8-2.9)",

@@ -8,9 +8,11 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "engine/model/equilibrium_margins.hpp"
 #include "engine/modes/modes.hpp"
 #include "server/api/modes_json.hpp"
 #include "server/cli/options.hpp"
+#include "server/cli/warnings_output.hpp"
 
 namespace nnm::cli {
 namespace {
@@ -94,6 +96,7 @@ int run_modes_command(const std::vector<std::string>& args) {
     return 0;
   }
   const Robot robot = load_robot(options->value("model"));
+  print_warnings("modes", robot.warnings);
   ModesCallbacks callbacks;
   callbacks.on_progress = [](const ModesProgress& p) {
     std::ostringstream line;
@@ -109,6 +112,8 @@ int run_modes_command(const std::vector<std::string>& args) {
   }
   std::cerr << "\r" << result.points << " points in " << std::setprecision(3) << result.seconds << " s" << std::string(30, ' ')
             << "\n";
+  print_warnings("modes", equilibrium_margin_warnings(robot, result.deflection_bounds, result.equilibrium.q_rad,
+                                                      result.equilibrium.theta_rad, "equilibrium"));
   const nlohmann::json json = api::modes_result_to_json(result, robot);
   if (options->has("out")) write_file("out", options->value("out"), json.dump() + "\n");
   if (options->has("csv")) {

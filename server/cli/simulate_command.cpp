@@ -10,6 +10,7 @@
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
 #include "server/cli/options.hpp"
+#include "server/cli/warnings_output.hpp"
 
 namespace nnm::cli {
 namespace {
@@ -47,6 +48,8 @@ int run_simulate_command(const std::vector<std::string>& args) {
     return 0;
   }
   const Robot robot = load_robot(options->value("model"));
+  print_warnings("simulate", robot.warnings);
+  print_warnings("simulate", robot.simulation_defaults);
   const SimulationRequest request = api::simulation_request_from_json(read_scenario(options->value("scenario")), robot);
   const SimulationResult result = simulate(robot, request, {});
   const nlohmann::json json = api::simulation_result_to_json(result, robot);

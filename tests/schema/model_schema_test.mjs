@@ -69,13 +69,25 @@ for (const entry of elementKeys) {
   check(`README names ${kind}'s \`${key}\``, new RegExp(`\\| \`${kind}\` \\|[^\\n]*\`${key.split('.').pop()}\``).test(section));
 }
 
+// What the reader accepts since issue 13 must validate too: the defaults left out, per-joint arrays and maps.
+const minimal = { name: 'iiwa', urdf: 'iiwa14_no_collision.urdf', joints: ['iiwa_joint_1', 'iiwa_joint_2'],
+  elastic: { default: { type: 'linear', k: [1000, 600] } } };
+check('valid: a linear model with only name, urdf, joints, elastic', validate(minimal), errorText(validate.errors));
+const mapped = { ...minimal, elastic: { default: { type: 'linear', k: { default: 600, iiwa_joint_1: 1000 } } },
+  motor_inertia: { default: 0.1, iiwa_joint_1: 0.6 }, friction: { link: 0.1 }, motor_pd: { kp: [12000, 8000] },
+  tcp: { link: 'iiwa_link_7' }, presets: [{ name: 'bent', q_eq_deg: [20, 40] }] };
+check('valid: per-joint maps, partial friction, motor_pd and tcp, a preset without sigma', validate(mapped), errorText(validate.errors));
+
 // Broken variants of david_arm.json: each must fail, and for the reason given (instancePath and keyword).
 const david = modelFiles.find(({ file }) => file === 'meshes/david_arm/david_arm.json').json;
 const fsj = david.elastic.default;
 const broken = [
-  ['missing required key motor_pd', ({ motor_pd, ...rest }) => rest, '', 'required'],
+  ['missing required key elastic', ({ elastic, ...rest }) => rest, '', 'required'],
   ['missing fsj parameter x_max', (m) => ({ ...m, elastic: { default: { ...fsj, x_max: undefined } } }), '/elastic/default', 'required'],
-  ['missing tcp.xyz', (m) => ({ ...m, tcp: { name: 'palm', link: 'forearm_link' } }), '/tcp', 'required'],
+  ['tcp.xyz of two numbers', (m) => ({ ...m, tcp: { name: 'palm', link: 'forearm_link', xyz: [0, 0] } }), '/tcp/xyz', 'minItems'],
+  ['a per-joint map with a string', (m) => ({ ...m, motor_inertia: { default: 0.3, elbow: 'heavy' } }), '/motor_inertia', 'oneOf'],
+  ['a per-joint fsj parameter array holding zero', (m) => ({ ...m, elastic: { default: { ...fsj, R: [2.52e6, 0, 2.52e6, 2.52e6] } } }),
+    '/elastic/default/R', 'oneOf'],
   ['unknown top-level key $schema (the reader refuses it)', (m) => ({ $schema: '../../docs/model.schema.json', ...m }), '', 'additionalProperties'],
   ['unknown key in an fsj element', (m) => ({ ...m, elastic: { default: { ...fsj, k: 100 } } }), '/elastic/default', 'additionalProperties'],
   ['unknown key in a preset', (m) => ({ ...m, presets: [{ ...m.presets[0], theta_deg: [0, 0, 0, 0] }] }), '/presets/0', 'additionalProperties'],
@@ -85,7 +97,7 @@ const broken = [
   ['gravity with two entries', (m) => ({ ...m, gravity: [0, -9.81] }), '/gravity', 'minItems'],
   ['zero kp', (m) => ({ ...m, motor_pd: { kp: 0, kd: 100 } }), '/motor_pd/kp', 'oneOf'],
   ['negative link friction', (m) => ({ ...m, friction: { motor: 1, link: -0.1 } }), '/friction/link', 'oneOf'],
-  ['linear k as a string', (m) => ({ ...m, elastic: { default: { type: 'linear', k: '1000' } } }), '/elastic/default/k', 'type'],
+  ['linear k as a string', (m) => ({ ...m, elastic: { default: { type: 'linear', k: '1000' } } }), '/elastic/default/k', 'oneOf'],
   ['table point of three numbers', (m) => ({ ...m, elastic: { default: { type: 'table', rows: [{ sigma_deg: 0, points: [[-0.1, -10, 0], [0.1, 10]] }] } } }),
     '/elastic/default/rows/0/points/0', 'maxItems'],
   ['empty joints', (m) => ({ ...m, joints: [] }), '/joints', 'minItems'],

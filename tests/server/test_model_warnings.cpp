@@ -1,0 +1,131 @@
+// Issue 13 at the server and CLI: `nnm validate` lists every problem at once, and a model's warnings (missing meshes
+// with their placeholder boxes, soft motor gains, defaults) reach GET /api/models/{id}.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "server/app/model_registry.hpp"
+#include "tests/server/support/clients.hpp"
+#include "tests/server/support/server_process.hpp"
+
+namespace nnm::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream file(path);
+  return nlohmann::json::parse(file);
+}
+
+fs::path source(const std::string& relative) { return fs::path(NNM_SOURCE_DIR) / relative; }
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run_nnm(const std::string& args) {
+  CliRun run;
+  FILE* pipe = ::popen((std::string(NNM_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  if (!pipe) return run;
+  char buffer[4096];
+  for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.output.append(buffer, got);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+fs::path write_david_variant(const fs::path& dir, const std::function<void(nlohmann::json&)>& edit) {
+  nlohmann::json model = read_json(source("meshes/david_arm/david_arm.json"));
+  model["urdf"] = source("meshes/david_arm/david_arm.urdf").string();
+  edit(model);
+  const fs::path path = dir / "variant.json";
+  std::ofstream(path) << model.dump(2);
+  return path;
+}
+
+TEST(ValidateCommand, ListsEveryProblemNamingThePresetNotACliOption) {
+  const fs::path dir = scratch_dir("validate_cli");
+  const fs::path path = write_david_variant(dir, [](nlohmann::json& m) {
+    m["elastic"]["default"]["R"] = -1;
+    m["friction"]["link"] = {0.1, 0.1, -0.1, 0.1};
+    m["presets"][0]["q_eq_deg"][3] = 150;  // the elbow's upper limit is 141 deg
+  });
+  const CliRun run = run_nnm("validate --model " + path.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("error: elastic.default.R: "), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("error: friction.link[2]: must not be negative"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("error: presets[0].q_eq_deg[3]: "), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("--q-eq-deg"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(": 3 error(s)"), std::string::npos) << run.output;
+}
+
+TEST(ValidateCommand, AGoodFileExitsZeroAndListsItsWarnings) {
+  const fs::path dir = scratch_dir("validate_cli_ok");
+  // Candidate 2 moved to 4 deg from the elbow's upper limit (141 deg): valid, but near it.
+  const fs::path path = write_david_variant(dir, [](nlohmann::json& m) {
+    m.erase("gravity");
+    m["presets"][1]["q_eq_deg"][3] = 137;
+  });
+  const CliRun run = run_nnm("validate --model " + path.string());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("warning: gravity: not given"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("warning: presets[1].q_eq_deg: joint 'elbow' rests at 137 deg"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(": 0 error(s), 2 warning(s)"), std::string::npos) << run.output;
+}
+
+TEST(ValidateCommand, APresetTheSpringsCannotHoldIsNamedByThePreset) {
+  const fs::path dir = scratch_dir("validate_cli_bound");
+  // A soft spring of at most 5 N m: the elbow of either candidate needs more than 5.6 N m.
+  const fs::path path = write_david_variant(dir, [](nlohmann::json& m) {
+    m["elastic"]["default"] = {{"type", "polynomial"}, {"coefficients", {0, 100}}, {"range", {-0.05, 0.05}}};
+  });
+  const CliRun run = run_nnm("validate --model " + path.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("error: presets[0].q_eq_deg: preset 'candidate 1': the spring of joint 'elbow' cannot hold"),
+            std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("error: presets[1].q_eq_deg: preset 'candidate 2': "), std::string::npos) << run.output;
+}
+
+TEST(ModelRegistryWarnings, MissingMeshesAreWarnedOncePerFileAndDrawnAsPlaceholders) {
+  const fs::path models = scratch_dir("registry_warnings");
+  nlohmann::json model = read_json(source("tests/fixtures/iiwa14_elastic.json"));
+  model["urdf"] = source("tests/fixtures/iiwa14_no_collision.urdf").string();
+  std::ofstream(models / "iiwa.json") << model.dump();
+  std::vector<std::string> problems;
+  const app::ModelRegistry registry = app::ModelRegistry::scan(models, problems);
+  ASSERT_TRUE(problems.empty()) << problems.front();
+  ASSERT_EQ(registry.entries().size(), 1u);
+  const nlohmann::json& json = registry.entries()[0].json;
+  int mesh_warnings = 0, soft_pd = 0;
+  for (const nlohmann::json& warning : json["warnings"]) {
+    const std::string message = warning["message"];
+    mesh_warnings += message.find("mesh 'package://drake_models/iiwa_description/meshes/iiwa14/visual/link_2_orange.obj' not found") != std::string::npos;
+    soft_pd += warning["field"] == "motor_pd.kp";
+  }
+  EXPECT_EQ(mesh_warnings, 1) << json["warnings"].dump(1);
+  EXPECT_EQ(soft_pd, 1) << json["warnings"].dump(1);
+  int placeholders = 0;
+  for (const nlohmann::json& visual : json["visuals"]) {
+    if (visual["shape"] != "mesh") continue;
+    ASSERT_TRUE(visual["mesh_url"].is_null());
+    ASSERT_TRUE(visual.contains("placeholder")) << visual.dump();
+    EXPECT_EQ(visual["placeholder"]["shape"], "box");
+    for (const nlohmann::json& side : visual["placeholder"]["size"]) EXPECT_GT(side.get<double>(), 0.0) << visual.dump();
+    ++placeholders;
+  }
+  EXPECT_GT(placeholders, 7);
+
+  ServerProcess server(models / "data", {"--models", models.string()});
+  HttpClient http(server.port());
+  EXPECT_EQ(http.get("/api/models/iiwa").json()["warnings"], json["warnings"]);
+}
+
+}  // namespace
+}  // namespace nnm::test
