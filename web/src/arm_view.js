@@ -117,6 +117,12 @@ export class ArmView {
     const loader = new GLTFLoader();
     const failures = [];
     await Promise.all(model.visuals.map(async (visual) => {
+      if (visual.placeholder) { // its mesh is missing: the link's inertia box, placed in the body frame
+        const box = placed(visual.placeholder.origin);
+        bodyNode(visual.body).add(box);
+        box.add(await this.shape(loader, { shape: 'box', size: visual.placeholder.size, rgba: visual.rgba }));
+        return;
+      }
       const node = placed(visual.origin);
       bodyNode(visual.body).add(node);
       try {
