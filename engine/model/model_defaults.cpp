@@ -2,19 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
+#include "engine/elastic/number_text.hpp"
 #include "engine/model/robot.hpp"
 
 namespace nnm {
-namespace {
-std::string number_text(double x) {
-  std::ostringstream out;
-  out.precision(6);
-  out << x;
-  return out.str();
-}
-}  // namespace
 
 Eigen::VectorXd default_sigma_rad(const std::vector<ElasticSpec>& elastic) {
   Eigen::VectorXd sigma(static_cast<Eigen::Index>(elastic.size()));

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "engine/elastic/number_text.hpp"
 #include "engine/model/elastic_json.hpp"
 #include "engine/model/json_fields.hpp"
 #include "engine/model/model_defaults.hpp"
@@ -192,7 +193,7 @@ class ModelReader {
     }
     robot_.motor_inertia_kgm2 = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(joints_.size()), kDefaultMotorInertia_kgm2);
     robot_.simulation_defaults.push_back({"motor_inertia", "not given: simulations use " +
-                                                               std::to_string(kDefaultMotorInertia_kgm2) + " kg m^2 per joint"});
+                                                               number_text(kDefaultMotorInertia_kgm2) + " kg m^2 per joint"});
   }
 
   void read_friction() {
@@ -273,9 +274,9 @@ class ModelReader {
       const double q_deg = preset.q_eq_rad[i] / kRadPerDeg;
       if (preset.q_eq_rad[i] < body.lower || preset.q_eq_rad[i] > body.upper)
         ok = attempt([&] {
-          throw InputError(indexed(path, i), std::to_string(q_deg) + " deg is outside joint '" + body.joint_name +
-                                                 "''s limits " + std::to_string(body.lower / kRadPerDeg) + " .. " +
-                                                 std::to_string(body.upper / kRadPerDeg) + " deg");
+          throw InputError(indexed(path, i), number_text(q_deg) + " deg is outside joint '" + body.joint_name +
+                                                 "''s limits " + number_text(body.lower / kRadPerDeg) + " .. " +
+                                                 number_text(body.upper / kRadPerDeg) + " deg");
         }) && ok;
     }
     return ok;

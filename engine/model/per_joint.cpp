@@ -33,7 +33,7 @@ const nlohmann::json& per_joint_entry(const nlohmann::json& value, const std::st
   const std::string& joint = joints.at(index);
   if (value.is_array()) {
     if (value.size() != joints.size())
-      throw InputError(path, "must have one entry per joint (" + std::to_string(joints.size()) + "), has " +
+      throw InputError(path, "must have " + std::to_string(joints.size()) + " entries (one per joint), has " +
                                  std::to_string(value.size()));
     entry_path = path + "[" + std::to_string(index) + "]";
     return value[index];

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 #include "engine/model/inertia_merge.hpp"
 #include "engine/model/placeholder_box.hpp"
 #include "engine/model/xacro_check.hpp"
@@ -264,7 +265,7 @@ class ModelBuilder {
   // Says which movable joint was locked and the body its link was merged into (the root for body -1).
   void warn_locked(const urdf::Joint& joint, bool listed, double value, int body, const std::string& parent_link) {
     const std::string into = body >= 0 ? model_.bodies[body].link_name : urdf_.getRoot()->name;
-    const std::string at = std::to_string(value) + (joint.type == urdf::Joint::PRISMATIC ? " m" : " rad");
+    const std::string at = number_text(value) + (joint.type == urdf::Joint::PRISMATIC ? " m" : " rad");
     warnings_.push_back(
         {listed ? "locked." + joint.name : "joints",
          "joint '" + joint.name + "' is " + (listed ? "locked at " + at : "in neither joints nor locked: locked at 0") +

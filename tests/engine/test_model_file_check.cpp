@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -182,7 +183,7 @@ TEST(ModelFileCheck, LockedJointsAreWarnedWithTheLinkTheyMergedInto) {
                                "merged into 'iiwa_link_5'");
   const InputWarning* listed = find_warning(robot.warnings, "locked.iiwa_joint_7");
   ASSERT_NE(listed, nullptr);
-  EXPECT_EQ(listed->message, "joint 'iiwa_joint_7' is locked at 0.500000 rad, its link 'iiwa_link_7' merged into "
+  EXPECT_EQ(listed->message, "joint 'iiwa_joint_7' is locked at 0.5 rad, its link 'iiwa_link_7' merged into "
                              "'iiwa_link_5' (through 'iiwa_link_6')");
 }
 
@@ -207,7 +208,7 @@ TEST(ModelFileCheck, AMissingMeshIsWarnedOnceAndDrawnAsTheLinksInertiaBox) {
   const double m = 2.0, a = 0.1, b = 0.2, c = 0.3;
   const double Ia = m * (b * b + c * c) / 12, Ib = m * (a * a + c * c) / 12, Ic = m * (a * a + b * b) / 12;
   std::ostringstream urdf;  // after the 90 deg turn about z, the box's a side lies along y, its b side along x
-  urdf << "<robot name='r'><link name='base'/><joint name='j' type='revolute'><parent link='base'/><child link='l'/>"
+  urdf << std::setprecision(17) << "<robot name='r'><link name='base'/><joint name='j' type='revolute'><parent link='base'/><child link='l'/>"
        << "<axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint><link name='l'>"
        << "<inertial><origin xyz='0.1 0.2 0.3'/><mass value='2'/><inertia ixx='" << Ib << "' iyy='" << Ia << "' izz='" << Ic
        << "' ixy='0' ixz='0' iyz='0'/></inertial>"

@@ -184,7 +184,7 @@ TEST(ModelLoading, BadModelFilesAreRejectedNamingTheKey) {
   EXPECT_EQ(load_variant([](nlohmann::json& f) { f["joints"] = {"elbow", "shoulder_1", "shoulder_2", "upper_arm"}; }),
             "joints[0] | joint 'elbow' is listed before its parent joint 'upper_arm'");
   EXPECT_EQ(load_variant([](nlohmann::json& f) { f["motor_inertia"] = {0.3, 0.3, 0.2}; }),
-            "motor_inertia | must have 4 entries, has 3");
+            "motor_inertia | must have 4 entries (one per joint), has 3");
   EXPECT_EQ(load_variant([](nlohmann::json& f) { f["friction"]["link"] = -0.1; }), "friction.link | must not be negative");
   EXPECT_EQ(load_variant([](nlohmann::json& f) { f["tcp"]["link"] = "hand"; }), "tcp.link | no link named 'hand' in the URDF");
   EXPECT_EQ(load_variant([](nlohmann::json& f) { f["sigma_deg"] = 12; }).substr(0, 18), "sigma_deg | sigma ");
