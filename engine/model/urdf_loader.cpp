@@ -286,12 +286,12 @@ class ModelBuilder {
     model_.visuals.push_back(std::move(out));
   }
 
-  std::string search_note(const std::string& uri) const {
-    if (uri.rfind("package://", 0) != 0) return "relative to '" + base_dir_.string() + "'";
-    std::string dirs;
-    for (const std::filesystem::path& dir : options_.package_paths) dirs += "'" + dir.string() + "', ";
-    return "searched " + dirs + "then '" + base_dir_.string() + "' and its parents, each as NAME/... or a directory NAME";
+  // Where the mesh was looked for, without server paths (the note reaches REST answers too).
+  static std::string search_note(const std::string& uri) {
+    if (uri.rfind("package://", 0) != 0) return "relative to the URDF's directory";
+    return "searched package_paths, ROS_PACKAGE_PATH, the model file's and the URDF's directories and their parents";
   }
+
 
   Body make_body(const urdf::Joint& joint, int parent, const Eigen::Isometry3d& X_PJ) const {
     Body body;
