@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "engine/model/equilibrium_margins.hpp"
 #include "engine/model/json_fields.hpp"
+#include "server/api/model_json.hpp"
 #include "server/api/simulation_json.hpp"
 
 namespace nnm::api {
@@ -148,6 +150,8 @@ json modes_result_to_json(const ModesResult& result, const Robot& robot) {
                         {"theta", vector_json(result.equilibrium.theta_rad)},
                         {"V", result.equilibrium.potential_J},
                         {"deflection_bound", deflection_bound}};
+  out["warnings"] = warnings_json(equilibrium_margin_warnings(robot, result.deflection_bounds, result.equilibrium.q_rad,
+                                                              result.equilibrium.theta_rad, "equilibrium"));
   json modes = json::array();
   for (const LinearMode& m : result.linear_modes)
     modes.push_back({{"index", m.index}, {"omega", m.omega_rad_s}, {"frequency_hz", m.frequency_hz},

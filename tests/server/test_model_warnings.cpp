@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/model/robot.hpp"
+#include "server/api/modes_json.hpp"
 #include "server/app/model_registry.hpp"
 #include "tests/server/support/clients.hpp"
 #include "tests/server/support/server_process.hpp"
@@ -125,6 +127,25 @@ TEST(ModelRegistryWarnings, MissingMeshesAreWarnedOncePerFileAndDrawnAsPlacehold
   ServerProcess server(models / "data", {"--models", models.string()});
   HttpClient http(server.port());
   EXPECT_EQ(http.get("/api/models/iiwa").json()["warnings"], json["warnings"]);
+}
+
+// A modes result whose equilibrium rests 4 deg below the elbow's upper limit carries that as a warning.
+TEST(ModesResultWarnings, AnEquilibriumNearAJointLimitIsInTheResult) {
+  const Robot robot = load_robot(source("meshes/david_arm/david_arm.json"));
+  ModesResult result;
+  const double deg = std::acos(-1.0) / 180.0;
+  result.equilibrium.q_rad = (Eigen::VectorXd(4) << -26, 9, 7.5, 137).finished() * deg;
+  result.equilibrium.theta_rad = result.equilibrium.q_rad;
+  result.deflection_bounds.assign(4, DeflectionBound{-0.2, 0.2});
+  const nlohmann::json warnings = api::modes_result_to_json(result, robot)["warnings"];
+  ASSERT_EQ(warnings.size(), 1u) << warnings.dump();
+  EXPECT_EQ(warnings[0]["field"], "equilibrium");
+  EXPECT_NE(warnings[0]["message"].get<std::string>().find("joint 'elbow' rests at 137 deg"), std::string::npos);
+  result.equilibrium.q_rad[3] = 79 * deg;
+  result.equilibrium.theta_rad[3] = 79 * deg + 0.19;  // 95 % of the 0.2 rad bound
+  const nlohmann::json deflected = api::modes_result_to_json(result, robot)["warnings"];
+  ASSERT_EQ(deflected.size(), 1u) << deflected.dump();
+  EXPECT_NE(deflected[0]["message"].get<std::string>().find("beyond 90% of its bound"), std::string::npos);
 }
 
 }  // namespace
