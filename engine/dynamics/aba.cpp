@@ -7,19 +7,16 @@ namespace nnm {
 
 // Featherstone, Rigid Body Dynamics Algorithms (2008), Table 7.1, in ground coordinates.
 template <class S>
-const Eigen::VectorX<S>& aba(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,
-                             const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau) {
-  forward_kinematics<S>(model, data, q);
+const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v,
+                                               const ConstVectorRef<S>& tau) {
   const int n = model.dof();
   for (int i = 0; i < n; ++i) {
     const int parent = model.bodies[i].parent;
     const SpatialVector<S> S_qd = data.S_W[i] * v(i);
     data.v_W[i] = parent < 0 ? S_qd : SpatialVector<S>(data.v_W[parent] + S_qd);
     data.bias_a_W[i] = cross_motion<S>(data.v_W[i], S_qd);
-    const SpatialInertia<S> inertia_W =
-        SpatialInertia<S>::from_body(model.bodies[i].inertia).expressed_in(data.X_WB[i]);
-    data.composite_W[i] = inertia_W.matrix();
-    data.bias_f_W[i] = cross_force<S>(data.v_W[i], inertia_W.momentum(data.v_W[i]));
+    data.composite_W[i] = data.I_W[i];
+    data.bias_f_W[i] = cross_force<S>(data.v_W[i], data.I_W[i] * data.v_W[i]);
   }
   for (int i = n - 1; i >= 0; --i) {
     const SpatialMatrix<S>& IA = data.composite_W[i];
@@ -49,11 +46,20 @@ const Eigen::VectorX<S>& aba(const Model& model, DataTpl<S>& data, const ConstVe
   return data.qdd;
 }
 
-template const Eigen::VectorX<double>& aba<double>(const Model&, DataTpl<double>&, const ConstVectorRef<double>&,
-                                                   const ConstVectorRef<double>&, const ConstVectorRef<double>&);
-template const Eigen::VectorX<AdScalar>& aba<AdScalar>(const Model&, DataTpl<AdScalar>&,
-                                                       const ConstVectorRef<AdScalar>&,
-                                                       const ConstVectorRef<AdScalar>&,
-                                                       const ConstVectorRef<AdScalar>&);
+template <class S>
+const Eigen::VectorX<S>& aba(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,
+                             const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau) {
+  position_stage<S>(model, data, q);
+  return aba_at_position_stage<S>(model, data, v, tau);
+}
+
+#define NNM_INSTANTIATE_ABA(S)                                                                                 \
+  template const Eigen::VectorX<S>& aba_at_position_stage<S>(const Model&, DataTpl<S>&, const ConstVectorRef<S>&, \
+                                                             const ConstVectorRef<S>&);                         \
+  template const Eigen::VectorX<S>& aba<S>(const Model&, DataTpl<S>&, const ConstVectorRef<S>&,                  \
+                                           const ConstVectorRef<S>&, const ConstVectorRef<S>&);
+NNM_INSTANTIATE_ABA(double)
+NNM_INSTANTIATE_ABA(AdScalar)
+#undef NNM_INSTANTIATE_ABA
 
 }  // namespace nnm

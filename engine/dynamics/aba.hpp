@@ -10,4 +10,10 @@ template <class S>
 const Eigen::VectorX<S>& aba(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,
                              const ConstVectorRef<S>& v, const ConstVectorRef<S>& tau);
 
+// The same after position_stage at q (data.X_WB, S_W, I_W); leaves the body velocities and accelerations in data.v_W and
+// data.a_W (gravity as a base acceleration, as rnea's).
+template <class S>
+const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v,
+                                               const ConstVectorRef<S>& tau);
+
 }  // namespace nnm

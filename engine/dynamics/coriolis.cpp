@@ -13,7 +13,7 @@ namespace nnm {
 template <class S>
 const Eigen::MatrixX<S>& coriolis_matrix(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,
                                          const ConstVectorRef<S>& v) {
-  forward_kinematics<S>(model, data, q);
+  position_stage<S>(model, data, q);
   const int n = model.dof();
   const S half(0.5);
   for (int i = 0; i < n; ++i) {
@@ -22,8 +22,7 @@ const Eigen::MatrixX<S>& coriolis_matrix(const Model& model, DataTpl<S>& data, c
     data.v_W[i] = parent < 0 ? S_qd : SpatialVector<S>(data.v_W[parent] + S_qd);
     // dS_i/dt = v_i x S_i, as S_i is fixed in body i; kept in a_W.
     data.a_W[i] = cross_motion<S>(data.v_W[i], data.S_W[i]);
-    const SpatialMatrix<S> I6 =
-        SpatialInertia<S>::from_body(model.bodies[i].inertia).expressed_in(data.X_WB[i]).matrix();
+    const SpatialMatrix<S>& I6 = data.I_W[i];
     const SpatialMatrix<S> v_cross = cross_motion_matrix<S>(data.v_W[i]);
     const SpatialVector<S> h = I6 * data.v_W[i];
     data.composite_W[i] = I6;

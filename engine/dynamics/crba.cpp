@@ -7,9 +7,8 @@ namespace nnm {
 
 template <class S>
 const Eigen::MatrixX<S>& crba(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q) {
-  forward_kinematics<S>(model, data, q);
-  for (int i = 0; i < model.dof(); ++i)
-    data.composite_W[i] = SpatialInertia<S>::from_body(model.bodies[i].inertia).expressed_in(data.X_WB[i]).matrix();
+  position_stage<S>(model, data, q);
+  for (int i = 0; i < model.dof(); ++i) data.composite_W[i] = data.I_W[i];
   // Children have larger indices, so each composite is complete when its body is reached.
   for (int i = model.dof() - 1; i >= 0; --i) {
     const SpatialVector<S> F = data.composite_W[i] * data.S_W[i];

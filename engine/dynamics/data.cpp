@@ -4,12 +4,30 @@
 
 namespace nnm {
 
+namespace {
+
+JointConstants joint_constants(const Body& body) {
+  JointConstants joint;
+  joint.R_PJ = body.X_PJ.linear();
+  joint.p_PJ = body.X_PJ.translation();
+  joint.axis_P = joint.R_PJ * body.axis_J;
+  const Eigen::Matrix3d axis_cross = skew<double>(body.axis_J);
+  joint.R_PJ_axis_cross = joint.R_PJ * axis_cross;
+  joint.R_PJ_axis_cross2 = joint.R_PJ_axis_cross * axis_cross;
+  return joint;
+}
+
+}  // namespace
+
 template <class S>
 DataTpl<S>::DataTpl(const Model& model) {
   const auto n = static_cast<std::size_t>(model.dof());
   const SpatialVector<S> zero6 = SpatialVector<S>::Zero();
+  joints.reserve(n);
+  for (const Body& body : model.bodies) joints.push_back(joint_constants(body));
   X_WB.assign(n, RigidTransform<S>{});
   S_W.assign(n, zero6);
+  I_W.assign(n, SpatialMatrix<S>::Zero());
   v_W.assign(n, zero6);
   a_W.assign(n, zero6);
   f_W.assign(n, zero6);

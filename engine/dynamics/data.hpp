@@ -14,14 +14,26 @@ namespace nnm {
 template <class S>
 using ConstVectorRef = Eigen::Ref<const Eigen::VectorX<std::type_identity_t<S>>>;
 
+// What forward_kinematics needs of one joint, taken from the Model once (a Data serves the Model it was built from):
+// the joint frame J in the parent P at q = 0 and, revolute, R_PB(q) = R_PJ + sin q R_PJ [a] + (1 - cos q) R_PJ [a]^2.
+struct JointConstants {
+  Eigen::Matrix3d R_PJ;
+  Eigen::Matrix3d R_PJ_axis_cross;     // R_PJ [a], a = Body::axis_J
+  Eigen::Matrix3d R_PJ_axis_cross2;    // R_PJ [a]^2
+  Eigen::Vector3d p_PJ;
+  Eigen::Vector3d axis_P;              // R_PJ a: the joint axis in parent axes, whatever q
+};
+
 // Spatial quantities are in world axes about the world origin (Featherstone's ground coordinates): no per-body transforms
 // of velocities, forces or inertias are needed between parent and child.
 template <class S>
 struct DataTpl {
   explicit DataTpl(const Model& model);
 
+  std::vector<JointConstants> joints;          // of model.bodies, in their order
   std::vector<RigidTransform<S>> X_WB;         // body placements
   std::vector<SpatialVector<S>> S_W;           // joint motion subspace (unit joint rate)
+  std::vector<SpatialMatrix<S>> I_W;           // position_stage: body spatial inertias
   std::vector<SpatialVector<S>> v_W;           // body spatial velocities
   std::vector<SpatialVector<S>> a_W;           // body spatial accelerations (gravity as a base acceleration)
   std::vector<SpatialVector<S>> f_W;           // RNEA: force the parent exerts through the joint

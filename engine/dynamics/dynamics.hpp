@@ -6,6 +6,7 @@
 #include "engine/dynamics/crba.hpp"
 #include "engine/dynamics/data.hpp"
 #include "engine/dynamics/derivatives.hpp"
+#include "engine/dynamics/derivatives_ad.hpp"
 #include "engine/dynamics/energy.hpp"
 #include "engine/dynamics/kinematics.hpp"
 #include "engine/dynamics/rnea.hpp"

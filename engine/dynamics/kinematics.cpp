@@ -9,27 +9,32 @@ const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, Dat
                                                          const ConstVectorRef<S>& q) {
   for (int i = 0; i < model.dof(); ++i) {
     const Body& body = model.bodies[i];
-    const Eigen::Vector3<S> axis_J = body.axis_J.cast<S>();
-    Eigen::Matrix3<S> R_PB;
-    Eigen::Vector3<S> p_PB = body.X_PJ.translation().cast<S>();
+    const JointConstants& joint = data.joints[i];
+    Eigen::Matrix3<S> R_PB = joint.R_PJ.cast<S>();
+    Eigen::Vector3<S> p_PB = joint.p_PJ.cast<S>();
     if (body.kind == JointKind::revolute) {
-      R_PB.noalias() = body.X_PJ.linear().cast<S>() * axis_angle_rotation<S>(axis_J, q(i));
+      using std::cos;
+      using std::sin;
+      const S sin_q = sin(q(i));
+      const S one_minus_cos_q = S(1) - cos(q(i));  // named S: AutoDiff expression types do not mix with matrices
+      R_PB += sin_q * joint.R_PJ_axis_cross.cast<S>() + one_minus_cos_q * joint.R_PJ_axis_cross2.cast<S>();
     } else {
-      R_PB = body.X_PJ.linear().cast<S>();
-      p_PB.noalias() += R_PB * (axis_J * q(i));
+      p_PB += joint.axis_P.cast<S>() * q(i);
     }
     RigidTransform<S>& X_WB = data.X_WB[i];
+    // The joint axis is fixed in P up to the joint rotation about that very axis.
+    Eigen::Vector3<S> axis_W;
     if (body.parent < 0) {
       X_WB.rotation = R_PB;
       X_WB.translation = p_PB;
+      axis_W = joint.axis_P.cast<S>();
     } else {
       const RigidTransform<S>& X_WP = data.X_WB[body.parent];
       X_WB.rotation.noalias() = X_WP.rotation * R_PB;
       X_WB.translation = X_WP.translation;
       X_WB.translation.noalias() += X_WP.rotation * p_PB;
+      axis_W.noalias() = X_WP.rotation * joint.axis_P.cast<S>();
     }
-    // The joint axis is fixed in B (= J up to the joint rotation about that very axis).
-    const Eigen::Vector3<S> axis_W = X_WB.rotation * axis_J;
     SpatialVector<S>& S_W = data.S_W[i];
     if (body.kind == JointKind::revolute) {
       S_W.template head<3>() = X_WB.translation.cross(axis_W);
@@ -40,6 +45,13 @@ const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, Dat
     }
   }
   return data.X_WB;
+}
+
+template <class S>
+void position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q) {
+  forward_kinematics<S>(model, data, q);
+  for (int i = 0; i < model.dof(); ++i)
+    data.I_W[i] = SpatialInertia<S>::from_body(model.bodies[i].inertia).expressed_in(data.X_WB[i]).matrix();
 }
 
 template <class S>
@@ -69,6 +81,7 @@ const Eigen::Matrix<S, 6, Eigen::Dynamic>& frame_jacobian(const Model& model, Da
 #define NNM_INSTANTIATE_KINEMATICS(S)                                                                          \
   template const std::vector<RigidTransform<S>>& forward_kinematics<S>(const Model&, DataTpl<S>&,              \
                                                                        const ConstVectorRef<S>&);              \
+  template void position_stage<S>(const Model&, DataTpl<S>&, const ConstVectorRef<S>&);                       \
   template const RigidTransform<S>& frame_placement<S>(const Model&, DataTpl<S>&, const ConstVectorRef<S>&, int); \
   template const Eigen::Matrix<S, 6, Eigen::Dynamic>& frame_jacobian<S>(const Model&, DataTpl<S>&,             \
                                                                         const ConstVectorRef<S>&, int);

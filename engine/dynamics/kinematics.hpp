@@ -12,6 +12,11 @@ template <class S>
 const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, DataTpl<S>& data,
                                                          const ConstVectorRef<S>& q);
 
+// The position stage the dynamics algorithms share (MuJoCo's mj_fwdPosition): forward_kinematics, and the body
+// spatial inertias data.I_W about the world origin. The *_at_position_stage algorithms read it instead of redoing it.
+template <class S>
+void position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q);
+
 // X_WF of model.frames[frame] at q (throws std::out_of_range for a bad index).
 template <class S>
 const RigidTransform<S>& frame_placement(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q,

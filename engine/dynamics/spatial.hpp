@@ -58,20 +58,6 @@ SpatialMatrix<S> cross_force_of_motion_matrix(const SpatialVector<S>& f) {
   return X;
 }
 
-// Rotation by angle [rad] about a unit axis (Rodrigues).
-template <class S>
-Eigen::Matrix3<S> axis_angle_rotation(const Eigen::Vector3<S>& axis, const S& angle) {
-  using std::cos;
-  using std::sin;
-  const S c = cos(angle);
-  const S s = sin(angle);
-  const S one_minus_c = S(1) - c;  // a named S: AutoDiff expression types do not mix with matrices
-  Eigen::Matrix3<S> R = one_minus_c * axis * axis.transpose();
-  R.diagonal().array() += c;
-  R += s * skew<S>(axis);
-  return R;
-}
-
 // X_AB: pose of frame B in frame A, p_A = rotation * p_B + translation.
 template <class S>
 struct RigidTransform {

@@ -55,7 +55,8 @@ void LockedMotorArm::acceleration_derivatives(ConstVector q, ConstVector v, Eige
   const ForwardDynamicsDerivatives& d = forward_dynamics_derivatives(arm_->model(), derivatives_, q, v, tau);
   qdd = d.qdd;
   dqdd_dq = d.dqdd_dq;
-  dqdd_dq.noalias() -= d.dqdd_dtau * elastic_stiffnesses(*arm_, data_.phi).asDiagonal();
+  for (int j = 0; j < dof(); ++j)
+    dqdd_dq.col(j) -= elastic_stiffness(arm_->elements[j], data_.phi(j)) * d.dqdd_dtau.col(j);
   dqdd_dv = d.dqdd_dv;
 }
 

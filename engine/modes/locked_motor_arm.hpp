@@ -2,6 +2,7 @@
 // The elastic arm with its motors locked at theta_0 (physics.md eq. 4): V(q) = V_g(q) + sum U_i(theta_0,i - q_i).
 #include <memory>
 
+#include "engine/dynamics/autodiff.hpp"
 #include "engine/dynamics/derivatives.hpp"
 #include "engine/modes/conservative_system.hpp"
 #include "engine/plant/elastic_arm.hpp"

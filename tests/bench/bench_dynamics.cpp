@@ -1,5 +1,6 @@
-// Rigid-body dynamics timings: nnm's CRBA, RNEA, ABA and AD forward-dynamics Jacobian on the David-like arm (4 DOF) and
-// the iiwa (7 DOF), beside KDL's forward dynamics route (ChainDynParam mass + Coriolis + gravity, then an LDLT solve).
+// Rigid-body dynamics timings: nnm's CRBA, RNEA, ABA and forward-dynamics Jacobian (analytical, and by AD as before) on
+// the David-like arm (4 DOF) and the iiwa (7 DOF), beside KDL's forward dynamics route (ChainDynParam mass + Coriolis +
+// gravity, then an LDLT solve).
 // Each iteration takes the next of 64 random states, so no timing rests on one lucky configuration.
 #include <benchmark/benchmark.h>
 
@@ -80,12 +81,20 @@ void register_robot(const Robot& robot) {
       benchmark::DoNotOptimize(nnm::aba(model, data, x.q, x.v, x.tau).data());
     }
   });
-  add("forward_dynamics_derivatives_ad", [&model, &states](benchmark::State& s) {
+  add("forward_dynamics_derivatives", [&model, &states](benchmark::State& s) {
     nnm::ForwardDynamicsDerivativesData work(model);
     int k = 0;
     for (auto _ : s) {
       const State& x = states[k++ % kStates];
       benchmark::DoNotOptimize(nnm::forward_dynamics_derivatives(model, work, x.q, x.v, x.tau).dqdd_dq.data());
+    }
+  });
+  add("forward_dynamics_derivatives_ad", [&model, &states](benchmark::State& s) {
+    nnm::ForwardDynamicsDerivativesAdData work(model);
+    int k = 0;
+    for (auto _ : s) {
+      const State& x = states[k++ % kStates];
+      benchmark::DoNotOptimize(nnm::forward_dynamics_derivatives_ad(model, work, x.q, x.v, x.tau).dqdd_dq.data());
     }
   });
   add("kdl_forward_dynamics_ldlt", [&robot, &model, &states](benchmark::State& s) {

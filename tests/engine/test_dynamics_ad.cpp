@@ -95,7 +95,7 @@ TEST_P(AdDynamics, ForwardDynamicsDerivativesMatchCentralDifferences) {
   }
 }
 
-// Two exact routes to the same derivatives: the RNEA identity with dh/dv = 2C (forward_dynamics_derivatives) and AD
+// Two exact routes to the same derivatives: the analytical RNEA derivatives (forward_dynamics_derivatives) and AD
 // through the ABA in 3n directions. Both are exact up to rounding amplified by cond(M) < 1e5: 1e-10.
 TEST_P(AdDynamics, ForwardDynamicsDerivativesMatchAdThroughAba) {
   const int n = model_.dof();
@@ -170,7 +170,7 @@ TEST_P(AdDynamics, MassMatrixRateIsCoriolisPlusTranspose) {
 }
 
 // C is the Christoffel-consistent factorisation (C_ij = sum_k Gamma_ijk v_k, Gamma symmetric in j, k), hence
-// dh/dv = 2C, which forward_dynamics_derivatives relies on; dh/dv exact by AD of the RNEA: 1e-12 relative.
+// dh/dv = 2C, which forward_dynamics_derivatives_ad relies on; dh/dv exact by AD of the RNEA: 1e-12 relative.
 TEST_P(AdDynamics, NonlinearEffectsVelocityJacobianIsTwiceCoriolis) {
   const int n = model_.dof();
   Data data(model_);

@@ -13,9 +13,9 @@
 
 namespace nnm::test {
 
-// The URDF of "iiwa14" (shared fixture), "david_arm" or "david_arm_hammer", or empty when it is absent.
+// The URDF of "iiwa14" (tests/fixtures), "david_arm" or "david_arm_hammer", or empty when it is absent.
 inline std::filesystem::path robot_urdf(const std::string& name) {
-  if (name == "iiwa14") return shared_fixture("urdf/iiwa14_no_collision.urdf");
+  if (name == "iiwa14") return source_dir() / "tests" / "fixtures" / "iiwa14_no_collision.urdf";
   const std::filesystem::path path = david_dir() / (name + ".urdf");
   return std::filesystem::exists(path) ? path : std::filesystem::path();
 }
