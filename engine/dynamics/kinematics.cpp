@@ -47,11 +47,37 @@ const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, Dat
   return data.X_WB;
 }
 
+namespace {
+
+// SpatialInertia::expressed_in(X_WB).matrix() written out: R I R^T by its upper triangle, entries set in place (the
+// general route was a third of the ABA's time).
+template <class S>
+void set_spatial_inertia_W(const BodyInertia& inertia, const RigidTransform<S>& X_WB, SpatialMatrix<S>& I_W) {
+  const S mass(inertia.mass_kg);
+  const Eigen::Vector3<S> p_com = X_WB.apply(inertia.p_BoBcm_B.cast<S>());
+  const Eigen::Vector3<S> mc = mass * p_com;
+  const Eigen::Matrix3<S> RI = X_WB.rotation * inertia.I_Bcm_B.cast<S>();
+  const S m_p_com_squared = mc.dot(p_com);
+  for (int r = 0; r < 3; ++r)
+    for (int c = r; c < 3; ++c) {
+      // Rotational inertia about the world origin: R I_com R^T + m (|c|^2 1 - c c^T).
+      S entry = RI.row(r).dot(X_WB.rotation.row(c)) - mc(r) * p_com(c);
+      if (r == c) entry += m_p_com_squared;
+      I_W(3 + r, 3 + c) = entry;
+      I_W(3 + c, 3 + r) = entry;
+      I_W(r, c) = I_W(c, r) = S(0);
+    }
+  I_W.template topLeftCorner<3, 3>().diagonal().setConstant(mass);
+  I_W.template bottomLeftCorner<3, 3>() = skew<S>(mc);
+  I_W.template topRightCorner<3, 3>() = -I_W.template bottomLeftCorner<3, 3>();
+}
+
+}  // namespace
+
 template <class S>
 void position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q) {
   forward_kinematics<S>(model, data, q);
-  for (int i = 0; i < model.dof(); ++i)
-    data.I_W[i] = SpatialInertia<S>::from_body(model.bodies[i].inertia).expressed_in(data.X_WB[i]).matrix();
+  for (int i = 0; i < model.dof(); ++i) set_spatial_inertia_W<S>(model.bodies[i].inertia, data.X_WB[i], data.I_W[i]);
 }
 
 template <class S>
