@@ -3,6 +3,7 @@
 // drnea/dv = 2C, and the ABA against M^-1 (tau - h) from CRBA and RNEA.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -65,9 +66,10 @@ TEST_P(AnalyticDerivatives, MatchAdDerivatives) {
   }
 }
 
-// Second-order central differences of the ABA at h = 1e-6: truncation h^2 |qdd'''| / 6 ~ 1e-12 |qdd'''| and rounding
-// cond(M) eps |qdd| / h ~ 1e-10 cond(M) |qdd|, against Jacobian norms >= 10 |qdd|: below 1e-7 relative for cond(M) < 1e3
-// at these states; a wrong term is off by O(1).
+// Second-order central differences of the ABA at h = 1e-6. Truncation h^2 |qdd'''| / 6 is ~1e-12 of the O(1)
+// derivatives at these states (1e-9 allowed); rounding: each ABA solves M qdd = tau - h to about
+// 16 eps |M^-1| (|tau| + |h| + |M| |qdd|) (the forward error of a backward-stable solve), which the difference quotient
+// divides by the step, in each of n columns, relative to the Jacobian's norm. A wrong term is off by O(1e-2) or more.
 TEST_P(AnalyticDerivatives, MatchCentralDifferences) {
   const int n = model_.dof();
   Data data(model_);
@@ -78,6 +80,10 @@ TEST_P(AnalyticDerivatives, MatchCentralDifferences) {
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = rnea(model_, data, q, v, random_vector(n, 5.0, rng_));
     const ForwardDynamicsDerivatives& d = forward_dynamics_derivatives(model_, work, q, v, tau);
+    const Eigen::MatrixXd M = crba(model_, data, q);
+    const double rhs_scale = tau.norm() + nonlinear_effects(model_, data, q, v).norm() + M.norm() * d.qdd.norm();
+    const double rounding = 16 * std::sqrt(n) * kEps * d.dqdd_dtau.norm() * rhs_scale / h;
+    const auto tolerance = [rounding](const Eigen::MatrixXd& J) { return 1e-9 + rounding / J.norm(); };
     Eigen::MatrixXd fd[3] = {Eigen::MatrixXd(n, n), Eigen::MatrixXd(n, n), Eigen::MatrixXd(n, n)};
     for (int input = 0; input < 3; ++input)
       for (int j = 0; j < n; ++j) {
@@ -85,11 +91,13 @@ TEST_P(AnalyticDerivatives, MatchCentralDifferences) {
         plus[input](j) += h;
         minus[input](j) -= h;
         const Eigen::VectorXd qdd_plus = aba(model_, data, plus[0], plus[1], plus[2]);
-        fd[input].col(j) = (qdd_plus - aba(model_, data, minus[0], minus[1], minus[2])) / (2 * h);
+        // The step actually taken: x + h rounds by eps |x|, 4e-9 of h at |tau| = 20.
+        const double step = plus[input](j) - minus[input](j);
+        fd[input].col(j) = (qdd_plus - aba(model_, data, minus[0], minus[1], minus[2])) / step;
       }
-    EXPECT_LT(relative_error(d.dqdd_dq, fd[0]), 1e-7) << "q = " << q.transpose();
-    EXPECT_LT(relative_error(d.dqdd_dv, fd[1]), 1e-7) << "q = " << q.transpose();
-    EXPECT_LT(relative_error(d.dqdd_dtau, fd[2]), 1e-7) << "q = " << q.transpose();
+    EXPECT_LT(relative_error(d.dqdd_dq, fd[0]), tolerance(fd[0])) << "q = " << q.transpose();
+    EXPECT_LT(relative_error(d.dqdd_dv, fd[1]), tolerance(fd[1])) << "q = " << q.transpose();
+    EXPECT_LT(relative_error(d.dqdd_dtau, fd[2]), tolerance(fd[2])) << "q = " << q.transpose();
   }
 }
 
@@ -110,8 +118,8 @@ TEST_P(AnalyticDerivatives, VelocityJacobianIsTwiceCoriolisAndMassMatrixIsCrba) 
 }
 
 // ABA (through the shared position stage) against the independent route M^-1 (tau - h) from CRBA and RNEA by LDLT.
-// Both are backward stable: the difference is bounded by n cond(M) eps times a small constant (16); cond(M) < 1e3 on
-// the David-like arm and the iiwa makes that below 1e-12.
+// Both are backward stable: the difference is bounded by n cond(M) eps times a small constant (16), below 2e-13 on
+// the David-like arm (cond(M) ~1e2) and up to 7e-11 on the iiwa (cond(M) up to ~6e3) at these states.
 TEST_P(AnalyticDerivatives, AbaMatchesCrbaAndRnea) {
   const int n = model_.dof();
   Data data(model_);
