@@ -31,13 +31,9 @@ double condition_number(const Eigen::MatrixXd& M) {
 class AnalyticDerivatives : public testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    if (GetParam() == "tree") {
-      model_ = load_urdf_string(test::kTreeUrdf, std::filesystem::temp_directory_path());
-      return;
-    }
-    const std::filesystem::path urdf = test::robot_urdf(GetParam());
-    if (urdf.empty()) GTEST_SKIP() << "URDF for " << GetParam() << " not present (meshes/david_arm)";
-    model_ = load_urdf_file(urdf);
+    std::optional<Model> model = test::load_case_model(GetParam());
+    if (!model) GTEST_SKIP() << "URDF for " << GetParam() << " not present";
+    model_ = std::move(*model);
   }
 
   Model model_;

@@ -44,13 +44,9 @@ AdVector along(const Eigen::VectorXd& x, const Eigen::VectorXd& dx) {
 class AdDynamics : public testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    if (GetParam() == "tree") {
-      model_ = load_urdf_string(test::kTreeUrdf, std::filesystem::temp_directory_path());
-      return;
-    }
-    const std::filesystem::path urdf = test::robot_urdf(GetParam());
-    if (urdf.empty()) GTEST_SKIP() << "URDF for " << GetParam() << " not present (shared fixture or meshes/david_arm)";
-    model_ = load_urdf_file(urdf);
+    std::optional<Model> model = test::load_case_model(GetParam());
+    if (!model) GTEST_SKIP() << "URDF for " << GetParam() << " not present";
+    model_ = std::move(*model);
   }
 
   Model model_;

@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "engine/model/model.hpp"
+#include "engine/model/urdf_loader.hpp"
 #include "support/fixtures.hpp"
 
 namespace nnm::test {
@@ -45,6 +47,14 @@ inline constexpr const char* kTreeUrdf = R"(<?xml version="1.0"?>
   <link name="l2b_tool"><inertial><origin xyz="0.02 0 0" rpy="0 0.4 0"/><mass value="0.3"/>
     <inertia ixx="0.001" ixy="0.0001" ixz="0" iyy="0.002" iyz="0" izz="0.0015"/></inertial></link>
 </robot>)";
+
+// The parameterised dynamics tests' model: "tree" (above), or a robot_urdf name; nullopt when its URDF is absent.
+inline std::optional<Model> load_case_model(const std::string& name) {
+  if (name == "tree") return load_urdf_string(kTreeUrdf, std::filesystem::temp_directory_path());
+  const std::filesystem::path urdf = robot_urdf(name);
+  if (urdf.empty()) return std::nullopt;
+  return load_urdf_file(urdf);
+}
 
 // ||value - reference||_F / ||reference||_F.
 inline double relative_error(const Eigen::MatrixXd& value, const Eigen::MatrixXd& reference) {
