@@ -14,7 +14,10 @@ const COLUMNS = [
   ['mechanical_power', 'mech. power W [W]'],
   ['energy_error', 'energy error [J]'],
 ];
-const NAMES = { energy_pumping: 'Energy Pumping', esp_tracking: 'ESP tracking', non_modal: 'non-modal baseline' };
+const NAMES = {
+  energy_pumping: 'Energy Pumping', esp_tracking: 'ESP tracking', non_modal: 'non-modal baseline',
+  esp_damping_regulation: 'ESP with energy-regulating damping',
+};
 
 // A cell's value as one number (variances summed over x and y, errors by magnitude); null where undefined.
 const scalar = (v) => {

@@ -28,6 +28,7 @@ function emptyFrames() {
 const METRIC_UNITS = {
   settle_time: 's', energy_error_ss: 'J', energy_error_mean: 'J', energy_error_band: 'J', distance_to_mode: 'rad',
   palm_var_xy: 'm²', palm_samples: 'samples', mechanical_power: 'W', energy_balance_error: 'J', final_energy: 'J',
+  saturated_time: 's per joint', saturation_count: 'saturations per joint',
 };
 
 // A number to 3 significant figures, null (not defined for this run) as a dash.
