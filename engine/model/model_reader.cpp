@@ -218,10 +218,19 @@ class ModelReader {
     for (const auto& [key, target] : {std::pair{"motor", &robot_.motor_friction_Nms_rad}, {"link", &robot_.link_friction_Nms_rad}}) {
       const std::string path = std::string("friction.") + key;
       if (friction.contains(key))
-        attempt([&] { *target = per_joint_numbers(friction[key], path, joints_, Bound::non_negative); });
+        // Init-captures: clang 14 (the fuzz build) cannot capture structured bindings.
+        attempt([&, key = key, target = target] { *target = per_joint_numbers(friction[key], path, joints_, Bound::non_negative); });
       else
         robot_.simulation_defaults.push_back({path, "not given: simulations use 0 N m s/rad"});
     }
+  }
+
+  void read_gain(const json& pd, const char* key, Eigen::VectorXd& target, const std::string& default_note) {
+    const std::string path = std::string("motor_pd.") + key;
+    if (pd.contains(key))
+      attempt([&] { target = per_joint_numbers(pd[key], path, joints_, Bound::positive); });
+    else
+      robot_.simulation_defaults.push_back({path, "not given: simulations use " + default_note});
   }
 
   void read_motor_pd() {
@@ -231,14 +240,8 @@ class ModelReader {
     const json empty = json::object();
     const json& pd = file_.contains("motor_pd") ? file_["motor_pd"] : empty;
     if (!attempt([&] { jf::require_keys_within(pd, "motor_pd", {"kp", "kd"}); })) return;
-    for (const auto& [key, target, note] :
-         {std::tuple{"kp", &robot_.motor_kp_Nm_rad, fallback.kp_note}, {"kd", &robot_.motor_kd_Nms_rad, fallback.kd_note}}) {
-      const std::string path = std::string("motor_pd.") + key;
-      if (pd.contains(key))
-        attempt([&] { *target = per_joint_numbers(pd[key], path, joints_, Bound::positive); });
-      else
-        robot_.simulation_defaults.push_back({path, "not given: simulations use " + note});
-    }
+    read_gain(pd, "kp", robot_.motor_kp_Nm_rad, fallback.kp_note);
+    read_gain(pd, "kd", robot_.motor_kd_Nms_rad, fallback.kd_note);
     if (pd.contains("kp")) append_soft_pd_warning(robot_);
   }
 
