@@ -84,7 +84,15 @@ std::string number(double value) {
 }
 
 // One line a researcher recognises a job by: stiffness, equilibrium, and what the kind varies.
+std::string design_summary(const json& request) {
+  const json& target = request.at("target");
+  std::string out = "design, " + request.at("samples").dump() + " samples, target " + number(target.at("energy_J")) + " J";
+  if (target.at("frequency_hz").is_number()) out += ", " + number(target["frequency_hz"]) + " Hz";
+  return out;
+}
+
 std::string setup_summary(const std::string& kind, const json& request) {
+  if (kind == "design") return design_summary(request);  // its sigma and equilibrium are ranges, not one setup
   std::string out = "sigma " + degrees(request.at("sigma_rad"));
   // a modes request holds the equilibrium as given (links or motors); the others always hold q_eq
   for (const auto& [key, name] : {std::pair{"q_eq_rad", ", q_eq "}, std::pair{"theta_rad", ", theta "}}) {
@@ -97,6 +105,7 @@ std::string setup_summary(const std::string& kind, const json& request) {
   if (kind == "comparison")
     return out + ", G" + request.at("generator").dump() + " at " + number(request.at("energy")) + " J, " +
            request.at("friction").get<std::string>() + " friction, " + number(request.at("duration")) + " s";
+  if (kind != "simulation") return out + " (" + kind + ")";
   const json& controller = request.at("controller");
   const json target = controller.value("target", json());
   out += ", " + controller.at("type").get<std::string>();

@@ -11,6 +11,7 @@
 
 #include "engine/dynamics/dynamics.hpp"
 #include "engine/model/urdf_loader.hpp"
+#include "support/dynamics_case_test.hpp"
 #include "support/dynamics_cases.hpp"
 
 namespace nnm {
@@ -28,16 +29,9 @@ double condition_number(const Eigen::MatrixXd& M) {
   return eigenvalues.maxCoeff() / eigenvalues.minCoeff();
 }
 
-class AnalyticDerivatives : public testing::TestWithParam<std::string> {
+class AnalyticDerivatives : public test::DynamicsCaseTest {
  protected:
-  void SetUp() override {
-    std::optional<Model> model = test::load_case_model(GetParam());
-    if (!model) GTEST_SKIP() << "URDF for " << GetParam() << " not present";
-    model_ = std::move(*model);
-  }
-
-  Model model_;
-  std::mt19937 rng_{7};
+  AnalyticDerivatives() : DynamicsCaseTest(7) {}
 };
 
 // Analytical and AD derivatives are exact; they differ by rounding in drnea (sums of O(1) terms, ~1e-15 relative),

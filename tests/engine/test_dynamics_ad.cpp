@@ -10,6 +10,7 @@
 
 #include "engine/dynamics/dynamics.hpp"
 #include "engine/model/urdf_loader.hpp"
+#include "support/dynamics_case_test.hpp"
 #include "support/dynamics_cases.hpp"
 
 namespace nnm {
@@ -41,16 +42,9 @@ AdVector along(const Eigen::VectorXd& x, const Eigen::VectorXd& dx) {
   return out;
 }
 
-class AdDynamics : public testing::TestWithParam<std::string> {
+class AdDynamics : public test::DynamicsCaseTest {
  protected:
-  void SetUp() override {
-    std::optional<Model> model = test::load_case_model(GetParam());
-    if (!model) GTEST_SKIP() << "URDF for " << GetParam() << " not present";
-    model_ = std::move(*model);
-  }
-
-  Model model_;
-  std::mt19937 rng_{42};
+  AdDynamics() : DynamicsCaseTest(42) {}
 };
 
 // Fourth-order central differences of the ABA, step h = 1e-3 (rad, rad/s, N m), at realistic states (tau = rnea at

@@ -25,6 +25,9 @@ TEST(DesignJob, RunsAsAJobWithCsvAndCacheHit) {
   const nlohmann::json status = wait_for_job(http, job);
   ASSERT_EQ(status["state"], "done") << status.dump();
   EXPECT_EQ(status["kind"], "design");
+  const nlohmann::json listed = http.get("/api/jobs?job=" + std::to_string(job)).json()["jobs"];
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(listed[0]["setup"], "design, 2 samples, target 0.02 J, 6 Hz");
   const nlohmann::json result = http.get("/api/results/" + std::to_string(job)).json();
   ASSERT_TRUE(result["found"].get<bool>()) << result["message"];
   ASSERT_FALSE(result["candidates"].empty());
