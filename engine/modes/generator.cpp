@@ -31,10 +31,23 @@ struct EventValues {
   double energy = -kInf;      // (E - E_max) / E_max
   double joint = -kInf;       // worst joint-limit excess [rad]
   double deflection = -kInf;  // worst deflection-bound excess [rad]
+  double closure = -1.0;      // -(d . d_0) / |d_0|^2 of the stroke d = q+ - q- against the last point's d_0
   int joint_index = -1, deflection_index = -1;
 };
 
-enum class Event { energy, joint, deflection };
+enum class Event { energy, joint, deflection, closure };
+
+// The closure value of p against the last point (-1 at the last point itself, 0 where q+ meets q-, > 0 past it; its
+// strokes d_0 and d point opposite ways there). Only a stroke that passes through zero counts, not one that turns
+// round: its chord from d_0 to d comes within a quarter of the larger stroke of zero.
+double closure_value(const GeneratorPoint& last, const GeneratorPoint& p) {
+  const Eigen::VectorXd d0 = last.q_plus_rad - last.q_minus_rad, d = p.q_plus_rad - p.q_minus_rad;
+  const double g = -d.dot(d0) / d0.squaredNorm();
+  if (!(g > 0.0)) return g;
+  const Eigen::VectorXd chord = d - d0;
+  const double nearest = -d0.dot(chord) / chord.squaredNorm();  // in (0, 1) when d . d0 < 0
+  return (d0 + nearest * chord).norm() < 0.25 * std::max(d0.norm(), d.norm()) ? g : -1.0;
+}
 
 // A converged orbit as a generator point, with its event values.
 struct Candidate {
@@ -92,7 +105,13 @@ class GeneratorTracer {
   // Lands on the first event crossed between the current point (step 0) and step h: the final candidate, or nullopt.
   std::optional<Candidate> land_on_event(Event event, double h, Candidate beyond);
   static double value_of(Event event, const EventValues& v) {
-    return event == Event::energy ? v.energy : event == Event::joint ? v.joint : v.deflection;
+    switch (event) {
+      case Event::energy: return v.energy;
+      case Event::joint: return v.joint;
+      case Event::deflection: return v.deflection;
+      case Event::closure: return v.closure;
+    }
+    return kInf;
   }
   void stop_for(Event event, const GeneratorPoint& p, const EventValues& v);
 
@@ -211,6 +230,7 @@ Candidate GeneratorTracer::make_candidate(const Corrected& c) {
   p.floquet = brake_orbit_floquet_multipliers(shot.flow_jacobian);
   p.stable = floquet_stable(p.floquet);
   ev.energy = (p.energy_J - setup_.max_energy_J) / setup_.max_energy_J;
+  if (!result_.points.empty()) ev.closure = closure_value(result_.points.back(), p);
 
   // Along the orbit (all samples): energy drift, deflections, limits.
   const OrbitBounds& b = setup_.bounds;
@@ -272,25 +292,39 @@ void GeneratorTracer::accept(GeneratorPoint point) {
 void GeneratorTracer::stop_for(Event event, const GeneratorPoint& p, const EventValues& v) {
   std::ostringstream detail;
   detail.precision(4);
-  if (event == Event::energy) {
-    result_.stop_reason = StopReason::energy_limit;
-    detail << "energy limit " << setup_.max_energy_J << " J reached";
-  } else if (event == Event::joint) {
-    result_.stop_reason = StopReason::joint_limit;
-    detail << "joint " << joint_name(v.joint_index) << " crosses its limit at E = " << p.energy_J << " J";
-  } else {
-    result_.stop_reason = StopReason::deflection_bound;
-    const int i = v.deflection_index;
-    detail << "deflection of joint " << joint_name(i) << " crosses its bound "
-           << std::max(-setup_.bounds.phi_lower_rad(i), setup_.bounds.phi_upper_rad(i)) * kDegPerRad
-           << " deg at E = " << p.energy_J << " J";
+  switch (event) {
+    case Event::energy:
+      result_.stop_reason = StopReason::energy_limit;
+      detail << "energy limit " << setup_.max_energy_J << " J reached";
+      break;
+    case Event::joint:
+      result_.stop_reason = StopReason::joint_limit;
+      detail << "joint " << joint_name(v.joint_index) << " crosses its limit at E = " << p.energy_J << " J";
+      break;
+    case Event::deflection: {
+      result_.stop_reason = StopReason::deflection_bound;
+      const int i = v.deflection_index;
+      detail << "deflection of joint " << joint_name(i) << " crosses its bound "
+             << std::max(-setup_.bounds.phi_lower_rad(i), setup_.bounds.phi_upper_rad(i)) * kDegPerRad
+             << " deg at E = " << p.energy_J << " J";
+      break;
+    }
+    case Event::closure: {
+      result_.stop_reason = StopReason::closed_curve;
+      double highest_J = p.energy_J;
+      for (const GeneratorPoint& q : result_.points) highest_J = std::max(highest_J, q.energy_J);
+      detail << "q+ meets q- at E = " << p.energy_J << " J (an orbit back at rest where it started, a brake orbit of "
+             << "half the period traced twice): the generator is a closed curve whose orbits go up to " << highest_J
+             << " J; beyond, the continuation retraces them with q+ and q- swapped";
+      break;
+    }
   }
   result_.stop_detail = detail.str();
 }
 
 std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, Candidate beyond) {
   // Regula falsi (Illinois) on g(step) between the current point (g < 0) and the crossing step (g > 0). The energy
-  // limit keeps the last point at or below it, limits and bounds keep the first point beyond them.
+  // limit keeps the last point at or below it, limits, bounds and the closure keep the first point beyond them.
   double lo = 0.0, g_lo = value_of(event, branch_.events), hi = h, g_hi = value_of(event, beyond.events);
   const double tolerance = event == Event::energy ? 1e-3 : 1e-4;
   std::optional<Candidate> inside;
@@ -393,7 +427,7 @@ bool GeneratorTracer::jumped(const Corrected& c, const Eigen::VectorXd& predicte
 std::optional<Event> GeneratorTracer::first_event_crossed(const EventValues& reached) const {
   std::optional<Event> crossed;
   double first_fraction = kInf;
-  for (Event e : {Event::energy, Event::joint, Event::deflection}) {
+  for (Event e : {Event::energy, Event::joint, Event::deflection, Event::closure}) {
     const double g1 = value_of(e, reached), g0 = value_of(e, branch_.events);
     if (g1 > 0.0) {
       const double fraction = std::isfinite(g0) ? g0 / (g0 - g1) : 0.0;
@@ -461,6 +495,7 @@ double GeneratorTracer::step(double h) {
   const double next = next_step(h, *c, predicted);
   curvature_ = (t_new - branch_.tangent) / (c->zeta - branch_.zeta).norm();
   branch_ = {c->zeta, t_new, c->jacobian, determinant_test, floquet_test, candidate.events};
+  branch_.events.closure = -1.0;  // the next strokes are measured against this point's
   return next;
 }
 

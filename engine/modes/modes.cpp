@@ -25,6 +25,7 @@ const char* stop_reason_name(StopReason reason) {
     case StopReason::point_budget: return "point_budget";
     case StopReason::min_step: return "min_step";
     case StopReason::branch_point: return "branch_point";
+    case StopReason::closed_curve: return "closed_curve";
     case StopReason::cancelled: return "cancelled";
   }
   return "unknown";

@@ -95,9 +95,12 @@ struct GeneratorPoint {
   double fourier_fit_error_rad = 0.0;    // max |q_fourier(t) - q(t)| at samples not used by the fit
 };
 
-enum class StopReason { energy_limit, joint_limit, deflection_bound, point_budget, min_step, branch_point, cancelled };
+// closed_curve: q+ meets q- (the generator is a closed curve, both halves traced; beyond it the continuation would
+// retrace its orbits with q+ and q- swapped).
+enum class StopReason { energy_limit, joint_limit, deflection_bound, point_budget, min_step, branch_point, closed_curve, cancelled };
 
-// "energy_limit", "joint_limit", "deflection_bound", "point_budget", "min_step", "branch_point", "cancelled".
+// "energy_limit", "joint_limit", "deflection_bound", "point_budget", "min_step", "branch_point", "closed_curve",
+// "cancelled".
 const char* stop_reason_name(StopReason reason);
 
 // The generator of one mode: its points by increasing arclength from the equilibrium.
