@@ -3,7 +3,11 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <cstdint>
+#include <functional>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "engine/common/errors.hpp"
 #include "engine/design/design.hpp"
@@ -27,9 +31,9 @@ const CommandSpec kDesign{
      {"spec", "FILE", "design spec JSON (README, \"Mode design\")", true},
      {"out", "FILE", "result JSON", true}}};
 
-std::string read_file(const std::string& path) {
+std::string read_file(const std::string& path, const std::string& field) {
   std::ifstream file(path);
-  if (!file) throw InputError("--spec", "cannot read '" + path + "'");
+  if (!file) throw InputError(field, "cannot read '" + path + "'");
   std::ostringstream text;
   text << file.rdbuf();
   return text.str();
@@ -44,42 +48,41 @@ void print_progress(const DesignProgress& p) {
   std::cerr << line.str() << std::flush;
 }
 
-}  // namespace
+struct DesignInputs {
+  Robot robot;
+  DesignSpec spec;
+  std::uint64_t fingerprint = 0;  // of the spec and the model's files: the same on every rank of one design
+};
 
-int run_design_command(const std::vector<std::string>& args) {
-  std::string help;
-  const std::optional<Options> options = parse_options(kDesign, args, help);
-  if (!options) {
-    std::cout << help;
-    return 0;
-  }
-  // Before anything else: MPI_Init under a launcher, so that every rank reads the same inputs the same way.
-  const std::unique_ptr<cluster::MpiDesign> mpi = cluster::MpiDesign::join_if_launched();
-  const Robot robot = load_robot(options->value("model"));
-  const std::string spec_path = options->value("spec");
-  const nlohmann::json body = json_fields::parse_document(read_file(spec_path), "--spec", "'" + spec_path + "'");
+DesignInputs read_inputs(const Options& options) {
+  Robot robot = load_robot(options.value("model"));
+  const std::string spec_path = options.value("spec");
+  const nlohmann::json body = json_fields::parse_document(read_file(spec_path, "--spec"), "--spec", "'" + spec_path + "'");
   DesignSpec spec;
   try {
     spec = api::design_spec_from_json(body, robot);
   } catch (const InputError& e) {
     throw InputError(spec_path + ": " + e.field(), e.reason());
   }
-  const bool root = !mpi || mpi->is_root();
-  std::ofstream out;
-  if (root) out.open(options->value("out"));
-  // Every rank learns whether rank 0 can write the result before any of them waits for the others.
-  const bool ready = !mpi || mpi->all_ok(!root || out.is_open());
-  if (root && !out) throw InputError("--out", "cannot write '" + options->value("out") + "'");
-  if (!ready) return 2;  // rank 0 says why
-  if (!root) {
-    mpi->serve(robot, spec);
-    return 0;
-  }
+  const std::string files =
+      body.dump() + read_file(robot.model_path.string(), "--model") + read_file(robot.urdf_path.string(), "--model");
+  return {std::move(robot), std::move(spec), std::hash<std::string>{}(files)};
+}
+
+std::ofstream open_out(const Options& options) {
+  std::ofstream out(options.value("out"));
+  if (!out) throw InputError("--out", "cannot write '" + options.value("out") + "'");
+  return out;
+}
+
+// Runs the design (on the executor, when given), writes the result and prints the best candidates; 1 when there is
+// no candidate.
+int design_and_write(const DesignInputs& inputs, const DesignExecutor& executor, std::ofstream& out) {
   DesignCallbacks callbacks;
   callbacks.on_progress = print_progress;
-  if (mpi && mpi->processes() > 1) callbacks.executor = mpi->executor(robot, spec);
-  const DesignResult result = run_design(robot, spec, callbacks);
-  const nlohmann::json json = api::design_result_to_json(result, robot);
+  callbacks.executor = executor;
+  const DesignResult result = run_design(inputs.robot, inputs.spec, callbacks);
+  const nlohmann::json json = api::design_result_to_json(result, inputs.robot);
   out << json.dump() << "\n";
   std::cerr << "\r" << result.evaluations << " continuations in " << std::setprecision(3) << result.seconds << " s"
             << std::string(40, ' ') << "\n";
@@ -91,6 +94,57 @@ int run_design_command(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < std::min<std::size_t>(3, json["candidates"].size()); ++i) best.push_back(json["candidates"][i]);
   std::cout << best.dump(2) << "\n";
   return 0;
+}
+
+// Under a launcher every rank reads the inputs itself; the lowest rank that cannot says why (one line) and every rank
+// exits before any waits for another. Rank 0 then runs the design, the others serve it, and each reports its share.
+int design_under_mpi(cluster::MpiDesign& mpi, const Options& options) {
+  std::optional<DesignInputs> inputs;
+  std::ofstream out;
+  std::string failure;
+  try {
+    inputs.emplace(read_inputs(options));
+    if (mpi.is_root()) out = open_out(options);
+  } catch (const std::exception& e) {
+    failure = e.what();
+  }
+  if (!mpi.same_as_root(inputs ? inputs->fingerprint : 0) && failure.empty())
+    failure = "its spec or model files differ from rank 0's (every rank must read the same files)";
+  if (const int failed = mpi.first_failed(failure.empty()); failed >= 0) {
+    if (failed == mpi.rank())
+      std::cerr << "nnm design: error: " << (mpi.is_root() ? "" : "rank " + std::to_string(failed) + ": ") << failure << "\n";
+    return 2;
+  }
+  try {
+    if (!mpi.is_root()) {
+      mpi.serve(inputs->robot, inputs->spec);
+      mpi.report_share();
+      return 0;
+    }
+    if (mpi.processes() == 1) return design_and_write(*inputs, {}, out);
+    const int status = design_and_write(*inputs, mpi.executor(inputs->robot, inputs->spec), out);
+    mpi.report_share();
+    return status;
+  } catch (const std::exception& e) {
+    mpi.abort_all(e.what());
+  }
+}
+
+}  // namespace
+
+int run_design_command(const std::vector<std::string>& args) {
+  std::string help;
+  const std::optional<Options> options = parse_options(kDesign, args, help);
+  if (!options) {
+    std::cout << help;
+    return 0;
+  }
+  // Before anything else: MPI_Init under a launcher, so that every rank reads the same inputs the same way.
+  if (const std::unique_ptr<cluster::MpiDesign> mpi = cluster::MpiDesign::join_if_launched())
+    return design_under_mpi(*mpi, *options);
+  const DesignInputs inputs = read_inputs(*options);
+  std::ofstream out = open_out(*options);
+  return design_and_write(inputs, {}, out);
 }
 
 }  // namespace nnm::cli

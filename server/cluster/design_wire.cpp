@@ -110,12 +110,12 @@ DesignTask task_from_wire(const std::string& text) {
 std::string outcome_to_wire(const TaskOutcome& outcome) {
   json samples = json::array();
   for (const DesignSample& s : outcome.samples) samples.push_back(sample_json(s));
-  return json{{"number", outcome.number}, {"samples", samples}, {"error", outcome.error}}.dump();
+  return json{{"number", outcome.number}, {"samples", samples}}.dump();
 }
 
 TaskOutcome outcome_from_wire(const std::string& text) {
   const json j = json::parse(text);
-  TaskOutcome outcome{j.at("number").get<int>(), {}, j.at("error").get<std::string>()};
+  TaskOutcome outcome{j.at("number").get<int>(), {}};
   for (const json& s : j.at("samples")) outcome.samples.push_back(sample_from(s));
   return outcome;
 }

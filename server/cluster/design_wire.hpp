@@ -13,11 +13,10 @@ namespace nnm::cluster {
 std::string task_to_wire(const DesignTask& task);
 DesignTask task_from_wire(const std::string& text);
 
-// A task's outcome: its number and its evaluated setups, or the error its evaluation threw.
+// A task's outcome: its number and its evaluated setups.
 struct TaskOutcome {
   int number = 0;
   std::vector<DesignSample> samples;
-  std::string error;
 };
 
 std::string outcome_to_wire(const TaskOutcome& outcome);

@@ -2,12 +2,15 @@
 
 #include <mpi.h>
 
+#include <sys/resource.h>
+
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <functional>
-#include <mutex>
+#include <iostream>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -67,25 +70,30 @@ bool launched_by_mpi() {
   return false;
 }
 
-// Runs tasks on `threads` threads taking numbers from `next`; the first exception is kept.
+// What an exception says, in one line.
+std::string what_of(const std::exception_ptr& failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
+
+// Runs tasks on `threads` threads taking numbers from `next`; an exception in any of them ends every rank.
 class LocalWorkers {
  public:
-  LocalWorkers(int threads, int count, std::atomic<int>& next, std::function<void(int)> task) : task_(std::move(task)) {
+  LocalWorkers(const MpiDesign& session, int threads, int count, std::atomic<int>& next, std::function<void(int)> task)
+      : task_(std::move(task)) {
     for (int t = 0; t < threads; ++t)
-      pool_.emplace_back([this, count, &next] {
+      pool_.emplace_back([this, &session, count, &next] {
         try {
           for (int i = next++; i < count; i = next++) task_(i);
         } catch (...) {
-          std::lock_guard lock(mutex_);
-          if (!failure_) failure_ = std::current_exception();
+          session.abort_all(what_of(std::current_exception()));
         }
       });
-  }
-  // Joins the threads and rethrows their first exception.
-  void finish() {
-    for (std::thread& thread : pool_) thread.join();
-    pool_.clear();
-    if (failure_) std::rethrow_exception(failure_);
   }
   ~LocalWorkers() {
     for (std::thread& thread : pool_) thread.join();
@@ -94,8 +102,6 @@ class LocalWorkers {
  private:
   std::function<void(int)> task_;
   std::vector<std::thread> pool_;
-  std::mutex mutex_;
-  std::exception_ptr failure_;
 };
 
 }  // namespace
@@ -123,49 +129,83 @@ MpiDesign::~MpiDesign() {
   MPI_Finalize();
 }
 
-bool MpiDesign::all_ok(bool ok) const {
-  int mine = ok ? 1 : 0, all = 0;
-  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  return all == 1;
+bool MpiDesign::same_as_root(std::uint64_t fingerprint) const {
+  std::uint64_t root = fingerprint;
+  MPI_Bcast(&root, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  return root == fingerprint;
+}
+
+int MpiDesign::first_failed(bool ok) const {
+  int mine = ok ? size_ : rank_, first = size_;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  return first < size_ ? first : -1;
+}
+
+void MpiDesign::report_share() const {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  char line[160];
+  std::snprintf(line, sizeof line, "nnm design: rank %d evaluated %d tasks (%d continuations) in %.2f s CPU\n", rank_,
+                tasks_.load(), continuations_.load(), cpu_s);
+  std::cerr << line << std::flush;
+}
+
+void MpiDesign::abort_all(const std::string& what) const {
+  std::cerr << ("nnm design: error: rank " + std::to_string(rank_) + ": " + what + "\n") << std::flush;
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::abort();  // MPI_Abort does not return
+}
+
+std::vector<DesignSample> MpiDesign::evaluate(const Robot& robot, const DesignSpec& spec, const DesignTask& task,
+                                              const DesignSampleSink& on_sample) {
+  std::vector<DesignSample> samples = run_design_task(robot, spec, task, on_sample);
+  ++tasks_;
+  for (const DesignSample& s : samples) continuations_ += s.continued;
+  return samples;
 }
 
 DesignExecutor MpiDesign::executor(const Robot& robot, const DesignSpec& spec) {
   started_ = true;
   auto run = [this, &robot, &spec](const std::vector<DesignTask>& tasks, const DesignSampleSink& on_sample) {
-    const int count = static_cast<int>(tasks.size());
     std::vector<std::vector<DesignSample>> outcomes(tasks.size());
     std::atomic<int> next{0};
-    LocalWorkers local(thread_count(spec), count, next,
-                       [&](int i) { outcomes[i] = run_design_task(robot, spec, tasks[i], on_sample); });
-    int outstanding = 0;
-    std::string remote_error;
-    const auto hand_out = [&](int rank) {
-      const int i = next++;
-      if (i >= count) return idle_.push_back(rank);
-      send_text(task_to_wire(tasks[i]), rank, kTask);
-      ++outstanding;
-    };
-    for (int rank : std::exchange(idle_, {})) hand_out(rank);
-    while (outstanding > 0 || next < count) {
-      std::optional<Message> ready = poll(MPI_ANY_SOURCE, kReady);
-      if (!ready) {
-        std::this_thread::sleep_for(kPollInterval);
-        continue;
-      }
-      if (!ready->text.empty()) {
-        TaskOutcome outcome = outcome_from_wire(ready->text);
-        --outstanding;
-        if (!outcome.error.empty() && remote_error.empty()) remote_error = "rank " + std::to_string(ready->source) + ": " + outcome.error;
-        for (const DesignSample& s : outcome.samples) on_sample(s);
-        outcomes[outcome.number] = std::move(outcome.samples);
-      }
-      hand_out(ready->source);
-    }
-    local.finish();
-    if (!remote_error.empty()) throw std::runtime_error(remote_error);
+    {
+      LocalWorkers local(*this, thread_count(spec), static_cast<int>(tasks.size()), next,
+                         [&](int i) { outcomes[i] = evaluate(robot, spec, tasks[i], on_sample); });
+      hand_out(tasks, next, outcomes, on_sample);
+    }  // the local threads joined
     return outcomes;
   };
   return {run, size_};
+}
+
+void MpiDesign::hand_out(const std::vector<DesignTask>& tasks, std::atomic<int>& next,
+                         std::vector<std::vector<DesignSample>>& outcomes, const DesignSampleSink& on_sample) {
+  const int count = static_cast<int>(tasks.size());
+  int outstanding = 0;
+  const auto give = [&](int rank) {
+    const int i = next++;
+    if (i >= count) return idle_.push_back(rank);
+    send_text(task_to_wire(tasks[i]), rank, kTask);
+    ++outstanding;
+  };
+  for (int rank : std::exchange(idle_, {})) give(rank);
+  while (outstanding > 0 || next < count) {
+    std::optional<Message> ready = poll(MPI_ANY_SOURCE, kReady);
+    if (!ready) {
+      std::this_thread::sleep_for(kPollInterval);
+      continue;
+    }
+    if (!ready->text.empty()) {
+      TaskOutcome outcome = outcome_from_wire(ready->text);
+      --outstanding;
+      for (const DesignSample& s : outcome.samples) on_sample(s);
+      outcomes[outcome.number] = std::move(outcome.samples);
+    }
+    give(ready->source);
+  }
 }
 
 void MpiDesign::stop_workers() {
@@ -191,17 +231,10 @@ void MpiDesign::serve(const Robot& robot, const DesignSpec& spec) {
       const Message message = wait_for(0, MPI_ANY_TAG);
       if (message.tag == kStop) return;
       const DesignTask task = task_from_wire(message.text);
-      TaskOutcome result{task.number, {}, {}};
-      try {
-        result.samples = run_design_task(robot, spec, task, nullptr);
-      } catch (const std::exception& e) {
-        result.error = e.what();
-      }
-      outcome = outcome_to_wire(result);
+      outcome = outcome_to_wire({task.number, evaluate(robot, spec, task, nullptr)});
     }
   };
-  LocalWorkers workers(threads, threads, unused, evaluate_until_stopped);
-  workers.finish();
+  LocalWorkers workers(*this, threads, threads, unused, evaluate_until_stopped);
 }
 
 }  // namespace nnm::cluster

@@ -1,12 +1,16 @@
 // `nnm design` under `mpirun -n 2` (server/cluster): the candidates and every sample equal the one-process run's for
-// the same seed, and the result says it ran on two processes. Skipped when mpirun is absent, and in sanitizer builds
-// (Open MPI's own allocations at exit are not ours to suppress).
+// the same seed, the result says it ran on two processes and rank 1 did evaluate tasks; a rank that cannot read its
+// inputs ends both ranks, non-zero, with one error line. Skipped when mpirun is absent (a failing mpirun run fails),
+// and in sanitizer builds (Open MPI's own allocations at exit are not ours to suppress).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace nnm::test {
@@ -32,27 +36,84 @@ nlohmann::json read_json(const fs::path& path) {
   return nlohmann::json::parse(in);
 }
 
-TEST(DesignMpi, TwoProcessesGiveTheOneProcessCandidates) {
-  if (kSanitized) GTEST_SKIP() << "the MPI run is checked in the plain build only";
-  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found (apt install openmpi-bin)";
-  const fs::path dir = fs::temp_directory_path() / ("nnm_design_mpi_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / "spec.json") << small_spec().dump();
-  const std::string design = std::string(NNM_BINARY) + " design --model " + NNM_SOURCE_DIR +
-                             "/meshes/david_arm/david_arm.json --spec " + (dir / "spec.json").string() + " --out ";
-  const std::string quiet = " > /dev/null 2> " + (dir / "err.txt").string();
-  ASSERT_EQ(std::system((design + (dir / "one.json").string() + quiet).c_str()), 0);
-  const std::string mpirun = "mpirun --oversubscribe --allow-run-as-root -n 2 ";
-  ASSERT_EQ(std::system((mpirun + design + (dir / "two.json").string() + quiet).c_str()), 0)
-      << std::ifstream(dir / "err.txt").rdbuf();
-  const nlohmann::json one = read_json(dir / "one.json"), two = read_json(dir / "two.json");
+std::string read_text(const fs::path& path) {
+  std::ostringstream text;
+  text << std::ifstream(path).rdbuf();
+  return text.str();
+}
+
+// The exit status of a shell command (124: the timeout that keeps a hanging run from hanging the test).
+int exit_status(const std::string& command) {
+  const int status = std::system(("timeout 240 " + command).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class DesignMpi : public testing::Test {
+ protected:
+  void SetUp() override {
+    if (kSanitized) GTEST_SKIP() << "the MPI run is checked in the plain build only";
+    if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not found (apt install openmpi-bin)";
+    dir_ = fs::temp_directory_path() / ("nnm_design_mpi_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "spec.json") << small_spec().dump();
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  // `nnm design` of spec.json up to its --out argument.
+  std::string design(const std::string& spec = "spec.json") const {
+    return std::string(NNM_BINARY) + " design --model " + NNM_SOURCE_DIR + "/meshes/david_arm/david_arm.json --spec " +
+           (dir_ / spec).string() + " --out ";
+  }
+  std::string quiet() const { return " > /dev/null 2> " + (dir_ / "err.txt").string(); }
+  static constexpr const char* kMpirun = "mpirun --oversubscribe --allow-run-as-root ";
+  fs::path dir_;
+};
+
+TEST_F(DesignMpi, TwoProcessesGiveTheOneProcessCandidates) {
+  ASSERT_EQ(exit_status(design() + (dir_ / "one.json").string() + quiet()), 0) << read_text(dir_ / "err.txt");
+  ASSERT_EQ(exit_status(kMpirun + std::string("-n 2 ") + design() + (dir_ / "two.json").string() + quiet()), 0)
+      << read_text(dir_ / "err.txt");
+  // Rank 1 took part: its share line counts the tasks it evaluated.
+  const std::string err = read_text(dir_ / "err.txt");
+  std::smatch share;
+  ASSERT_TRUE(std::regex_search(err, share, std::regex("rank 1 evaluated ([0-9]+) tasks"))) << err;
+  EXPECT_GT(std::stoi(share[1]), 0) << err;
+  const nlohmann::json one = read_json(dir_ / "one.json"), two = read_json(dir_ / "two.json");
   ASSERT_TRUE(one["found"].get<bool>()) << one["message"];
   EXPECT_EQ(one["timing"]["processes"], 1);
   EXPECT_EQ(two["timing"]["processes"], 2);
   EXPECT_EQ(two["candidates"], one["candidates"]);  // bitwise: the same computations, exact numbers on the wire
   EXPECT_EQ(two["samples"], one["samples"]);
   EXPECT_EQ(two["timing"]["evaluations"], one["timing"]["evaluations"]);
-  fs::remove_all(dir);
+}
+
+// Rank 1 given a spec path it cannot read (Open MPI's MPMD form: one command per rank): both ranks end, the run exits
+// non-zero, and one line says which rank failed and why.
+TEST_F(DesignMpi, ARankThatCannotReadItsInputsEndsEveryRank) {
+  const std::string command = kMpirun + std::string("-n 1 ") + design() + (dir_ / "out.json").string() + " : -n 1 " +
+                              design("missing.json") + (dir_ / "out.json").string() + quiet();
+  const int status = exit_status(command);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(status, 124) << "a rank hangs";
+  const std::string err = read_text(dir_ / "err.txt");
+  const std::regex error_line("nnm design: error: [^\n]*\n");
+  EXPECT_EQ(std::distance(std::sregex_iterator(err.begin(), err.end(), error_line), std::sregex_iterator()), 1) << err;
+  EXPECT_NE(err.find("nnm design: error: rank 1: --spec: cannot read"), std::string::npos) << err;
+}
+
+// Rank 1 given another (valid) spec would evaluate rank 0's setups against its own target: refused before the design.
+TEST_F(DesignMpi, ARankWithOtherInputsIsRefused) {
+  nlohmann::json other = small_spec();
+  other["target"]["energy"] = 0.03;
+  std::ofstream(dir_ / "other.json") << other.dump();
+  const std::string command = kMpirun + std::string("-n 1 ") + design() + (dir_ / "out.json").string() + " : -n 1 " +
+                              design("other.json") + (dir_ / "out.json").string() + quiet();
+  const int status = exit_status(command);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(status, 124) << "a rank hangs";
+  const std::string err = read_text(dir_ / "err.txt");
+  EXPECT_NE(err.find("nnm design: error: rank 1: its spec or model files differ from rank 0's"), std::string::npos) << err;
 }
 
 }  // namespace
