@@ -258,7 +258,7 @@ void continue_best(const DesignSpec& spec, std::vector<DesignSample>& samples, c
   sort_by(screened, [](const DesignSample& s) { return s.screen->score; });
   screened.resize(std::min<std::size_t>(screened.size(), continued_count(spec)));
   std::vector<DesignTask> tasks;
-  for (const DesignSample* s : screened) tasks.push_back({DesignTask::Kind::continuation, 0, *s, 0});
+  for (const DesignSample* s : screened) tasks.push_back({DesignTask::Kind::continuation, 0, *s, 0, 0, {}});
   const std::vector<std::vector<DesignSample>> outcomes = stages.run(tasks);
   for (const std::vector<DesignSample>& outcome : outcomes)
     if (!outcome.empty()) samples[outcome[0].index] = outcome[0];
@@ -280,7 +280,22 @@ std::vector<int> polish_best(const DesignSpec& spec, std::vector<DesignSample>& 
   const int first_index = static_cast<int>(samples.size());
   std::vector<DesignTask> tasks;
   for (std::size_t r = 0; r < best.size(); ++r)
-    tasks.push_back({DesignTask::Kind::polish, 0, *best[r], first_index + static_cast<int>(r) * spec.polish_evaluations});
+    tasks.push_back(
+        {DesignTask::Kind::polish, 0, *best[r], first_index + static_cast<int>(r) * spec.polish_evaluations, 0, {}});
+  // Each run's first evaluations do not depend on its scores: all of them at once first, as probe tasks.
+  const DesignVariables variables(spec.space);
+  std::vector<DesignTask> probes;
+  for (const DesignTask& run : tasks) {
+    const int count = static_cast<int>(polish_probe_points(spec, variables, run.sample).size());
+    for (int k = 0; k < count; ++k)
+      probes.push_back({DesignTask::Kind::probe, 0, run.sample, run.first_index, k, {}});
+  }
+  const std::vector<std::vector<DesignSample>> probed = stages.run(probes);
+  for (std::size_t p = 0; p < probes.size(); ++p) {
+    DesignTask& run = tasks[static_cast<std::size_t>(probes[p].first_index - first_index) / spec.polish_evaluations];
+    // A probe cancelled before it ran ends the run's list: the run evaluates from there itself.
+    if (!probed[p].empty() && static_cast<int>(run.probes.size()) == probes[p].evaluation) run.probes.push_back(probed[p][0]);
+  }
   std::vector<std::vector<DesignSample>> runs = stages.run(tasks);
   std::vector<int> superseded;
   for (std::size_t r = 0; r < runs.size(); ++r) {
@@ -312,8 +327,13 @@ std::vector<DesignSample> run_design_task(const Robot& robot, const DesignSpec& 
   switch (task.kind) {
     case DesignTask::Kind::screen: out.push_back(screened(robot, spec.target, task.sample)); break;
     case DesignTask::Kind::continuation: out.push_back(continued(robot, spec.target, task.sample, cancel)); break;
+    case DesignTask::Kind::probe:
+      out.push_back(polish_probe(robot, spec, DesignVariables(spec.space), task.sample, task.first_index,
+                                 task.evaluation, cancel));
+      break;
     case DesignTask::Kind::polish:
-      return polish(robot, spec, DesignVariables(spec.space), task.sample, task.first_index, on_sample, cancel);
+      return polish(robot, spec, DesignVariables(spec.space), task.sample, task.first_index, task.probes, on_sample,
+                    cancel);
   }
   if (on_sample) on_sample(out.front());
   return out;

@@ -127,14 +127,18 @@ struct DesignProgress {
   const DesignSample* sample = nullptr;  // the one just evaluated
 };
 
-// One unit of a design's work: screening a setup, continuing it on its screened generator, or a polish run from it.
-// Evaluated by run_design_task wherever the design's executor puts it (this process's threads, or other processes).
+// One unit of a design's work: screening a setup, continuing it on its screened generator, one of the evaluations a
+// polish run makes whatever the scores (a probe, made ahead so that a run's first evaluations run at once), or a
+// polish run from a start. Evaluated by run_design_task wherever the design's executor puts it (this process's
+// threads, or other processes).
 struct DesignTask {
-  enum class Kind { screen, continuation, polish };
+  enum class Kind { screen, continuation, probe, polish };
   Kind kind = Kind::screen;
   int number = 0;         // the task's place in its stage's list
-  DesignSample sample;    // screen: index, grid_index and setup; continuation: the screened sample; polish: its start
-  int first_index = 0;    // polish: the index of its first evaluation
+  DesignSample sample;    // screen: index, grid_index and setup; continuation: the screened sample; probe, polish: the start
+  int first_index = 0;    // probe, polish: the index of the run's first evaluation
+  int evaluation = 0;     // probe: which of the run's evaluations
+  std::vector<DesignSample> probes;  // polish: its first evaluations, made by probe tasks
 };
 
 using DesignSampleSink = std::function<void(const DesignSample&)>;

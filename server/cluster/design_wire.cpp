@@ -81,6 +81,7 @@ const char* kind_name(DesignTask::Kind kind) {
   switch (kind) {
     case DesignTask::Kind::screen: return "screen";
     case DesignTask::Kind::continuation: return "continuation";
+    case DesignTask::Kind::probe: return "probe";
     case DesignTask::Kind::polish: return "polish";
   }
   return "";
@@ -89,6 +90,7 @@ const char* kind_name(DesignTask::Kind kind) {
 DesignTask::Kind kind_from(const std::string& name) {
   if (name == "screen") return DesignTask::Kind::screen;
   if (name == "continuation") return DesignTask::Kind::continuation;
+  if (name == "probe") return DesignTask::Kind::probe;
   if (name == "polish") return DesignTask::Kind::polish;
   throw std::runtime_error("design task of unknown kind '" + name + "'");
 }
@@ -96,15 +98,19 @@ DesignTask::Kind kind_from(const std::string& name) {
 }  // namespace
 
 std::string task_to_wire(const DesignTask& task) {
+  json probes = json::array();
+  for (const DesignSample& s : task.probes) probes.push_back(sample_json(s));
   return json{{"kind", kind_name(task.kind)}, {"number", task.number}, {"sample", sample_json(task.sample)},
-              {"first_index", task.first_index}}
+              {"first_index", task.first_index}, {"evaluation", task.evaluation}, {"probes", probes}}
       .dump();
 }
 
 DesignTask task_from_wire(const std::string& text) {
   const json j = json::parse(text);
-  return {kind_from(j.at("kind").get<std::string>()), j.at("number").get<int>(), sample_from(j.at("sample")),
-          j.at("first_index").get<int>()};
+  DesignTask task{kind_from(j.at("kind").get<std::string>()), j.at("number").get<int>(), sample_from(j.at("sample")),
+                  j.at("first_index").get<int>(), j.at("evaluation").get<int>(), {}};
+  for (const json& s : j.at("probes")) task.probes.push_back(sample_from(s));
+  return task;
 }
 
 std::string outcome_to_wire(const TaskOutcome& outcome) {

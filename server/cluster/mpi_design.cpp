@@ -160,9 +160,13 @@ void MpiDesign::abort_all(const std::string& what) const {
 
 std::vector<DesignSample> MpiDesign::evaluate(const Robot& robot, const DesignSpec& spec, const DesignTask& task,
                                               const DesignSampleSink& on_sample) {
-  std::vector<DesignSample> samples = run_design_task(robot, spec, task, on_sample);
+  // Counted as reported: a polish run does not report the probes it takes over (their probe tasks did).
+  const DesignSampleSink counted = [&](const DesignSample& s) {
+    continuations_ += s.continued;
+    if (on_sample) on_sample(s);
+  };
+  std::vector<DesignSample> samples = run_design_task(robot, spec, task, counted);
   ++tasks_;
-  for (const DesignSample& s : samples) continuations_ += s.continued;
   return samples;
 }
 

@@ -9,6 +9,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/design/design.hpp"
+#include "engine/design/design_polish.hpp"
 #include "engine/design/design_space.hpp"
 #include "server/api/design_json.hpp"
 #include "server/api/modes_json.hpp"
@@ -122,6 +123,44 @@ TEST(Design, SameResultOnOneThreadAndTwo) {
   // Best first.
   for (std::size_t i = 1; i < one.candidates.size(); ++i)
     EXPECT_LE(one.candidates[i - 1].mode->score, one.candidates[i].mode->score);
+}
+
+// The probes (made ahead, at once) are the polish's own first evaluations whatever their scores: a dry run's points
+// are the ones the real run asks for, so a run handed its probes gives bit for bit the evaluations it would make.
+TEST(DesignPolish, ProbesAreTheRunsFirstEvaluations) {
+  const Robot& robot = test::david_arm();
+  DesignSpec spec = small_spec();
+  spec.polish_evaluations = 12;  // beyond BOBYQA's 2 d + 1 = 9 initial points, so that the run goes on by itself
+  const DesignVariables variables(spec.space);
+  DesignSample start;
+  start.setup = variables.setup_at(Eigen::VectorXd::Constant(variables.count(), 0.5));
+  start.mode = DesignEvaluation{};
+  start.mode->generator = 1;
+  const std::vector<Eigen::VectorXd> points = polish_probe_points(spec, variables, start);
+  ASSERT_EQ(points.size(), 9u);
+  std::vector<DesignSample> probes;
+  for (int k = 0; k < 9; ++k) probes.push_back(polish_probe(robot, spec, variables, start, 100, k, nullptr));
+  const std::vector<DesignSample> alone = polish(robot, spec, variables, start, 100, {}, nullptr, nullptr);
+  int reported = 0;
+  const std::vector<DesignSample> probed =
+      polish(robot, spec, variables, start, 100, probes, [&](const DesignSample&) { ++reported; }, nullptr);
+  ASSERT_EQ(alone.size(), 12u);
+  ASSERT_EQ(probed.size(), alone.size());
+  EXPECT_EQ(reported, 3);  // only the evaluations after the probes are made (and reported) by the run itself
+  for (std::size_t k = 0; k < alone.size(); ++k) {
+    SCOPED_TRACE("evaluation " + std::to_string(k));
+    EXPECT_EQ(probed[k].index, 100 + static_cast<int>(k));
+    EXPECT_EQ(probed[k].index, alone[k].index);
+    EXPECT_EQ(probed[k].setup.sigma_rad, alone[k].setup.sigma_rad);  // bitwise: the same points
+    EXPECT_EQ(probed[k].setup.q_eq_rad, alone[k].setup.q_eq_rad);
+    ASSERT_EQ(probed[k].mode.has_value(), alone[k].mode.has_value());
+    if (alone[k].mode) {
+      EXPECT_EQ(probed[k].mode->score, alone[k].mode->score);
+    }
+    if (k < probes.size()) {
+      EXPECT_EQ(probes[k].setup.sigma_rad, alone[k].setup.sigma_rad);
+    }
+  }
 }
 
 TEST(Design, UnreachableEnergyGivesAResultThatSaysSo) {

@@ -100,20 +100,17 @@ TEST(DesignJob, StreamsEveryEvaluationInOrderWithNewBestOnTheImprovingOnes) {
     ASSERT_EQ(by_index[index].size(), screened_and_continued ? 2u : 1u) << "setup " << index;
     EXPECT_EQ(by_index[index].back(), s) << "setup " << index;
   }
-  // In evaluation order: the whole screen, then the continuations, then the polish (indices from 4 on, in order).
+  // In evaluation order: the whole screen, then the continuations, then the polish (indices from 4 on; its first
+  // evaluations, the probes, run at once on the job's threads, so they may arrive in any order).
   std::size_t m = 0;
   while (m < streamed.size() && !streamed[m]["sample"]["continued"].get<bool>()) ++m;
   EXPECT_EQ(m, 4u);
-  int last_polish = 3;
+  bool polish_began = false;
   for (; m < streamed.size(); ++m) {
     const nlohmann::json& s = streamed[m]["sample"];
     EXPECT_TRUE(s["continued"].get<bool>());
-    if (s["index"].get<int>() >= 4) {
-      EXPECT_EQ(s["index"].get<int>(), last_polish + 1);
-      last_polish = s["index"];
-    } else {
-      EXPECT_EQ(last_polish, 3) << "a continuation after the polish began";
-    }
+    if (s["index"].get<int>() >= 4) polish_began = true;
+    else EXPECT_FALSE(polish_began) << "a continuation after the polish began";
   }
   // new_best exactly on the evaluations that lower the best score so far; the last one has the lowest score of all.
   std::optional<double> best;

@@ -66,6 +66,16 @@ class DesignMpi : public testing::Test {
            (dir_ / spec).string() + " --out ";
   }
   std::string quiet() const { return " > /dev/null 2> " + (dir_ / "err.txt").string(); }
+  // Rank 0 on spec.json, rank 1 on rank1_spec (Open MPI's MPMD form: one command per rank): both must end, non-zero.
+  // Returns their stderr.
+  std::string failed_run(const std::string& rank1_spec) const {
+    const std::string out = (dir_ / "out.json").string();
+    const int status = exit_status(kMpirun + std::string("-n 1 ") + design() + out + " : -n 1 " + design(rank1_spec) +
+                                   out + quiet());
+    EXPECT_NE(status, 0);
+    EXPECT_NE(status, 124) << "a rank hangs";
+    return read_text(dir_ / "err.txt");
+  }
   static constexpr const char* kMpirun = "mpirun --oversubscribe --allow-run-as-root ";
   fs::path dir_;
 };
@@ -88,15 +98,10 @@ TEST_F(DesignMpi, TwoProcessesGiveTheOneProcessCandidates) {
   EXPECT_EQ(two["timing"]["evaluations"], one["timing"]["evaluations"]);
 }
 
-// Rank 1 given a spec path it cannot read (Open MPI's MPMD form: one command per rank): both ranks end, the run exits
-// non-zero, and one line says which rank failed and why.
+// Rank 1 given a spec path it cannot read: both ranks end, the run exits non-zero, and one line says which rank failed
+// and why.
 TEST_F(DesignMpi, ARankThatCannotReadItsInputsEndsEveryRank) {
-  const std::string command = kMpirun + std::string("-n 1 ") + design() + (dir_ / "out.json").string() + " : -n 1 " +
-                              design("missing.json") + (dir_ / "out.json").string() + quiet();
-  const int status = exit_status(command);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(status, 124) << "a rank hangs";
-  const std::string err = read_text(dir_ / "err.txt");
+  const std::string err = failed_run("missing.json");
   const std::regex error_line("nnm design: error: [^\n]*\n");
   EXPECT_EQ(std::distance(std::sregex_iterator(err.begin(), err.end(), error_line), std::sregex_iterator()), 1) << err;
   EXPECT_NE(err.find("nnm design: error: rank 1: --spec: cannot read"), std::string::npos) << err;
@@ -107,12 +112,7 @@ TEST_F(DesignMpi, ARankWithOtherInputsIsRefused) {
   nlohmann::json other = small_spec();
   other["target"]["energy"] = 0.03;
   std::ofstream(dir_ / "other.json") << other.dump();
-  const std::string command = kMpirun + std::string("-n 1 ") + design() + (dir_ / "out.json").string() + " : -n 1 " +
-                              design("other.json") + (dir_ / "out.json").string() + quiet();
-  const int status = exit_status(command);
-  EXPECT_NE(status, 0);
-  EXPECT_NE(status, 124) << "a rank hangs";
-  const std::string err = read_text(dir_ / "err.txt");
+  const std::string err = failed_run("other.json");
   EXPECT_NE(err.find("nnm design: error: rank 1: its spec or model files differ from rank 0's"), std::string::npos) << err;
 }
 
