@@ -3,7 +3,8 @@
 # `nnm design` on 1 process x 1 thread, then under `mpirun -n 2` on 2 processes x 1 thread. Goals: 2 processes at least
 # 1.7x faster, 1 process at most 60 s. Prints Google Benchmark JSON on stdout (real_time and cpu_time in seconds: on a
 # loaded machine the CPU time is the better estimate of the idle wall time) and the ratio on stderr; checks that both
-# runs found the same candidates.
+# runs found the same candidates. Under load the wall ratio says little: it also prints each rank's CPU time (its
+# 'rank R evaluated ...' line) and the achievable speed-up, the one-process CPU time over the largest rank's.
 # usage: tests/bench/bench_design_mpi.sh [BUILD_DIR] [SPEC]   (default build/release, examples/design_david_arm.json)
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -36,9 +37,11 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 one=$(run one "$nnm" design)
 two=$(run two mpirun --oversubscribe --allow-run-as-root -n 2 "$nnm" design)
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
-python3 - "$work/one.json" "$work/two.json" "$one" "$two" "$load_before" "$load_after" <<'PY'
-import json, sys, os, datetime
+python3 - "$work/one.json" "$work/two.json" "$one" "$two" "$load_before" "$load_after" "$work/two.err" <<'PY'
+import json, sys, os, datetime, re
 one, two = (json.load(open(p)) for p in sys.argv[1:3])
+shares = [(int(r), int(t), int(c), float(s)) for r, t, c, s in
+          re.findall(r"rank (\d+) evaluated (\d+) tasks \((\d+) continuations\) in ([0-9.]+) s CPU", open(sys.argv[7]).read())]
 (t1, c1), (t2, c2) = (map(float, s.split()) for s in sys.argv[3:5])
 same = one["candidates"] == two["candidates"]
 def row(name, t, cpu, result):
@@ -48,7 +51,13 @@ def row(name, t, cpu, result):
 print(json.dumps({"context": {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(), "host_name": os.uname().nodename,
                               "num_cpus": os.cpu_count(), "load_avg_before": sys.argv[5], "load_avg_after": sys.argv[6]},
                   "benchmarks": [row("BM_DesignStudyQuestion/processes:1/threads:1", t1, c1, one),
-                                 row("BM_DesignStudyQuestion/processes:2/threads:1", t2, c2, two)]}, indent=1))
+                                 row("BM_DesignStudyQuestion/processes:2/threads:1", t2, c2, two)]
+                                + [{"name": f"BM_DesignStudyQuestion/processes:2/rank:{r}", "run_name": "rank share",
+                                    "run_type": "iteration", "iterations": 1, "cpu_time": cpu, "time_unit": "s",
+                                    "tasks": tasks, "continuations": cont} for r, tasks, cont, cpu in shares]}, indent=1))
+largest = max((cpu for *_, cpu in shares), default=float("nan"))
+print("rank CPU: " + ", ".join(f"rank {r} {cpu:.2f} s ({cont} continuations)" for r, _, cont, cpu in shares) +
+      f"; achievable speed-up {c1 / largest:.2f}x (one-process CPU / largest rank CPU)", file=sys.stderr)
 print(f"1 process: {t1:.1f} s wall, {c1:.1f} s CPU (goal <= 60 s); 2 processes: {t2:.1f} s wall, {c2:.1f} s CPU; "
       f"speed-up {t1 / t2:.2f}x (goal >= 1.7x); same candidates: {same}; load {sys.argv[5]} -> {sys.argv[6]}", file=sys.stderr)
 sys.exit(0 if same else 1)
