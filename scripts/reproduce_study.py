@@ -270,8 +270,9 @@ def plot_sweep(sweep, path):
 def strike_cycles(without, learned, target):
     """Miss distance per hit (the palm crossing the plate downwards) from the target, without and with learning."""
     miss = lambda points: [math.dist(p[:2], target[:2]) for p in points]  # noqa: E731
-    return {"without": miss(plate_crossings(without)),
-            "with": [h["miss_distance"] for h in learned["strike"]["hits"]], "summary": learned["strike"]}
+    return {"without": miss(plate_crossings(without)), "without_hits": plate_crossings(without),
+            "with": [h["miss_distance"] for h in learned["strike"]["hits"]],
+            "with_hits": [h["tcp"] for h in learned["strike"]["hits"]]}
 
 
 def plot_strike(learning, path):
@@ -590,34 +591,51 @@ def ordering_section(ordering, seam_share):
 
 def strike_section(learning, target):
     without, learned = learning["without"], learning["with"]
+    third = lambda xs, k: xs[k * (len(xs) // 3):(k + 1) * (len(xs) // 3)] if k < 2 else xs[-(len(xs) // 3):]  # noqa: E731
     half = lambda xs: xs[len(xs) // 2:]  # noqa: E731
     mean = lambda xs: sum(xs) / len(xs) if xs else float("nan")  # noqa: E731
-    variance = learning["summary"]["hit_variance"]
+    spread = lambda hits: sum(variance_of([p[axis] for p in hits]) for axis in (0, 1))  # noqa: E731
+    rows = []
+    for label, misses, hits in (("no learning", without, learning["without_hits"]),
+                                (f"learning, gain {STRIKE_GAIN}", learned, learning["with_hits"])):
+        rows.append(f"| {label} | {len(misses)} | {mean(third(misses, 0)) * 1000:.3g} | {mean(third(misses, 2)) * 1000:.3g} | "
+                    f"{mean(half(misses)) * 1000:.3g} | {spread(half(hits)):.3g} | "
+                    f"{mean([m * m for m in half(misses)]):.3g} |")
+    converges = mean(third(learned, 2)) < mean(third(learned, 0)) and mean(half(learned)) < mean(half(without))
     return ["## Iterative learning of the strike point (5.2)", "",
             "Energy Pumping with impacts as above (candidate 1, the plate 1 cm above the palm's low point); the target",
             f"p* = ({target[0]:.4f}, {target[1]:.4f}) m lies {STRIKE_OFFSET_M * 1000:g} mm beside the mean of the hits "
-            f"without learning. After each hit the motor equilibrium moves by gain S^+ (p* - p_hit), gain "
-            f"{STRIKE_GAIN}, S the palm's static sensitivity to the motors (a motor-side correction).", "",
-            "| | hits | mean miss, second half [mm] | first miss [mm] |", "|---|---|---|---|",
-            f"| no learning | {len(without)} | {mean(half(without)) * 1000:.3g} | {without[0] * 1000:.3g} |",
-            f"| learning | {len(learned)} | {mean(half(learned)) * 1000:.3g} | {learned[0] * 1000:.3g} |", "",
-            f"With learning the hits' variance over the second half is ({variance[0]:.3g}, {variance[1]:.3g}) m^2 "
-            "along x and y.", "",
-            ("Learning brings the hits closer to the target." if mean(half(learned)) < mean(half(without)) else
-             "Learning does not converge on the arm: the first corrections shrink the miss, then it grows again. "
-             "On a linear plant the law leaves (1 - gain) of the miss at every hit (tests/engine/"
-             "test_sim_strike_learning.cpp); here the static sensitivity S is only the rest point's, and a moved "
-             "equilibrium also changes the energy Energy Pumping measures (about the original equilibrium), so the "
-             "amplitude and with it the crossing point move too. Open: a sensitivity measured on the orbit, and E_d "
-             "corrected for the moved equilibrium."),
+            f"without learning. After each hit the motor equilibrium moves by gain S^+ mean(p* - p_hit) over the last m "
+            f"hits, gain {STRIKE_GAIN}: S the hit's sensitivity to the motors on the target orbit, m = 3 the hits per "
+            "period of the arm's slowest (2.1 Hz) mode, and Energy Pumping's energy measured from the moved equilibrium "
+            "(README, Strike learning; a motor-side correction).", "",
+            "| | hits | mean miss, first third [mm] | last third [mm] | second half [mm] | "
+            "hits' variance about their mean, second half [m^2] | mean squared miss, second half [m^2] |",
+            "|---|---|---|---|---|---|---|", *rows, "",
+            (f"Learning brings the hits to the target: the mean miss over the second half falls "
+             f"{mean(half(without)) / mean(half(learned)):.3g}x below no learning's, and the mean squared distance to "
+             "the target with it; the hits' spread about their own mean stays of the same small size (it falls over "
+             "the run as the corrections shrink, but the learning still moves the hits, which no learning does not)."
+             if converges else
+             "Learning does not converge on this run: the mean miss over the last third is not below the first's."),
+            "Hit by hit (m = 1) the same gain lets the 2.1 Hz shoulder mode, which the hits excite and sample three "
+            "times per period, grow: mean miss 7.8 mm over the second half, against 4.96 mm without learning "
+            "(measured on this scenario with the window set to 1 while building it, README).",
             "", "![strike learning](study/strike_learning.png)", ""]
+
+
+def variance_of(values):
+    m = sum(values) / len(values)
+    return sum((v - m) ** 2 for v in values) / len(values)
 
 
 def sweep_section(sweep):
     lines = ["## The plate height along the mode (4.3, 5.2)", "",
              "`nnm sweep-plate`: Energy Pumping on candidate 1's mode at 1 J with the linear plate (6000 N/m, 2000 N s/m) "
              f"at {len(sweep['points'])} heights above the palm's lowest point on the orbit "
-             f"({sweep['lowest_palm_z']:.4f} m), 8 s each; hits counted from t = 5 s.", "",
+             f"({sweep['lowest_palm_z']:.4f} m), 8 s each; hits counted from t = 5 s. The energy lost per hit is the "
+             "plate's own dissipation, the contact work integrated with the motion (what Energy Pumping pumps during a "
+             "contact is not in it); the peak force is taken over each contact, at the integrator's steps.", "",
              "| above lowest [mm] | hits | energy lost per hit [J] | peak force [N] | distance to mode [rad] | keeps the mode |",
              "|---|---|---|---|---|---|"]
     for p in sweep["points"]:

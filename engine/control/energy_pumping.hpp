@@ -31,7 +31,10 @@ class EnergyPumping : public ControllerDefaults {
   Eigen::VectorX<S> motor_input(const ControlContext<S>& c) const {
     using std::tanh;
     const S modal_velocity = dq_rad_.cast<S>().dot(c.qd);
-    const S scale = -eps_ * tanh(2.0 * (c.energy_J - target_energy_J_)) * tanh(modal_velocity / velocity_scale_rad2_s_);
+    // With strike learning E is measured from the moved equilibrium (strike_learning.hpp).
+    const double rest_J = learning_ ? learning_->rest_potential_shift_J() : 0.0;
+    const S scale = -eps_ * tanh(2.0 * (c.energy_J - rest_J - target_energy_J_)) *
+                    tanh(modal_velocity / velocity_scale_rad2_s_);
     Eigen::VectorX<S> theta_d = theta_0_rad_.cast<S>() + dq_rad_.cast<S>() * scale;
     if (learning_) theta_d += learning_->offset_rad().cast<S>();
     return pd_.input<S>(c, theta_d, static_torque_.at<S>(theta_d));

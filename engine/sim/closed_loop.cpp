@@ -136,7 +136,8 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
                       plant_.motor_inertia_kgm2(i);
   }
   // The power the link side receives, written from the physics rather than from the torque ABA was given.
-  S power = c.psi_Nm.dot(c.thetad) + c.qd.dot(ws.contact.tau_ext_Nm);
+  ws.contact_power_W = c.qd.dot(ws.contact.tau_ext_Nm);
+  S power = c.psi_Nm.dot(c.thetad) + ws.contact_power_W;
   if (ws.damping_override) power -= ws.link_damping_Nms_rad * c.qd.squaredNorm();
   else power -= c.qd.dot(plant_.link_friction_Nms_rad.cast<S>().cwiseProduct(c.qd));
   ws.power_W = power;
@@ -180,6 +181,7 @@ void ClosedLoop::rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen
   xdot.segment(layout_.theta(), n) = ws_.context.thetad;
   xdot.segment(layout_.thetad(), n) = ws_.thetadd;
   xdot(layout_.supplied()) = ws_.power_W;
+  xdot(layout_.contact_work()) = ws_.contact_power_W;
 }
 
 void ClosedLoop::jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dfdx) {
@@ -200,6 +202,7 @@ void ClosedLoop::jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, 
     put_row(layout_.thetad() + i, ws_ad_.thetadd(i));
   }
   put_row(layout_.supplied(), ws_ad_.power_W);
+  put_row(layout_.contact_work(), ws_ad_.contact_power_W);
 }
 
 double ClosedLoop::energy(const Eigen::Ref<const Eigen::VectorXd>& x) {
@@ -208,6 +211,15 @@ double ClosedLoop::energy(const Eigen::Ref<const Eigen::VectorXd>& x) {
   return link_energy<double>(arm_, ws_.energy_data, x_values_.segment(layout_.q(), n),
                              x_values_.segment(layout_.qd(), n), x_values_.segment(layout_.theta(), n)) -
          plant_.potential_at_equilibrium_J;
+}
+
+double ClosedLoop::contact_force_N(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  if (!plant_.plate || !contact_active()) return 0.0;
+  x_values_ = x;
+  const int n = layout_.n;
+  plate_contact<double>(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
+                        x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), true, ws_.contact);
+  return ws_.contact.force_N;
 }
 
 SimulationFrame ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {

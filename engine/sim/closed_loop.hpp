@@ -44,16 +44,18 @@ struct PlantParameters {
   Eigen::VectorXd torque_limit_Nm;                   // |u_i| bound of driven motors; infinite = none
 };
 
-// x = (q, q', theta, theta', w): w is the supplied energy, the integral of psi^T theta' - q'^T D_l q' + q'^T tau_ext,
-// integrated alongside so that E(t) - E(0) = w(t) checks the whole loop (physics.md 1, eq. 3).
+// x = (q, q', theta, theta', w, w_c): w is the supplied energy, the integral of psi^T theta' - q'^T D_l q' + q'^T tau_ext,
+// integrated alongside so that E(t) - E(0) = w(t) checks the whole loop (physics.md 1, eq. 3); w_c is the plate's part
+// of it, the integral of q'^T J_v^T n F = F n^T p', so that a contact's dissipation is exact, not read from frames.
 struct StateLayout {
   int n = 0;
-  int size() const { return 4 * n + 1; }
+  int size() const { return 4 * n + 2; }
   int q() const { return 0; }
   int qd() const { return n; }
   int theta() const { return 2 * n; }
   int thetad() const { return 3 * n; }
   int supplied() const { return 4 * n; }
+  int contact_work() const { return 4 * n + 1; }
 };
 
 // What a root function watches; index = the joint (limits, bounds) or the phase it starts.
@@ -85,6 +87,7 @@ struct LoopWorkspace {
   bool damping_override = false;
   bool position_stage_done = false;      // arm_data.dynamics holds the position stage at q
   S power_W = S(0);
+  S contact_power_W = S(0);              // the plate's share of power_W
 };
 
 class ClosedLoop {
@@ -102,6 +105,8 @@ class ClosedLoop {
   SimulationFrame frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x);
   // E of (3) at x.
   double energy(const Eigen::Ref<const Eigen::VectorXd>& x);
+  // The plate's force along its normal at x under the current contact state (0 out of contact or without a plate).
+  double contact_force_N(const Eigen::Ref<const Eigen::VectorXd>& x);
 
   const std::vector<RootSpec>& roots() const { return roots_; }
   void root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g);

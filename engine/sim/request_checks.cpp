@@ -77,8 +77,6 @@ struct ControllerParameterChecks {
   }
   void operator()(const PdHoldParams&) const {}
   void operator()(const EnergyPumpingParams& p) const {
-    // Above 2 each correction overshoots the miss by more than it was: the learning diverges.
-    if (p.strike) check_within(p.strike->gain, 0.0, 2.0, "controller.strike.gain", "");
     if (p.eps) check_positive_up_to(*p.eps, B::max_eps, "controller.eps", "");
     if (p.velocity_scale_rad2_s)
       check_positive_up_to(*p.velocity_scale_rad2_s, B::max_velocity_scale_rad2_s, "controller.v_s", " rad^2/s");
@@ -179,6 +177,23 @@ void check_plate(const Robot& robot, const ImpactParams& plate) {
   check_contact_law(plate);
 }
 
+// Energy Pumping's strike learning: a plate to strike, a TCP, a finite target within the TCP's reach and a gain within
+// 0 .. 2 (above 2 each correction overshoots the miss by more than it was: the learning diverges).
+void check_strike_learning(const Robot& robot, const SimulationRequest& request) {
+  const auto* pumping = std::get_if<EnergyPumpingParams>(&request.controller.params);
+  if (!pumping || !pumping->strike) return;
+  const StrikeLearningParams& strike = *pumping->strike;
+  if (!request.impacts) throw InputError("controller.strike", "needs impacts: the plate the palm strikes");
+  if (robot.tcp_frame < 0) throw InputError("controller.strike", "needs a model with a TCP (the palm)");
+  if (!strike.target_W.allFinite()) throw InputError("controller.strike.target", "must be finite");
+  const double reach_m = reach_bound_m(robot.rigid, robot.tcp_frame);
+  if (strike.target_W.norm() > reach_m)
+    throw InputError("controller.strike.target", "is " + number_text(strike.target_W.norm()) +
+                                                     " m from the base, beyond the TCP's reach of " +
+                                                     number_text(reach_m) + " m");
+  check_within(strike.gain, 0.0, 2.0, "controller.strike.gain", "");
+}
+
 }  // namespace
 
 Equilibrium checked_equilibrium(const Robot& robot, const Eigen::VectorXd& sigma_rad, const Eigen::VectorXd& q_eq_rad,
@@ -201,6 +216,7 @@ void check_simulation_request(const Robot& robot, const SimulationRequest& reque
   check_joint_values(request.friction.link_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.link", " N m s/rad");
   check_torque_limits(request.torque_limit_Nm, n);
   if (request.impacts) check_plate(robot, *request.impacts);
+  check_strike_learning(robot, request);
   check_metric_windows(request.metric_windows);
   check_integrator(request.integrator);
 }

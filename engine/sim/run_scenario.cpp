@@ -1,5 +1,6 @@
 #include "engine/sim/run_scenario.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -62,10 +63,43 @@ bool refresh_saturation(ClosedLoop& loop, double t, const Eigen::VectorXd& x, co
   return changed;
 }
 
-// Reacts to the roots CVODE found at (t, x): events, discrete-state switches, palm marks. Returns true when the
-// dynamics changed (the integrator restarts there) and sets stop for a hard stop.
+// The contacts of a run: each one's window, the plate's work from the quadrature state w_c at its ends, and its peak
+// force at the integrator's steps, each step sampled at kSamplesPerStep points of the dense output (the force is smooth
+// within a contact, so the peak between samples h / 4 apart is off by about (h / 4)^2 F'' / 8).
+class ContactLog {
+ public:
+  explicit ContactLog(const StateLayout& layout) : work_index_(layout.contact_work()), x_(layout.size()) {}
+
+  void begin(ClosedLoop& loop, double t, const Eigen::VectorXd& x, std::vector<ContactRecord>& contacts) {
+    work_at_begin_J_ = x(work_index_);
+    contacts.push_back({t, t, false, 0.0, loop.contact_force_N(x)});
+  }
+  void end(double t, const Eigen::VectorXd& x, std::vector<ContactRecord>& contacts, bool ended) {
+    ContactRecord& c = contacts.back();
+    c.end_s = t;
+    c.ended = ended;
+    c.dissipated_J = work_at_begin_J_ - x(work_index_);
+  }
+  // After a step from t_before to cvode.time() inside a contact.
+  void step(ClosedLoop& loop, const Cvode& cvode, double t_before, std::vector<ContactRecord>& contacts) {
+    constexpr int kSamplesPerStep = 4;
+    ContactRecord& c = contacts.back();
+    for (int k = 1; k <= kSamplesPerStep; ++k) {
+      cvode.interpolate(t_before + (cvode.time() - t_before) * k / kSamplesPerStep, 0, x_);
+      c.peak_force_N = std::max(c.peak_force_N, loop.contact_force_N(x_));
+    }
+  }
+
+ private:
+  int work_index_;
+  double work_at_begin_J_ = 0.0;
+  Eigen::VectorXd x_;
+};
+
+// Reacts to the roots CVODE found at (t, x): events, discrete-state switches, palm marks, contacts. Returns true when
+// the dynamics changed (the integrator restarts there) and sets stop for a hard stop.
 bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, const Eigen::VectorXd& x,
-                  SimulationResult& result, bool& stop) {
+                  ContactLog& contacts, SimulationResult& result, bool& stop) {
   const bool was_active = loop.contact_active();
   const int phase_before = loop.phase();
   bool below = loop.below_plate(), pushing = loop.plate_pushing();
@@ -129,11 +163,14 @@ bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, con
   }
   loop.set_plate_flags(below, pushing);
   const bool contact_changed = loop.contact_active() != was_active;
-  if (contact_changed)
+  if (contact_changed) {
+    if (loop.contact_active()) contacts.begin(loop, t, x, result.contacts);
+    else contacts.end(t, x, result.contacts, true);
     result.events.push_back({t, loop.contact_active() ? SimulationEventKind::contact_begin
                                                       : SimulationEventKind::contact_end,
                              -1, std::string(loop.contact_active() ? "contact with the plate" : "contact ends") +
                                      at_time(t)});
+  }
   const bool phase_changed = loop.phase() != phase_before;
   if (contact_changed || phase_changed)
     saturation_changed = refresh_saturation(loop, t, x, saturation_root, result) || saturation_changed;
@@ -272,15 +309,19 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   const double duration = request.duration_s;
   FrameOutput output(request, callbacks, size);
   output.emit(loop.frame(0.0, scenario.x0), result.frames);
+  ContactLog contacts(loop.layout());
+  if (loop.contact_active()) contacts.begin(loop, 0.0, scenario.x0, result.contacts);
   double next_progress = 0.0;
   long steps_before_reset = 0;
   bool stop = false;
   cvode.set_stop_time(duration);
   while (!stop) {
     Cvode::Stop reached = Cvode::Stop::reached;
+    const double t_before = cvode.time();
     try {
       reached = cvode.step_towards(duration);
       output.emit_until(cvode.time(), cvode, loop, result.frames);
+      if (loop.contact_active()) contacts.step(loop, cvode, t_before, result.contacts);
     } catch (const CvodeInterrupted&) {
       result.stop_reason = SimulationStopReason::cancelled;
       result.stop_message = "cancelled" + at_time(cvode.time());
@@ -295,8 +336,17 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
     if (reached == Cvode::Stop::root) {
       const Eigen::VectorXd x = cvode.state();
       const std::size_t marks_before = result.palm_marks.size();
-      const bool roots_changed = handle_roots(loop, cvode.roots_found(), t, x, result, stop);
-      if (learn_from_hits(scenario.strike_learning.get(), result.palm_marks, marks_before) || roots_changed) {
+      const bool roots_changed = handle_roots(loop, cvode.roots_found(), t, x, contacts, result, stop);
+      bool learned = false;
+      try {
+        learned = learn_from_hits(scenario.strike_learning.get(), result.palm_marks, marks_before);
+      } catch (const std::exception& e) {
+        // The moved equilibrium not found: the learned offset has left the arm's static range.
+        result.stop_reason = SimulationStopReason::integrator_failure;
+        result.stop_message = std::string(e.what()) + at_time(t);
+        break;
+      }
+      if (learned || roots_changed) {
         steps_before_reset += cvode.steps();
         cvode.reset(t, x);
         cvode.set_stop_time(duration);
@@ -319,6 +369,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       next_progress += 0.01 * duration;
     }
   }
+  if (loop.contact_active()) contacts.end(cvode.time(), cvode.state(), result.contacts, false);
   finish(scenario, request, loop, steps_before_reset + cvode.steps(), start, result);
   if (scenario.strike_learning) result.strike_cycles = scenario.strike_learning->cycles();
   return result;

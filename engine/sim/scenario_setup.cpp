@@ -366,8 +366,8 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
   const ControllerSpec& spec = request.controller;
   const MotorPd pd = motor_pd_with_gains(robot, spec.motor_kp_Nm_rad, spec.motor_kd_Nms_rad, "controller");
   if (const auto* pumping = std::get_if<EnergyPumpingParams>(&spec.params); pumping && pumping->strike)
-    s.strike_learning = make_strike_learning(*s.arm, s.equilibrium, s.plant.plate,
-                                             required_target(s, pumping->kType).orbit.p_WTcp_m, *pumping->strike);
+    s.strike_learning = make_strike_learning(*s.arm, s.equilibrium, *s.plant.plate, required_target(s, pumping->kType),
+                                             modes.linear_modes.front().omega_rad_s, *pumping->strike);
   Controller controller = std::visit(ControllerBuilder(spec, s, pd, has_startup), spec.params);
   s.phases.push_back({std::move(controller), has_startup ? request.startup->switch_time_s : 0.0,
                       controller_type_name(spec.params)});

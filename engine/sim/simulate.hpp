@@ -59,7 +59,7 @@ struct PdHoldParams {
 // records the hits.
 struct StrikeLearningParams {
   Eigen::Vector3d target_W = Eigen::Vector3d::Zero();
-  double gain = 0.5;
+  double gain = 0.15;                                 // measured on the David-like arm (README, docs/study.md)
 };
 
 // 5. Energy Pumping (study 4.1.2): theta_d = theta_0 - eps tanh(2 (E - E_d)) tanh(Dq^T q' / v_s) Dq, by the PD (3).
@@ -235,6 +235,16 @@ struct SimulationSetup {
   Eigen::VectorXd q_plus_rad, q_minus_rad;            // target orbit's rest points
 };
 
+// One contact with the plate, from its contact_begin to its contact_end (or the run's end): the energy the plate took
+// from the arm, -integral of F n^T p' (exact: a quadrature of the integrator, closed_loop.hpp), and the largest force
+// over the integrator's steps within it.
+struct ContactRecord {
+  double begin_s = 0.0, end_s = 0.0;
+  bool ended = false;                                 // false: the run ended in contact
+  double dissipated_J = 0.0;
+  double peak_force_N = 0.0;
+};
+
 struct SolverStatistics {
   long steps = 0;
   long rhs_evaluations = 0;
@@ -247,6 +257,7 @@ struct SimulationResult {
   std::vector<SimulationFrame> frames;                // at sample_rate_Hz, t = 0 .. end
   std::vector<SimulationEvent> events;
   std::vector<PalmMark> palm_marks;
+  std::vector<ContactRecord> contacts;                // every contact with the plate, in time order
   std::vector<StrikeCycle> strike_cycles;             // every hit of a run with strike learning (empty otherwise)
   SimulationMetrics metrics;
   SimulationStopReason stop_reason = SimulationStopReason::completed;

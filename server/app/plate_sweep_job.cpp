@@ -1,6 +1,5 @@
 // POST /api/plate_sweeps: the plate-height sweep of `nnm sweep-plate` (energy lost per hit, peak force, mode kept).
 #include "engine/sim/plate_sweep.hpp"
-#include "engine/sim/request_checks.hpp"
 #include "server/api/simulation_json.hpp"
 #include "server/app/job_kind.hpp"
 #include "server/app/request_limits.hpp"
@@ -13,11 +12,9 @@ JobKind plate_sweep_job_kind() {
   kind.path = "/api/plate_sweeps";
   kind.prepare = [](const nlohmann::json& body, const ModelEntry& model, const RequestLimits& limits) {
     PlateSweepRequest request = api::plate_sweep_request_from_json(body, *model.robot);
-    // One run per height, each within the duration limit (the sweep takes that many times as long).
-    check_duration(request.scenario.duration_s, request.scenario.sample_rate_Hz, limits);
-    if (request.scenario.controller.target)
-      check_energy(request.scenario.controller.target->energy_J, "controller.target.energy", limits);
-    check_simulation_request(*model.robot, request.scenario);  // 422 now rather than a failed job later
+    // One run per height, each within the simulation limits (the sweep takes that many times as long).
+    check_simulation_limits(request.scenario, limits);
+    check_plate_sweep_request(*model.robot, request);  // 422 now rather than a failed job later
     std::shared_ptr<const Robot> robot = model.robot;
     return jobs::JobSpec{"plate_sweep", cache_key(api::canonical_plate_sweep_json(request, model.id), model),
                          [robot, request](jobs::JobContext& context) {

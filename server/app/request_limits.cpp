@@ -27,6 +27,13 @@ void check_duration(double duration_s, double sample_rate_Hz, const RequestLimit
                                         number_text(limits.max_frames) + " frames");
 }
 
+void check_simulation_limits(const SimulationRequest& request, const RequestLimits& limits) {
+  check_duration(request.duration_s, request.sample_rate_Hz, limits);
+  if (request.initial.kind == InitialState::Kind::on_generator) check_energy(request.initial.mode.energy_J, "initial.energy", limits);
+  if (request.controller.target) check_energy(request.controller.target->energy_J, "controller.target.energy", limits);
+  if (request.startup && request.startup->target) check_energy(request.startup->target->energy_J, "startup.target.energy", limits);
+}
+
 std::string cache_key(const nlohmann::json& canonical_request, const ModelEntry& model) {
   return nlohmann::json({{"model_fingerprint", model.fingerprint}, {"request", canonical_request}}).dump();
 }

@@ -13,13 +13,6 @@ namespace {
 // Pose frames are streamed at the result's sample rate, up to what a subscriber may ask for (rate_hz <= 1000).
 constexpr double kMaxStreamRateHz = 1000.0;
 
-void check_limits(const SimulationRequest& request, const RequestLimits& limits) {
-  check_duration(request.duration_s, request.sample_rate_Hz, limits);
-  if (request.initial.kind == InitialState::Kind::on_generator) check_energy(request.initial.mode.energy_J, "initial.energy", limits);
-  if (request.controller.target) check_energy(request.controller.target->energy_J, "controller.target.energy", limits);
-  if (request.startup && request.startup->target) check_energy(request.startup->target->energy_J, "startup.target.energy", limits);
-}
-
 jobs::JobOutput run_simulation(const Robot& robot, const SimulationRequest& request, jobs::JobContext& context) {
   SimulationCallbacks callbacks;
   callbacks.frame_rate_Hz = std::min(request.sample_rate_Hz, kMaxStreamRateHz);
@@ -46,7 +39,7 @@ JobKind simulation_job_kind() {
   kind.path = "/api/simulations";
   kind.prepare = [](const nlohmann::json& body, const ModelEntry& model, const RequestLimits& limits) {
     const SimulationRequest request = api::simulation_request_from_json(body, *model.robot);
-    check_limits(request, limits);
+    check_simulation_limits(request, limits);
     check_simulation_request(*model.robot, request);  // 422 now rather than a failed job later
     std::shared_ptr<const Robot> robot = model.robot;
     return jobs::JobSpec{"simulation", cache_key(api::canonical_simulation_json(request, model.id), model),

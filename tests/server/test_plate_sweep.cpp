@@ -1,5 +1,6 @@
 // POST /api/plate_sweeps (the plate-height sweep of `nnm sweep-plate`) against `nnm serve` in a subprocess: a plate
-// below the palm's reach is never hit, one just above its lowest point is, and bad heights are refused by name.
+// below the palm's reach is never hit, one just above its lowest point is and takes energy at every hit (the plate's own
+// dissipation, under Energy Pumping), and bad sweeps are refused by name when posted.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +13,9 @@ namespace {
 
 class PlateSweepApi : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { server_ = new ServerProcess(scratch_dir("plate_sweep"), {"--workers", "1"}); }
+  static void SetUpTestSuite() {
+    server_ = new ServerProcess(scratch_dir("plate_sweep"), {"--workers", "1", "--max-energy", "5"});
+  }
   static void TearDownTestSuite() {
     delete server_;
     server_ = nullptr;
@@ -21,12 +24,12 @@ class PlateSweepApi : public ::testing::Test {
   static inline ServerProcess* server_ = nullptr;
 };
 
-// A free release (motors locked, no link damping) on candidate 2's mode 1 at 0.5 J from its q+, 1.5 s, hits counted
-// from 0: only the plate changes E, so E before minus E after a contact is what the plate's damper took (under Energy
-// Pumping it also holds what the motors pumped during the contact, and may be negative).
+// Energy Pumping on candidate 1's elbow-driven mode at 1 J from its q+, 1.5 s, hits counted from 0. The energy lost per
+// hit is the plate's own dissipation (the contact work; the energy the motors pump during a contact is not in it), so it
+// is positive whatever the pump does (tests/engine/test_sim_contact_dissipation.cpp checks its closed form).
 nlohmann::json sweep(const nlohmann::json& heights) {
-  return {{"model", "david_arm"}, {"preset", "candidate 2"}, {"initial", {{"on_generator", 1}, {"energy", 0.5}}},
-          {"controller", {{"type", "free"}, {"d", 0.0}, {"motor_hold", "locked"}, {"target", {{"generator", 1}, {"energy", 0.5}}}}},
+  return {{"model", "david_arm"}, {"preset", "candidate 1"}, {"initial", {{"on_generator", 3}, {"energy", 1.0}}},
+          {"controller", {{"type", "energy_pumping"}, {"target", {{"generator", 3}, {"energy", 1.0}}}}},
           {"metrics", {{"settle_time", 0.0}, {"power_window", {0.0, 1.5}}}}, {"duration", 1.5}, {"sample_rate", 200.0}, {"heights", heights}};
 }
 
@@ -50,16 +53,18 @@ TEST_F(PlateSweepApi, APlateBelowTheReachIsNeverHitOneAboveTheLowestPointIs) {
   EXPECT_EQ(untouched["hits"], 0);
   EXPECT_EQ(untouched["peak_force"], 0.0);
   EXPECT_TRUE(untouched["energy_lost_per_hit"].is_null());
-  EXPECT_TRUE(untouched["keeps_mode"].get<bool>());  // a conservative release without a plate keeps its mode
+  EXPECT_TRUE(untouched["keeps_mode"].get<bool>());  // Energy Pumping without a plate keeps its mode
   const double lowest_m = below["lowest_palm_z"];
   EXPECT_GT(lowest_m, -0.75);
   const nlohmann::json above = run_sweep(http, {lowest_m + 0.005});
   const nlohmann::json& hit = above["points"][0];
   EXPECT_NEAR(hit["above_lowest"].get<double>(), 0.005, 1e-12);
-  // The palm touched it (5 contacts in 1.5 s on this setup), and the plate's damper took energy at each.
+  // The palm touched it (a hit per period, 0.157 s), and the plate took energy at each: the spring-damper's work is
+  // positive for any approach (its closed form: test_sim_contact_dissipation), and far below the 1 J of the mode.
   EXPECT_GT(hit["peak_force"].get<double>(), 0.0);
-  EXPECT_GT(hit["hits"].get<int>(), 0);
+  EXPECT_GE(hit["hits"].get<int>(), 5);
   EXPECT_GT(hit["energy_lost_per_hit"].get<double>(), 0.0);
+  EXPECT_LT(hit["energy_lost_per_hit"].get<double>(), 0.5);
   EXPECT_FALSE(hit["keeps_mode"].get<bool>() && hit["distance_to_mode"].get<double>() > 0.02);  // the rule as documented
 }
 
@@ -73,6 +78,24 @@ TEST_F(PlateSweepApi, RefusesMissingOrEmptyHeightsByName) {
   const HttpAnswer missing = http.post("/api/plate_sweeps", body);
   EXPECT_EQ(missing.status, 400) << missing.body;
   EXPECT_EQ(missing.json()["error"]["field"], "heights");
+}
+
+// Checked when posted, before a job exists: every height within the arm's reach, a horizontal plate, and the server's
+// limits on every mode energy (as for simulations: the initial orbit's too).
+TEST_F(PlateSweepApi, RefusesABadSweepWhenPosted) {
+  HttpClient http(port());
+  const auto refused_field = [&](const nlohmann::json& body) {
+    const HttpAnswer answer = http.post("/api/plate_sweeps", body);
+    EXPECT_EQ(answer.status, 422) << answer.body;
+    return answer.json()["error"]["field"].get<std::string>();
+  };
+  EXPECT_EQ(refused_field(sweep({-0.5, -3.0})), "heights[1]");  // 3 m below the base: beyond the 0.66 m reach
+  nlohmann::json oriented = sweep({-0.5});
+  oriented["impacts"] = {{"point", {0.0, 0.0, -0.5}}, {"normal", {0.0, 0.3, 1.0}}};
+  EXPECT_EQ(refused_field(oriented), "impacts");
+  nlohmann::json energetic = sweep({-0.5});
+  energetic["initial"]["energy"] = 6.0;  // above --max-energy 5
+  EXPECT_EQ(refused_field(energetic), "initial.energy");
 }
 
 }  // namespace
