@@ -93,7 +93,7 @@ TEST(ContactDissipation, PointMassOnALinearPlateMatchesTheClosedForm) {
   RecordProperty("dissipated_J", std::to_string(contact.dissipated_J) + " (closed form " + std::to_string(exact.lost_J) + ")");
   RecordProperty("peak_force_N", std::to_string(contact.peak_force_N) + " (closed form " + std::to_string(exact.peak_force_N) + ")");
   const double approach_J = 0.5 * kSpring_N_m * kStart_m * kStart_m;
-  // The energy lost is about 44 % of the approach energy (0.0625 J); the quadrature at rtol 1e-10 and the contact's
+  // The energy lost is 64 % of the approach energy (0.0625 J); the quadrature at rtol 1e-10 and the contact's
   // ends found by root finding give it to about 1e-9 J: 1e-8 of the approach energy leaves a margin of 10.
   EXPECT_GT(exact.lost_J, 0.3 * approach_J);
   EXPECT_NEAR(contact.dissipated_J, exact.lost_J, 1e-8 * approach_J);
