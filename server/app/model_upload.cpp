@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string_view>
 
+#include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"
 #include "server/api/preset_checks.hpp"
 #include "server/app/api_routes.hpp"
@@ -98,6 +99,7 @@ void stage(const nlohmann::json& body, const std::string& id, const std::filesys
   if (found == body.end()) throw ApiException({400, "missing_field", "urdf: missing", "urdf"});
   if (!found->is_object()) throw ApiException({400, "wrong_type", "urdf: must be {\"name\", \"text\"}", "urdf"});
   const nlohmann::json& urdf = *found;
+  json_fields::require_keys_within(urdf, "urdf", {"name", "text"});
   const std::string& urdf_name = string_field(urdf, "name", "urdf.name");
   check_urdf_name(urdf_name);
   const std::string& urdf_text = string_field(urdf, "text", "urdf.text");
@@ -141,6 +143,7 @@ ModelUploader::ModelUploader(ModelRegistry& registry, std::filesystem::path uplo
     : registry_(registry), uploads_root_(std::move(uploads_root)), limits_(limits) {}
 
 const ModelEntry& ModelUploader::upload(const nlohmann::json& body) {
+  json_fields::require_keys_within(body, "", {"id", "urdf", "meshes_zip", "model"});
   const std::string& id = string_field(body, "id", "id");
   check_id(id);
   const std::lock_guard lock(mutex_);
@@ -164,6 +167,7 @@ const ModelEntry& ModelUploader::upload(const nlohmann::json& body) {
 
 void add_model_upload_route(http::Router& router, std::shared_ptr<ModelUploader> uploader) {
   // Work::blocking: it writes files and loads the robot.
+  const std::uint64_t max_body_bytes = uploader->limits().max_body_bytes;
   router.add(boost::beast::http::verb::post, "/api/models", [uploader](const http::Request& request, const http::PathParams&) {
     try {
       const ModelEntry& entry = uploader->upload(parse_json_body(request));
@@ -173,7 +177,7 @@ void add_model_upload_route(http::Router& router, std::shared_ptr<ModelUploader>
     } catch (const ModelUploadRejected& rejected) {
       return http::json_response(http::Status::unprocessable_entity, rejected.body());
     }
-  }, http::Work::blocking);
+  }, http::Work::blocking, max_body_bytes);
 }
 
 }  // namespace nnm::app

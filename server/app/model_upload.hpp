@@ -14,6 +14,9 @@
 namespace nnm::app {
 
 struct ModelUploadLimits {
+  // The route's request body, read whole (the other routes keep HttpLimits' 1 MiB): a URDF, a model file and the base64
+  // of a mesh zip (4/3 of its size: 48 MiB takes a 36 MiB zip). nnm serve --max-upload.
+  std::uint64_t max_body_bytes = std::uint64_t{48} << 20;
   std::size_t max_urdf_bytes = std::size_t{4} << 20;
   ZipLimits zip;
 };
@@ -22,9 +25,10 @@ class ModelUploader {
  public:
   ModelUploader(ModelRegistry& registry, std::filesystem::path uploads_root, ModelUploadLimits limits = {});
   // Stores and registers the model the body describes and returns its entry; throws api::ApiException: 400 for a
-  // malformed body, 409 model_exists, 413 too_large, 422 unsafe_path / bad_zip, 422 invalid_model with every problem
+  // malformed body (InputError for an unknown key), 409 model_exists, 413 too_large, 422 unsafe_path / bad_zip, 422 invalid_model with every problem
   // (ModelUploadRejected).
   const ModelEntry& upload(const nlohmann::json& body);
+  const ModelUploadLimits& limits() const { return limits_; }
 
  private:
   ModelRegistry& registry_;

@@ -30,6 +30,7 @@ const cli::CommandSpec kSpec{
         {"max-energy", "J", "largest energy a request may ask for [J] (default 50)"},
         {"max-points", "N", "largest max_points of a modes request (default 200)"},
         {"max-duration", "S", "longest simulation [s] (default 120)"},
+        {"max-upload", "MIB", "largest POST /api/models body: URDF, model file and base64 mesh zip [MiB] (default 48; other requests: 1 MiB)"},
         {"ws-ping-timeout", "S", "a WebSocket client silent this long (no pong either) is dropped [s] (default 20)"},
     }};
 
@@ -71,6 +72,8 @@ ServerConfig config_from(const cli::Options& options) {
   config.requests.max_energy_J = positive_option(options, "max-energy", config.requests.max_energy_J);
   config.requests.max_points = count_option(options, "max-points", config.requests.max_points, 1, 1000000);
   config.requests.max_duration_s = positive_option(options, "max-duration", config.requests.max_duration_s);
+  const int upload_MiB = count_option(options, "max-upload", static_cast<int>(config.uploads.max_body_bytes >> 20), 1, 1024);
+  config.uploads.max_body_bytes = std::uint64_t(upload_MiB) << 20;
   config.ws.ping_timeout = std::chrono::seconds(count_option(options, "ws-ping-timeout", 20, 1, 3600));
   return config;
 }

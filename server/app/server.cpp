@@ -4,7 +4,6 @@
 #include <future>
 #include <iostream>
 
-#include "server/app/model_upload.hpp"
 #include "server/http/static_files.hpp"
 
 namespace nnm::app {
@@ -29,7 +28,7 @@ Server::Server(ServerConfig config) : config_(std::move(config)) {
   context->limits = config_.requests;
   auto service = std::make_shared<http::HttpService>();
   add_api_routes(service->router, context);
-  add_model_upload_route(service->router, std::make_shared<ModelUploader>(models_, config_.data_dir / "models"));
+  add_model_upload_route(service->router, std::make_shared<ModelUploader>(models_, config_.data_dir / "models", config_.uploads));
   service->router.set_fallback(http::static_files_handler(config_.web_dir));
   service->limits = config_.http;
   service->offload = [pool = blocking_.get()](std::function<void()> task) { return pool->submit(std::move(task)); };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "server/app/api_routes.hpp"
+#include "server/app/model_upload.hpp"
 #include "server/http/listener.hpp"
 #include "server/jobs/worker_pool.hpp"
 #include "server/ws/session.hpp"
@@ -29,6 +30,7 @@ struct ServerConfig {
   http::HttpLimits http;
   ws::SessionLimits ws;
   RequestLimits requests;
+  ModelUploadLimits uploads;                           // POST /api/models: its body, URDF and zip
 };
 
 class Server {

@@ -75,17 +75,21 @@ void extract_zip(const std::filesystem::path& zip_path, const std::filesystem::p
     const std::string name(name_buffer.data(), std::min<std::size_t>(info.size_filename, name_buffer.size() - 1));
     if (!is_safe_entry_name(name) || name.size() != info.size_filename)
       throw api::ApiException({422, "unsafe_path", field + ": entry '" + name + "' would land outside the model's folder", field});
-    if (std::find(reserved.begin(), reserved.end(), name) != reserved.end())
-      throw api::ApiException({422, "unsafe_path", field + ": entry '" + name + "' would replace the model's own file", field});
+    const std::string first_segment = name.substr(0, name.find('/'));
+    if (std::find(reserved.begin(), reserved.end(), first_segment) != reserved.end())
+      throw api::ApiException({422, "unsafe_path", field + ": entry '" + name + "' would replace the model's own file '" +
+                                                     first_segment + "'", field});
     const std::filesystem::path target = folder / name;
     std::error_code error;
     if (name.back() == '/') {
       std::filesystem::create_directories(target, error);
-      if (error) throw bad_zip(field, "entry '" + name + "': " + error.message());
+      if (error) throw bad_zip(field, "entry '" + name + "' cannot be written: " + error.message());
       continue;
     }
     std::filesystem::create_directories(target.parent_path(), error);
-    if (error || std::filesystem::exists(target)) throw bad_zip(field, "entry '" + name + "' cannot be written (a duplicate?)");
+    if (error) throw bad_zip(field, "entry '" + name + "' cannot be written: " + error.message());
+    if (std::filesystem::symlink_status(target, error).type() != std::filesystem::file_type::not_found)
+      throw bad_zip(field, "entry '" + name + "' cannot be written: " + (error ? error.message() : "a duplicate"));
     write_current_entry(zip.get(), target, limits, unpacked_bytes, field, name);
   }
 }

@@ -5,6 +5,7 @@
 #include <boost/beast/http/read.hpp>
 #include <boost/beast/http/write.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
+#include <limits>
 
 #include "server/http/request_refusal.hpp"
 
@@ -28,14 +29,22 @@ void HttpSession::run() {
 void HttpSession::read_request() {
   parser_.emplace();
   parser_->header_limit(service_->limits.header_limit_bytes);
-  parser_->body_limit(service_->limits.body_limit_bytes);
+  // The body's limit depends on its route: the parser checks none until the header is read (on_header).
+  body_limit_bytes_ = service_->limits.body_limit_bytes;
+  parser_->body_limit(std::numeric_limits<std::uint64_t>::max());
   stream_.expires_after(service_->limits.request_timeout);
   beast::http::async_read_header(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
 }
 
 void HttpSession::on_header(beast::error_code error, std::size_t) {
   if (error) return refuse_or_close(error);
-  if (const std::optional<api::ApiError> refusal = refusal_of_header(parser_->get().base(), parser_->chunked())) return refuse(*refusal);
+  // The route's own limit (POST /api/models takes a mesh zip), known from the request line before the body is read.
+  body_limit_bytes_ = service_->router.body_limit(parser_->get()).value_or(service_->limits.body_limit_bytes);
+  const auto content_length = parser_->content_length();
+  const std::optional<std::uint64_t> declared = content_length ? std::optional(*content_length) : std::nullopt;
+  if (const std::optional<api::ApiError> refusal = refusal_of_header(parser_->get().base(), parser_->chunked(), declared, body_limit_bytes_))
+    return refuse(*refusal);
+  parser_->body_limit(body_limit_bytes_);
   beast::http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
@@ -74,7 +83,7 @@ void HttpSession::refuse_or_close(beast::error_code error) {
   // The parser sets the method once it has parsed the request line.
   const bool request_line_parsed = !parser_->get().method_string().empty();
   const std::optional<api::ApiError> refusal = refusal_of_read_error(
-      error, bytes, request_line_parsed, service_->limits.header_limit_bytes, service_->limits.body_limit_bytes);
+      error, bytes, request_line_parsed, service_->limits.header_limit_bytes, body_limit_bytes_);
   if (!refusal) return close();
   refuse(*refusal);
 }

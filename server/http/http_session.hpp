@@ -17,7 +17,7 @@
 namespace nnm::http {
 
 struct HttpLimits {
-  std::uint64_t body_limit_bytes = 1 << 20;     // larger request bodies are answered 413
+  std::uint64_t body_limit_bytes = 1 << 20;     // larger request bodies are answered 413 (unless the route has its own)
   std::uint32_t header_limit_bytes = 8 << 10;   // a longer request line is answered 414, a larger header 431
   std::chrono::seconds request_timeout{30};     // a request (or the next one on a kept-alive connection) must arrive within
 };
@@ -64,6 +64,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::shared_ptr<const HttpService> service_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
   std::optional<Response> response_;  // alive until its write completes
+  std::uint64_t body_limit_bytes_ = 0;  // the limit on the current request's body: the route's or HttpLimits'
   bool refused_ = false;               // the request was not read to its end: drain after the answer
   std::array<char, 16384> discard_{};
   std::uint64_t discarded_bytes_ = 0;

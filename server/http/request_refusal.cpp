@@ -9,6 +9,10 @@ namespace http = boost::beast::http;
 
 api::ApiError malformed(const std::string& what) { return {400, "malformed_request", "malformed request: " + what, ""}; }
 
+api::ApiError body_too_large(std::uint64_t body_limit_bytes) {
+  return {413, "too_large", "request body over " + std::to_string(body_limit_bytes) + " bytes", ""};
+}
+
 std::string_view first_line(std::string_view buffered) { return buffered.substr(0, buffered.find('\n')); }
 
 // Too large a header: the request line alone (414) or the header fields (431).
@@ -44,8 +48,7 @@ std::optional<api::ApiError> refusal_of_read_error(const boost::beast::error_cod
     case http::error::partial_message: return malformed("the connection ended inside the request");
     case http::error::buffer_overflow:
     case http::error::header_limit: return header_too_large(request_line_parsed, header_limit_bytes);
-    case http::error::body_limit:
-      return api::ApiError{413, "too_large", "request body over " + std::to_string(body_limit_bytes) + " bytes", ""};
+    case http::error::body_limit: return body_too_large(body_limit_bytes);
     case http::error::bad_version: return bad_version(buffered);
     case http::error::bad_line_ending: return malformed("a bad line ending (HTTP lines end in CRLF)");
     case http::error::bad_method: return malformed("a bad method");
@@ -71,13 +74,15 @@ std::optional<api::ApiError> refusal_of_read_error(const boost::beast::error_cod
   return api::ApiError{500, "internal", "HTTP parser: " + error.message(), ""};
 }
 
-std::optional<api::ApiError> refusal_of_header(const boost::beast::http::fields& header, bool chunked) {
+std::optional<api::ApiError> refusal_of_header(const boost::beast::http::fields& header, bool chunked,
+                                               std::optional<std::uint64_t> content_length, std::uint64_t body_limit_bytes) {
   const std::size_t lengths = header.count(http::field::content_length);
   const bool has_transfer_encoding = header.count(http::field::transfer_encoding) > 0;
   if (lengths > 1 || header[http::field::content_length].find(',') != boost::beast::string_view::npos)
     return malformed("Content-Length given more than once");
   if (lengths == 1 && has_transfer_encoding) return malformed("both Content-Length and Transfer-Encoding");
   if (has_transfer_encoding && !chunked) return malformed("a Transfer-Encoding whose last coding is not chunked");
+  if (content_length && *content_length > body_limit_bytes) return body_too_large(body_limit_bytes);
   return std::nullopt;
 }
 

@@ -19,7 +19,9 @@ std::optional<api::ApiError> refusal_of_read_error(const boost::beast::error_cod
                                                    std::uint64_t body_limit_bytes);
 
 // The answer to a parsed request header that must not be served: Content-Length repeated or together with
-// Transfer-Encoding, a Transfer-Encoding whose last coding is not chunked. nullopt when the header is fine.
-std::optional<api::ApiError> refusal_of_header(const boost::beast::http::fields& header, bool chunked);
+// Transfer-Encoding, a Transfer-Encoding whose last coding is not chunked, a Content-Length over the body limit of the
+// request's route (the parser checks a chunked body's chunks as they come). nullopt when the header is fine.
+std::optional<api::ApiError> refusal_of_header(const boost::beast::http::fields& header, bool chunked,
+                                               std::optional<std::uint64_t> content_length, std::uint64_t body_limit_bytes);
 
 }  // namespace nnm::http

@@ -30,17 +30,28 @@ boost::beast::http::verb routed_method(const Request& request) {
 
 }  // namespace
 
-void Router::add(boost::beast::http::verb method, const std::string& pattern, Handler handler, Work work) {
-  routes_.push_back({method, split_pattern(pattern), std::move(handler), work});
+void Router::add(boost::beast::http::verb method, const std::string& pattern, Handler handler, Work work,
+                 std::optional<std::uint64_t> body_limit_bytes) {
+  routes_.push_back({method, split_pattern(pattern), std::move(handler), work, body_limit_bytes});
+}
+
+const Router::Route* Router::route_of(const Request& request) const {
+  const auto segments = decode_path_segments(std::string(request.target()));
+  if (!segments) return nullptr;
+  PathParams params;
+  for (const Route& route : routes_)
+    if (route.method == routed_method(request) && match(route.pattern, *segments, params)) return &route;
+  return nullptr;
 }
 
 Work Router::work(const Request& request) const {
-  const auto segments = decode_path_segments(std::string(request.target()));
-  if (!segments) return Work::quick;
-  PathParams params;
-  for (const Route& route : routes_)
-    if (route.method == routed_method(request) && match(route.pattern, *segments, params)) return route.work;
-  return Work::quick;
+  const Route* route = route_of(request);
+  return route ? route->work : Work::quick;
+}
+
+std::optional<std::uint64_t> Router::body_limit(const Request& request) const {
+  const Route* route = route_of(request);
+  return route ? route->body_limit_bytes : std::nullopt;
 }
 
 bool Router::match(const std::vector<std::string>& pattern, const std::vector<std::string>& segments, PathParams& params) {

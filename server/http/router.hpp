@@ -1,7 +1,9 @@
 #pragma once
 // Method + path-pattern routing of REST requests; handlers answer synchronously (engine work goes to server/jobs; store
 // work to the blocking pool, see Work).
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,9 +22,13 @@ enum class Work { quick, blocking };
 class Router {
  public:
   // Pattern: "/api/jobs/{}" ("{}" = one segment), "/api/models/{}/meshes/{*}" ("{*}" = one or more trailing segments).
-  void add(boost::beast::http::verb method, const std::string& pattern, Handler handler, Work work = Work::quick);
+  // body_limit_bytes: the route's own request-body limit, in place of HttpLimits::body_limit_bytes.
+  void add(boost::beast::http::verb method, const std::string& pattern, Handler handler, Work work = Work::quick,
+           std::optional<std::uint64_t> body_limit_bytes = std::nullopt);
   // The Work of the route the request goes to (quick for an unrouted request: its answer is an error or a file).
   Work work(const Request& request) const;
+  // The own body limit of the route the request (its header is enough) goes to; nullopt for the connection's default.
+  std::optional<std::uint64_t> body_limit(const Request& request) const;
   // Answers requests outside /api that no route matched, whatever their method (static files); without one they are 404.
   void set_fallback(Handler handler) { fallback_ = std::move(handler); }
   // The answer: the handler's, or 404 / 405 / the ApiException's error / 422 for an InputError / 500 for other exceptions.
@@ -35,7 +41,10 @@ class Router {
     std::vector<std::string> pattern;
     Handler handler;
     Work work;
+    std::optional<std::uint64_t> body_limit_bytes;
   };
+  // The route of that method the request's path matches, or null.
+  const Route* route_of(const Request& request) const;
   Response answer(const Request& request) const;
   static bool match(const std::vector<std::string>& pattern, const std::vector<std::string>& segments, PathParams& params);
   std::vector<Route> routes_;

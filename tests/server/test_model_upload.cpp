@@ -1,9 +1,11 @@
 // POST /api/models (a robot from the dashboard): a good upload is served at once, with its zipped mesh, and again
 // after a restart; a bad model gets every problem `nnm validate` lists, at once; zip entries or mesh paths that would
-// land outside the model's folder, oversized bodies and oversized zips are refused, and nothing is left behind.
+// land outside the model's folder, oversized bodies and oversized zips are refused, and nothing is left behind; a mesh
+// zip of several MB fits its route's own body limit.
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 
 #include "engine/model/robot.hpp"
@@ -214,14 +216,92 @@ TEST_F(ModelUpload, NothingLandsOutsideTheModelsFolder) {
   EXPECT_TRUE(files_below(data() / "models").empty());
 }
 
-TEST_F(ModelUpload, TooLargeIs413) {
+TEST_F(ModelUpload, AFiveMebibyteMeshZipLandsWhole) {
+  // Real mesh sets are several MB (a texture beside each mesh): 5 MiB that do not deflate, over the 1 MiB of other routes.
+  std::mt19937 random(13);
+  std::string texture(5 << 20, '\0');
+  for (char& byte : texture) byte = static_cast<char>(random());
+  const std::string zip = make_zip(dir_ / "meshes.zip", {{"tiny/meshes/link.obj", kObj}, {"tiny/meshes/link.png", texture}});
+  ASSERT_GT(zip.size(), std::size_t{5} << 20);
+  nlohmann::json body = upload_body("big_meshes", urdf_with_mesh("package://tiny/meshes/link.obj"), tiny_model());
+  body["meshes_zip"] = base64(zip);
   ServerProcess server(data(), args());
   HttpClient http(server.port());
-  nlohmann::json body = upload_body("big", urdf_with_mesh("tiny.obj"), tiny_model());
-  body["meshes_zip"] = std::string(2 << 20, 'A');  // over the 1 MiB body limit
   const HttpAnswer answer = http.post("/api/models", body);
-  EXPECT_EQ(answer.status, 413) << answer.body;
+  ASSERT_EQ(answer.status, 201) << answer.body.substr(0, 500);
+  const fs::path folder = data() / "models" / "big_meshes";
+  EXPECT_EQ(read_bytes(folder / "tiny/meshes/link.png"), texture);
+  EXPECT_EQ(read_bytes(folder / "tiny/meshes/link.obj"), kObj);
+}
+
+TEST_F(ModelUpload, TooLargeIs413NamingTheLimitOrTheField) {
+  ServerProcess server(data(), args());
+  HttpClient http(server.port());
+  // Over the route's own 48 MiB: refused from its Content-Length, before the body is read.
+  nlohmann::json body = upload_body("big", urdf_with_mesh("tiny.obj"), tiny_model());
+  body["meshes_zip"] = std::string((48 << 20) + 1, 'A');
+  const HttpAnswer over = http.post("/api/models", body);
+  ASSERT_EQ(over.status, 413) << over.body;
+  EXPECT_NE(over.json()["error"]["message"].get<std::string>().find(std::to_string(48 << 20) + " bytes"), std::string::npos) << over.body;
+  // Within the body limit, a URDF over its own 4 MiB: the field is named.
+  const HttpAnswer urdf = http.post("/api/models", upload_body("big", std::string((4 << 20) + 1, ' '), tiny_model()));
+  ASSERT_EQ(urdf.status, 413) << urdf.body;
+  EXPECT_EQ(urdf.json()["error"]["field"], "urdf.text");
+  // The other routes keep 1 MiB.
+  const HttpAnswer other = http.post("/api/linear_modes", {{"model", std::string(2 << 20, 'x')}});
+  ASSERT_EQ(other.status, 413) << other.body;
+  EXPECT_NE(other.json()["error"]["message"].get<std::string>().find(std::to_string(1 << 20) + " bytes"), std::string::npos) << other.body;
   EXPECT_EQ(http.get("/api/models/big").status, 404);
+  EXPECT_TRUE(!fs::exists(data() / "models") || files_below(data() / "models").empty());
+}
+
+TEST_F(ModelUpload, TheBodyLimitIsAServeOption) {
+  std::vector<std::string> options = args();
+  options.insert(options.end(), {"--max-upload", "2"});
+  ServerProcess server(data(), options);
+  HttpClient http(server.port());
+  nlohmann::json body = upload_body("big", urdf_with_mesh("tiny.obj"), tiny_model());
+  body["meshes_zip"] = std::string(3 << 20, 'A');
+  const HttpAnswer answer = http.post("/api/models", body);
+  ASSERT_EQ(answer.status, 413) << answer.body;
+  EXPECT_NE(answer.json()["error"]["message"].get<std::string>().find(std::to_string(2 << 20) + " bytes"), std::string::npos) << answer.body;
+}
+
+TEST_F(ModelUpload, AnEntryPathProblemIs422NamingTheEntry) {
+  ServerProcess server(data(), args());
+  HttpClient http(server.port());
+  // Below the model's own files (they were 500: the URDF could not be written over the zip's folder), and a segment
+  // longer than the file system takes (255 bytes on Linux).
+  const std::string long_segment(300, 'a');
+  for (const std::string& entry : {std::string("tiny.urdf/link.obj"), std::string("slip.json/"), long_segment + "/link.obj",
+                                   "meshes/" + long_segment + ".obj"}) {
+    nlohmann::json body = upload_body("slip", urdf_with_mesh("evil.obj"), tiny_model());
+    body["meshes_zip"] = base64(make_zip(dir_ / "slip.zip", {{entry, kObj}}));
+    fs::remove(dir_ / "slip.zip");
+    const HttpAnswer answer = http.post("/api/models", body);
+    ASSERT_EQ(answer.status, 422) << entry << ": " << answer.body;
+    EXPECT_EQ(answer.json()["error"]["field"], "meshes_zip") << entry;
+    EXPECT_NE(answer.json()["error"]["message"].get<std::string>().find("'" + entry + "'"), std::string::npos) << answer.body;
+  }
+  EXPECT_EQ(http.get("/api/models/slip").status, 404);
+  EXPECT_TRUE(files_below(data() / "models").empty());
+}
+
+TEST_F(ModelUpload, UnknownKeysAre400NamingTheirPath) {
+  ServerProcess server(data(), args());
+  HttpClient http(server.port());
+  nlohmann::json body = upload_body("keys", urdf_with_mesh("tiny.obj"), tiny_model());
+  body["mesh_zip"] = "";  // a slip of meshes_zip
+  HttpAnswer answer = http.post("/api/models", body);
+  ASSERT_EQ(answer.status, 400) << answer.body;
+  EXPECT_EQ(answer.json()["error"]["code"], "unknown_field");
+  EXPECT_EQ(answer.json()["error"]["field"], "mesh_zip");
+  body.erase("mesh_zip");
+  body["urdf"]["path"] = "/tmp/tiny.urdf";
+  answer = http.post("/api/models", body);
+  ASSERT_EQ(answer.status, 400) << answer.body;
+  EXPECT_EQ(answer.json()["error"]["field"], "urdf.path");
+  EXPECT_EQ(http.get("/api/models/keys").status, 404);
 }
 
 // The zip limits themselves, small (the server's are 4000 entries and 256 MiB unpacked): counted while inflating.
