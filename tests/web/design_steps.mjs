@@ -65,7 +65,9 @@ async function smallSearch(page, { check }, posts) {
   await page.fill('#design-refine', '1');
   await rangeBox(page, 'q_eq_deg[3]').check();
   const before = posts.n;
+  const sent = page.waitForRequest((r) => r.method() === 'POST' && r.url().endsWith('/api/designs'));
   await page.click('#design-run');
+  const spec = (await sent).postDataJSON();
   // the first points on the map, or the end of the run: which came first says whether the map filled live
   const liveMap = await page.waitForFunction(() => (Number(document.querySelector('#design-map').dataset.points) > 0 ? 'live' : '')
     || (document.querySelector('#design-run').disabled ? '' : 'ended'), null, { timeout: 600000 });
@@ -80,6 +82,7 @@ async function smallSearch(page, { check }, posts) {
   check('design: hovering the map reads out the nearest setup', /^setup \d+.*q_eq elbow \[deg\] -?[\d.]+/.test(readout), `"${readout}"`);
   await page.mouse.click(map.x + map.width - 8, map.y + 8); // a corner: no point needs to be there
   check('design: a click picks the nearest setup', /^\d+$/.test(await data(page, '#design-map', 'picked')));
+  return spec;
 }
 
 // A click on the best candidate: the Modes tab with that setup computed, the arm swinging on its generator at its energy.
@@ -130,8 +133,20 @@ async function gridSweep(page, { check, shot, nextFrames }, posts) {
   await page.selectOption('#design-kind', 'search');
 }
 
-// A reload of #/designs/ID shows that design's map and candidates; the history lists it.
-async function reloadShowsIt(page, { base, check }, route) {
+// The Design form read back as the request's variables and budget: each row fixed (a number) or ranged ([lo, hi]).
+const formSpec = (page) => page.evaluate(() => {
+  const rows = (id) => [...document.querySelectorAll(`#${id} .design-var`)].map((row) => {
+    const [fixed, lo, hi] = row.querySelectorAll('input[type=number]');
+    return row.querySelector('.design-ranged').checked ? [Number(lo.value), Number(hi.value)] : Number(fixed.value);
+  });
+  const number = (id) => Number(document.getElementById(id).value);
+  return { sigma_deg: rows('design-sigma'), q_eq_deg: rows('design-eq'), energy: number('design-energy'), samples: number('design-samples'),
+    refine: number('design-refine'), seed: number('design-seed'), kind: document.getElementById('design-kind').value };
+});
+
+// A reload of #/designs/ID shows that design's map and candidates, and its spec in the form (the reload alone would
+// leave the form's defaults: 32 samples, no ranged elbow); the history lists it.
+async function reloadShowsIt(page, { base, check }, route, spec) {
   await page.goto(`${base}${route}`);
   await page.reload();
   await page.waitForSelector('body[data-ready=true]', { timeout: 30000 });
@@ -141,6 +156,11 @@ async function reloadShowsIt(page, { base, check }, route) {
     rows: await page.$$eval('#design-candidates tbody tr', (r) => r.length), tag: await page.$eval('#design-result', (el) => el.textContent) };
   check('design: a reload of #/designs/ID shows that design', reopened.tab === 'true' && reopened.points >= 16 && reopened.rows > 0
     && reopened.tag.includes(`job ${id}:`), JSON.stringify(reopened));
+  const form = await formSpec(page);
+  const expected = { sigma_deg: [spec.sigma_deg], q_eq_deg: spec.q_eq_deg, energy: spec.target.energy, samples: spec.samples,
+    refine: spec.refine, seed: spec.seed, kind: 'search' };
+  check('design: ... with its spec in the form', JSON.stringify(form) === JSON.stringify(expected),
+    JSON.stringify({ form, expected }));
   await page.click('#tab-history');
   await page.waitForSelector(`#history-list li[data-job="${id}"]`, { timeout: 30000 }).catch(() => {});
   const listed = await page.$$eval('#history-list li', (rows) => rows.map((r) => r.textContent));
@@ -152,10 +172,10 @@ export async function designSteps(page, ctx) {
   await page.click('#tab-design');
   await badNumberIsRefused(page, ctx, posts);
   await slidersAndArrow(page, ctx);
-  await smallSearch(page, ctx, posts);
+  const spec = await smallSearch(page, ctx, posts);
   const route = await page.evaluate(() => location.hash);
   ctx.check('design: a finished design has a URL that reopens it', /^#\/designs\/\d+$/.test(route), route);
   await candidateOpensModes(page, ctx);
   await gridSweep(page, ctx, posts);
-  await reloadShowsIt(page, ctx, route);
+  await reloadShowsIt(page, ctx, route, spec);
 }

@@ -22,8 +22,9 @@ function rangeInput(min, max, step, label) {
 
 export class DesignRange {
   // field: the spec path of this variable (sigma_deg, sigma_deg[2], q_eq_deg[3]); bounds {min, max, step}; value: the
-  // starting fixed value; the lo/hi paths are `${field}[0|1]` unless `rangeFields` names them (a shared sigma range).
-  constructor({ field, name, bounds, value, rangeFields = [`${field}[0]`, `${field}[1]`] }) {
+  // starting fixed value; the lo/hi paths are `${field}[0|1]` unless `rangeFields` names them (a shared sigma range);
+  // title: the whole name, where `name` is a short label (a joint's without the robot's prefix).
+  constructor({ field, name, title = name, bounds, value, rangeFields = [`${field}[0]`, `${field}[1]`] }) {
     this.bounds = bounds;
     this.el = document.createElement('div');
     this.el.className = 'row design-var';
@@ -33,7 +34,7 @@ export class DesignRange {
     this.ranged.className = 'design-ranged';
     this.ranged.title = 'a range to search instead of a fixed value';
     toggle.append(this.ranged, ` ${name}`);
-    toggle.title = name; // the whole name where the row is too narrow for it
+    toggle.title = title; // the whole name where the row is too narrow for it
     this.fixed = numberInput(field, bounds.step, `${name} [deg]`);
     this.fixed.value = String(value);
     this.lo = numberInput(rangeFields[0], bounds.step, `${name} lower end [deg]`);

@@ -2,6 +2,7 @@
 // Each sigma and equilibrium angle fixed or a range (DesignRange), the target, the search's budget or the sweep's grid.
 import { DesignRange } from './design_range.js';
 import { requestVariables } from './design_quantities.js';
+import { shortJointNames } from './format.js';
 
 const DEG = Math.PI / 180;
 const AXES = { '+x': [1, 0, 0], '-x': [-1, 0, 0], '+y': [0, 1, 0], '-y': [0, -1, 0], '+z': [0, 0, 1], '-z': [0, 0, -1] };
@@ -71,20 +72,22 @@ export class DesignSpecForm {
   }
 
   buildSigma(values_deg) {
-    const joints = this.model.joints, shared = this.el['design-sigma-mode'].value === 'one';
+    const joints = this.model.joints, names = shortJointNames(joints), shared = this.el['design-sigma-mode'].value === 'one';
     this.sigma = shared
       ? [new DesignRange({ field: 'sigma_deg', name: 'sigma', bounds: sigmaBounds(joints), value: round(Number(values_deg[0])),
         rangeFields: ['sigma_deg[0]', 'sigma_deg[1]'] })]
-      : joints.map((joint, i) => new DesignRange({ field: `sigma_deg[${i}]`, name: joint.name, bounds: sigmaBounds([joint]), value: round(Number(values_deg[i])) }));
+      : joints.map((joint, i) => new DesignRange({ field: `sigma_deg[${i}]`, name: names[i], title: joint.name, bounds: sigmaBounds([joint]),
+        value: round(Number(values_deg[i])) }));
     this.el['design-sigma'].replaceChildren(...this.sigma.map((r) => r.el));
     this.syncKind();
   }
 
   buildEquilibrium(values_deg) {
     const vector = this.el['design-eq-mode'].value;
+    const names = shortJointNames(this.model.joints);
     this.equilibrium = this.model.joints.map((joint, i) => {
       const bounds = angleBounds(joint), value = round(Number(values_deg[i]));
-      const range = new DesignRange({ field: `${vector}[${i}]`, name: joint.name, bounds, value });
+      const range = new DesignRange({ field: `${vector}[${i}]`, name: names[i], title: joint.name, bounds, value });
       range.setRange(Math.max(bounds.min, Math.round(value - RANGE_HALF_WIDTH_DEG)), Math.min(bounds.max, Math.round(value + RANGE_HALF_WIDTH_DEG)));
       return range;
     });
@@ -156,6 +159,45 @@ export class DesignSpecForm {
         seed: Number(this.el['design-seed'].value) });
     }
     return body;
+  }
+
+  // The form set to a design request as request() writes it (a stored design reopened): each variable fixed or
+  // ranged as the request has it, the target, the search's budget or the sweep's grid.
+  fill(body) {
+    const pair = (v) => Array.isArray(v) && v.length === 2 && v.every((x) => typeof x === 'number');
+    const setVariable = (range, v) => {
+      range.setRanged(Array.isArray(v));
+      if (Array.isArray(v)) range.setRange(v[0], v[1]); else range.fixed.value = String(v);
+    };
+    // a pair of numbers is one range for every joint (as requestVariables and the server read it)
+    const shared = !Array.isArray(body.sigma_deg) || pair(body.sigma_deg);
+    const sigma = shared ? [body.sigma_deg] : body.sigma_deg, vector = body.theta_deg ? 'theta_deg' : 'q_eq_deg';
+    const middle = (v) => (Array.isArray(v) ? (v[0] + v[1]) / 2 : v);
+    this.el['design-sigma-mode'].value = shared ? 'one' : 'each';
+    this.buildSigma(this.model.joints.map((_, i) => middle(sigma[shared ? 0 : i])));
+    sigma.forEach((v, i) => setVariable(this.sigma[i], v));
+    this.el['design-eq-mode'].value = vector;
+    this.buildEquilibrium(body[vector].map(middle));
+    body[vector].forEach((v, i) => setVariable(this.equilibrium[i], v));
+    this.fillTarget(body.target);
+    this.el['design-kind'].value = body.grid ? 'sweep' : 'search';
+    if (body.grid) body.grid.forEach((n, i) => { this.el[`design-grid-${i}`].value = String(n); });
+    else for (const key of ['samples', 'refine', 'seed']) this.el[`design-${key}`].value = String(body[key]);
+    this.syncKind();
+  }
+
+  fillTarget(t) {
+    const text = (v) => (v === undefined ? '' : String(v));
+    this.el['design-energy'].value = String(t.energy);
+    this.el['design-frequency'].value = text(t.frequency_hz);
+    this.el['design-stroke'].value = text(t.min_stroke_m);
+    this.el['design-stable'].value = t.stable === undefined ? 'any' : String(t.stable);
+    const axis = t.palm_direction && Object.keys(AXES).find((k) => AXES[k].every((x, i) => x === t.palm_direction[i]));
+    this.el['design-palm'].value = !t.palm_direction ? 'none' : axis ?? 'custom';
+    if (t.palm_direction) this.palmInputs.forEach((input, i) => { input.value = String(t.palm_direction[i]); });
+    for (const box of this.el['design-generators'].querySelectorAll('input')) box.checked = !t.generators || t.generators.includes(Number(box.value));
+    for (const w of WEIGHTS) this.el['design-weights'].querySelector(`[data-field="target.weights.${w}"]`).value = text(t.weights?.[w]);
+    this.syncPalm();
   }
 
   // Why a sweep of this form cannot be sent ('' when it can): the contract's grid needs one or two ranged variables.

@@ -43,6 +43,7 @@ export class ModePlots {
       select.value = String([0, model.dof - 1, model.dof - 1][c]);
     });
     this.velocityChosen = false;
+    this.update(null, null); // the empty plots' axes name the new model's joints at once
   }
 
   // The pair of joints the chosen generator moves most, and its dominant joint for the velocity axis.

@@ -100,6 +100,7 @@ export class Plot {
     g.clearRect(0, 0, L.width, L.height);
     canvas.dataset.points = String(this.pointCount());
     canvas.dataset.boxes = this.series.filter((s) => s.type === 'rect').map((s) => s.label).join(',');
+    canvas.dataset.axes = `${this.options.xLabel} | ${this.options.yLabel}`; // the labels drawn, for the browser test
     const style = getComputedStyle(canvas);
     const ink = style.getPropertyValue('--plot-ink').trim() || '#ddd';
     const faint = style.getPropertyValue('--plot-grid').trim() || '#333';
