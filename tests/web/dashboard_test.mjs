@@ -541,7 +541,7 @@ try {
   await shot(page, '5_sigma_out_of_range');
   await designSteps(page, { base, check, shot, nextFrames, countPosts, imageStats, viewShot }); // issue 11
   await uploadSteps(page, { check, shot });
-  await robotsSteps(page, { check, shot, cutNames }); // issue 13: the 7-DOF arms at the page
+  await robotsSteps(page, { check, shot, cutNames, consoleErrors }); // issue 13: the 7-DOF arms at the page
 } catch (error) {
   check('test ran to the end', false, `${error.stack}\n--- nnm serve output ---\n${log()}`);
 } finally {
