@@ -105,6 +105,13 @@ class ModelUpload : public testing::Test {
   }
   std::vector<std::string> args() const { return {"--models", (dir_ / "models").string()}; }
   fs::path data() const { return dir_ / "data"; }
+  // An upload of model "slip" whose zip holds one OBJ entry of that name.
+  HttpAnswer post_zip_entry(HttpClient& http, const std::string& entry) const {
+    nlohmann::json body = upload_body("slip", urdf_with_mesh("evil.obj"), tiny_model());
+    body["meshes_zip"] = base64(make_zip(dir_ / "slip.zip", {{entry, kObj}}));
+    fs::remove(dir_ / "slip.zip");
+    return http.post("/api/models", body);
+  }
 
   fs::path dir_;
 };
@@ -188,10 +195,7 @@ TEST_F(ModelUpload, NothingLandsOutsideTheModelsFolder) {
   ServerProcess server(data(), args());
   HttpClient http(server.port());
   for (const char* entry : {"../evil.obj", "/tmp/nnm_evil.obj", "tiny/../../evil.obj", "a\\..\\..\\evil.obj"}) {
-    nlohmann::json body = upload_body("slip", urdf_with_mesh("evil.obj"), tiny_model());
-    body["meshes_zip"] = base64(make_zip(dir_ / "slip.zip", {{entry, kObj}}));
-    fs::remove(dir_ / "slip.zip");
-    const HttpAnswer answer = http.post("/api/models", body);
+    const HttpAnswer answer = post_zip_entry(http, entry);
     ASSERT_EQ(answer.status, 422) << entry << ": " << answer.body;
     EXPECT_EQ(answer.json()["error"]["code"], "unsafe_path") << entry;
     EXPECT_EQ(answer.json()["error"]["field"], "meshes_zip");
@@ -275,10 +279,7 @@ TEST_F(ModelUpload, AnEntryPathProblemIs422NamingTheEntry) {
   const std::string long_segment(300, 'a');
   for (const std::string& entry : {std::string("tiny.urdf/link.obj"), std::string("slip.json/"), long_segment + "/link.obj",
                                    "meshes/" + long_segment + ".obj"}) {
-    nlohmann::json body = upload_body("slip", urdf_with_mesh("evil.obj"), tiny_model());
-    body["meshes_zip"] = base64(make_zip(dir_ / "slip.zip", {{entry, kObj}}));
-    fs::remove(dir_ / "slip.zip");
-    const HttpAnswer answer = http.post("/api/models", body);
+    const HttpAnswer answer = post_zip_entry(http, entry);
     ASSERT_EQ(answer.status, 422) << entry << ": " << answer.body;
     EXPECT_EQ(answer.json()["error"]["field"], "meshes_zip") << entry;
     EXPECT_NE(answer.json()["error"]["message"].get<std::string>().find("'" + entry + "'"), std::string::npos) << answer.body;
