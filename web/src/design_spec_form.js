@@ -61,7 +61,9 @@ export class DesignSpecForm {
     this.el['design-sigma-mode'].value = 'one';
     this.el['design-eq-mode'].value = 'q_eq_deg';
     this.buildSigma(model.sigma_default_deg);
-    this.sigma[0].setRanged(true); // a first design: one sigma searched over its whole range, the equilibrium a preset's
+    // a first design: one sigma searched over its whole range (none when no element depends on sigma: linear springs),
+    // the equilibrium a preset's
+    this.sigma[0].setRanged(this.sigma[0].bounds.max > this.sigma[0].bounds.min);
     this.buildEquilibrium(preset ? preset.q_eq_deg : model.joints.map(() => 0));
     this.syncKind();
     this.syncPalm();
