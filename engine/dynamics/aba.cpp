@@ -5,35 +5,48 @@
 
 namespace nnm {
 
-// Featherstone, Rigid Body Dynamics Algorithms (2008), Table 7.1, in ground coordinates.
+// Featherstone, Rigid Body Dynamics Algorithms (2008), Table 7.1, in ground coordinates: no transforms between bodies,
+// so each pass is fixed-size 6-vector and 6x6 algebra read once per body, without temporaries.
 template <class S>
 const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v,
                                                const ConstVectorRef<S>& tau) {
   const int n = model.dof();
+  // Velocities, velocity-product accelerations c = v_parent x S qd (S x S = 0), bias forces v x* I v; IA starts at I.
   for (int i = 0; i < n; ++i) {
     const int parent = model.bodies[i].parent;
-    const SpatialVector<S> S_qd = data.S_W[i] * v(i);
-    data.v_W[i] = parent < 0 ? S_qd : SpatialVector<S>(data.v_W[parent] + S_qd);
-    data.bias_a_W[i] = cross_motion<S>(data.v_W[i], S_qd);
-    data.composite_W[i] = data.I_W[i];
-    data.bias_f_W[i] = cross_force<S>(data.v_W[i], data.I_W[i] * data.v_W[i]);
+    const SpatialVector<S>& S_i = data.S_W[i];
+    const SpatialMatrix<S>& I = data.I_W[i];
+    SpatialVector<S>& v_i = data.v_W[i];
+    if (parent < 0) {
+      v_i = S_i * v(i);
+      data.bias_a_W[i].setZero();
+    } else {
+      const SpatialVector<S>& v_parent = data.v_W[parent];
+      data.bias_a_W[i] = cross_motion<S>(v_parent, S_i) * v(i);
+      v_i = v_parent + S_i * v(i);
+    }
+    data.composite_W[i] = I;
+    const SpatialVector<S> h = I * v_i;
+    data.bias_f_W[i] = cross_force<S>(v_i, h);
   }
+  // Leaves first: U = IA S, D = S^T U, u = tau - S^T pA; the parent gets Ia = IA - U U^T / D and pa = pA + Ia c + U u / D.
   for (int i = n - 1; i >= 0; --i) {
     const SpatialMatrix<S>& IA = data.composite_W[i];
+    const SpatialVector<S>& S_i = data.S_W[i];
+    const SpatialVector<S>& c = data.bias_a_W[i];
     SpatialVector<S>& U = data.U_W[i];
-    U.noalias() = IA * data.S_W[i];
-    data.D[i] = data.S_W[i].dot(U);
-    data.u[i] = tau(i) - data.S_W[i].dot(data.bias_f_W[i]);
+    U.noalias() = IA * S_i;
+    data.D[i] = S_i.dot(U);
+    data.u[i] = tau(i) - S_i.dot(data.bias_f_W[i]);
     const int parent = model.bodies[i].parent;
     if (parent < 0) continue;
-    // Ia = IA - U U^T / D and pa = pA + Ia c + U u / D, added to the parent without forming Ia.
     const SpatialVector<S> U_inv_D = U / data.D[i];
-    const SpatialVector<S>& c = data.bias_a_W[i];
-    const S u_minus_U_c = data.u[i] - U.dot(c);
-    data.composite_W[parent] += IA;
-    data.composite_W[parent].noalias() -= U_inv_D * U.transpose();
-    data.bias_f_W[parent] += data.bias_f_W[i] + U_inv_D * u_minus_U_c;
-    data.bias_f_W[parent].noalias() += IA * c;
+    SpatialMatrix<S>& IA_parent = data.composite_W[parent];
+    // Column by column, so that each is one inlined packet loop.
+    for (int col = 0; col < 6; ++col) IA_parent.col(col) += IA.col(col) - U_inv_D * U(col);
+    SpatialVector<S>& pA_parent = data.bias_f_W[parent];
+    pA_parent += data.bias_f_W[i] + U_inv_D * S(data.u[i] - U.dot(c));
+    pA_parent.noalias() += IA * c;
   }
   SpatialVector<S> a_base = SpatialVector<S>::Zero();
   a_base.template head<3>() = -model.gravity_W.cast<S>();
