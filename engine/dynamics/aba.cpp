@@ -43,6 +43,7 @@ const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& d
     const SpatialVector<S> U_inv_D = U / data.D[i];
     SpatialMatrix<S>& IA_parent = data.composite_W[parent];
     // Column by column, so that each is one inlined packet loop.
+#pragma GCC unroll 6
     for (int col = 0; col < 6; ++col) IA_parent.col(col) += IA.col(col) - U_inv_D * U(col);
     SpatialVector<S>& pA_parent = data.bias_f_W[parent];
     pA_parent += data.bias_f_W[i] + U_inv_D * S(data.u[i] - U.dot(c));
