@@ -5,11 +5,34 @@
 
 namespace nnm {
 
-// Featherstone, Rigid Body Dynamics Algorithms (2008), Table 7.1, in ground coordinates: no transforms between bodies,
-// so each pass is fixed-size 6-vector and 6x6 algebra read once per body, without temporaries.
+namespace {
+
+// v x* (I v) for I = [[m 1, -[mc]], [[mc], I_o]] (the layout set_spatial_inertia_W writes): I's structure instead of a
+// 6x6 product.
 template <class S>
-const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v,
-                                               const ConstVectorRef<S>& tau) {
+SpatialVector<S> bias_force(const SpatialMatrix<S>& I, const SpatialVector<S>& v) {
+  const S mass = I(0, 0);
+  const Eigen::Vector3<S> mc(I(5, 1), I(3, 2), I(4, 0));
+  const auto v_linear = v.template head<3>();
+  const auto omega = v.template tail<3>();
+  const Eigen::Vector3<S> h_linear = mass * v_linear + omega.cross(mc);
+  Eigen::Vector3<S> h_angular = mc.cross(v_linear);
+  h_angular.noalias() += I.template bottomRightCorner<3, 3>() * omega;
+  SpatialVector<S> f;
+  f.template head<3>() = omega.cross(h_linear);
+  f.template tail<3>() = omega.cross(h_angular) + v_linear.cross(h_linear);
+  return f;
+}
+
+}  // namespace
+
+// Featherstone, Rigid Body Dynamics Algorithms (2008), Table 7.1, in ground coordinates: no transforms between bodies,
+// so each pass is fixed-size 6-vector and 6x6 algebra read once per body, without temporaries. Flattened: at -O2 the
+// spatial cross products and Eigen's 3-vector cross were out-of-line calls.
+template <class S>
+[[gnu::flatten]] const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& data,
+                                                                const ConstVectorRef<S>& v,
+                                                                const ConstVectorRef<S>& tau) {
   const int n = model.dof();
   // Velocities, velocity-product accelerations c = v_parent x S qd (S x S = 0), bias forces v x* I v; IA starts at I.
   for (int i = 0; i < n; ++i) {
@@ -26,8 +49,7 @@ const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& d
       v_i = v_parent + S_i * v(i);
     }
     data.composite_W[i] = I;
-    const SpatialVector<S> h = I * v_i;
-    data.bias_f_W[i] = cross_force<S>(v_i, h);
+    data.bias_f_W[i] = bias_force<S>(I, v_i);
   }
   // Leaves first: U = IA S, D = S^T U, u = tau - S^T pA; the parent gets Ia = IA - U U^T / D and pa = pA + Ia c + U u / D.
   for (int i = n - 1; i >= 0; --i) {
@@ -42,12 +64,15 @@ const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& d
     if (parent < 0) continue;
     const SpatialVector<S> U_inv_D = U / data.D[i];
     SpatialMatrix<S>& IA_parent = data.composite_W[parent];
-    // Column by column, so that each is one inlined packet loop.
-#pragma GCC unroll 6
-    for (int col = 0; col < 6; ++col) IA_parent.col(col) += IA.col(col) - U_inv_D * U(col);
     SpatialVector<S>& pA_parent = data.bias_f_W[parent];
-    pA_parent += data.bias_f_W[i] + U_inv_D * S(data.u[i] - U.dot(c));
-    pA_parent.noalias() += IA * c;
+    pA_parent += data.bias_f_W[i] + U_inv_D * data.u[i];
+    // Column by column, each Ia column used twice while in registers (one inlined packet loop each).
+#pragma GCC unroll 6
+    for (int col = 0; col < 6; ++col) {
+      const SpatialVector<S> Ia_col = IA.col(col) - U_inv_D * U(col);
+      IA_parent.col(col) += Ia_col;
+      pA_parent += Ia_col * c(col);
+    }
   }
   SpatialVector<S> a_base = SpatialVector<S>::Zero();
   a_base.template head<3>() = -model.gravity_W.cast<S>();

@@ -30,7 +30,8 @@ ForwardDynamicsDerivativesData::ForwardDynamicsDerivativesData(const Model& mode
 namespace {
 
 // Body forces f = I a + v x* I v at the motion aba left in data, the matrices B and the per-joint motion derivatives.
-void forward_pass(const Model& model, ForwardDynamicsDerivativesData& work) {
+// Both passes flattened: their spatial cross products were out-of-line calls at -O2.
+[[gnu::flatten]] void forward_pass(const Model& model, ForwardDynamicsDerivativesData& work) {
   Data& data = work.data;
   SpatialVector<double> a_base = SpatialVector<double>::Zero();
   a_base.head<3>() = -model.gravity_W;
@@ -62,7 +63,7 @@ void forward_pass(const Model& model, ForwardDynamicsDerivativesData& work) {
 }
 
 // Composites over each subtree, leaves first; M, drnea/dq and drnea/dv of joint k and each of its ancestors j.
-void backward_pass(const Model& model, ForwardDynamicsDerivativesData& work) {
+[[gnu::flatten]] void backward_pass(const Model& model, ForwardDynamicsDerivativesData& work) {
   Data& data = work.data;
   for (int k = model.dof() - 1; k >= 0; --k) {
     const SpatialMatrix<double>& Ic = data.composite_W[k];

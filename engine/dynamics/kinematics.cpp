@@ -15,6 +15,48 @@ void rotation_product(const Eigen::Matrix3<S>& R_AB, const Eigen::Matrix3<S>& R_
     for (int c = 0; c < 3; ++c) R_AC(r, c) = R_AB(r, 0) * R_BC(0, c) + R_AB(r, 1) * R_BC(1, c) + R_AB(r, 2) * R_BC(2, c);
 }
 
+// SpatialInertia::expressed_in(X_WB).matrix() written out entry by entry on scalars, the loops unrolled (Eigen's 3x3
+// expressions here were not inlined at -O2: 500 instructions a body, a third of the ABA's).
+template <class S>
+void set_spatial_inertia_W(const BodyInertia& inertia, const RigidTransform<S>& X_WB, SpatialMatrix<S>& I_W) {
+  const S mass(inertia.mass_kg);
+  const Eigen::Matrix3<S>& R = X_WB.rotation;
+  const Eigen::Vector3d& p_com_B = inertia.p_BoBcm_B;
+  const Eigen::Matrix3d& I_com_B = inertia.I_Bcm_B;
+  S p_com[3], mc[3], RI[3][3];
+#pragma GCC unroll 3
+  for (int r = 0; r < 3; ++r) {
+    p_com[r] = X_WB.translation(r) + R(r, 0) * p_com_B(0) + R(r, 1) * p_com_B(1) + R(r, 2) * p_com_B(2);
+    mc[r] = mass * p_com[r];
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) RI[r][c] = R(r, 0) * I_com_B(0, c) + R(r, 1) * I_com_B(1, c) + R(r, 2) * I_com_B(2, c);
+  }
+  const S m_p_com_squared = mc[0] * p_com[0] + mc[1] * p_com[1] + mc[2] * p_com[2];
+#pragma GCC unroll 3
+  for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
+    for (int c = r; c < 3; ++c) {
+      // Rotational inertia about the world origin: R I_com R^T + m (|c|^2 1 - c c^T), exactly symmetric.
+      S entry = RI[r][0] * R(c, 0) + RI[r][1] * R(c, 1) + RI[r][2] * R(c, 2) - mc[r] * p_com[c];
+      if (r == c) entry += m_p_com_squared;
+      I_W(3 + r, 3 + c) = entry;
+      I_W(3 + c, 3 + r) = entry;
+    }
+#pragma GCC unroll 3
+  for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) I_W(r, c) = r == c ? mass : S(0);
+  // [m c] below the diagonal, -[m c] above it.
+  const S mc_skew[3][3] = {{S(0), -mc[2], mc[1]}, {mc[2], S(0), -mc[0]}, {-mc[1], mc[0], S(0)}};
+#pragma GCC unroll 3
+  for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {
+      I_W(3 + r, c) = mc_skew[r][c];
+      I_W(r, 3 + c) = -mc_skew[r][c];
+    }
+}
+
 }  // namespace
 
 template <class S>
@@ -59,52 +101,6 @@ const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, Dat
   }
   return data.X_WB;
 }
-
-namespace {
-
-// SpatialInertia::expressed_in(X_WB).matrix() written out entry by entry on scalars, the loops unrolled (Eigen's 3x3
-// expressions here were not inlined at -O2: 500 instructions a body, a third of the ABA's).
-template <class S>
-void set_spatial_inertia_W(const BodyInertia& inertia, const RigidTransform<S>& X_WB, SpatialMatrix<S>& I_W) {
-  const S mass(inertia.mass_kg);
-  const Eigen::Matrix3<S>& R = X_WB.rotation;
-  const Eigen::Vector3d& p_com_B = inertia.p_BoBcm_B;
-  const Eigen::Matrix3d& I_com_B = inertia.I_Bcm_B;
-  S p_com[3], mc[3], RI[3][3];
-#pragma GCC unroll 3
-  for (int r = 0; r < 3; ++r) {
-    p_com[r] = X_WB.translation(r) + R(r, 0) * p_com_B(0) + R(r, 1) * p_com_B(1) + R(r, 2) * p_com_B(2);
-    mc[r] = mass * p_com[r];
-#pragma GCC unroll 3
-    for (int c = 0; c < 3; ++c) RI[r][c] = R(r, 0) * I_com_B(0, c) + R(r, 1) * I_com_B(1, c) + R(r, 2) * I_com_B(2, c);
-  }
-  const S m_p_com_squared = mc[0] * p_com[0] + mc[1] * p_com[1] + mc[2] * p_com[2];
-#pragma GCC unroll 3
-  for (int r = 0; r < 3; ++r)
-#pragma GCC unroll 3
-    for (int c = r; c < 3; ++c) {
-      // Rotational inertia about the world origin: R I_com R^T + m (|c|^2 1 - c c^T), exactly symmetric.
-      S entry = RI[r][0] * R(c, 0) + RI[r][1] * R(c, 1) + RI[r][2] * R(c, 2) - mc[r] * p_com[c];
-      if (r == c) entry += m_p_com_squared;
-      I_W(3 + r, 3 + c) = entry;
-      I_W(3 + c, 3 + r) = entry;
-    }
-#pragma GCC unroll 3
-  for (int r = 0; r < 3; ++r)
-#pragma GCC unroll 3
-    for (int c = 0; c < 3; ++c) I_W(r, c) = r == c ? mass : S(0);
-  // [m c] below the diagonal, -[m c] above it.
-  const S mc_skew[3][3] = {{S(0), -mc[2], mc[1]}, {mc[2], S(0), -mc[0]}, {-mc[1], mc[0], S(0)}};
-#pragma GCC unroll 3
-  for (int r = 0; r < 3; ++r)
-#pragma GCC unroll 3
-    for (int c = 0; c < 3; ++c) {
-      I_W(3 + r, c) = mc_skew[r][c];
-      I_W(r, 3 + c) = -mc_skew[r][c];
-    }
-}
-
-}  // namespace
 
 template <class S>
 void position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q) {
