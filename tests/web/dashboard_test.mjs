@@ -11,6 +11,7 @@ import * as contract from '../schema/api_contract.mjs';
 import { designSteps } from './design_steps.mjs';
 import { robotsSteps } from './robots_steps.mjs';
 import { studySteps } from './study_steps.mjs';
+import { strikeSteps } from './strike_steps.mjs';
 import { uploadSteps } from './upload_steps.mjs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -517,6 +518,7 @@ try {
   await page.setViewportSize({ width: 1280, height: 720 });
 
   await studySteps(page, { check, shot, text, points });
+  await strikeSteps(page, { check, shot, text, points });
 
   // 4. sigma out of range: the server's message appears beside the sigma field
   await page.click('#tab-modes');

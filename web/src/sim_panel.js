@@ -9,6 +9,7 @@ import { plateAboveOrbit } from './plate.js';
 import { formatNumber } from './format.js';
 import { setResultLinks } from './download_link.js';
 import { JOB_KINDS } from './routes.js';
+import { StrikeView } from './strike_view.js';
 
 // Parameters per controller (physics.md 3); an empty value leaves the server's default; an array of values is a choice.
 const PARAMETERS = {
@@ -77,20 +78,23 @@ export class SimPanel extends JobPanel {
     this.onShowing = onShowing; // called when the arm should show the simulation instead of the mode
     this.onDone = onDone; // (job, result) a finished run is on screen
     this.plots = new SimPlots();
+    this.strike = new StrikeView();
     this.modesResult = null; // the target mode's orbits place the impact plate
     this.zEdited = false; // a z* the user typed is kept; the default follows the target mode
     this.names = [];
     this.frames = emptyFrames();
     this.palmMarks = null; // palm positions at the engine's rest points, once a run is finished
     this.job = null;
+    this.askedStrike = false; // the run on screen asked for controller.strike
     this.running = false;
     this.playing = false;
     this.cursor = 0;
     this.playTime = 0;
     this.dirty = false;
-    this.el.controller.addEventListener('change', () => this.fillParameters());
+    this.el.controller.addEventListener('change', () => { this.fillParameters(); this.offerStrike(); });
     this.el.impacts.addEventListener('change', () => {
       this.el['impact-params'].hidden = !this.el.impacts.checked;
+      this.offerStrike();
       this.placePlate();
     });
     this.el['impact-z'].addEventListener('input', () => { this.zEdited = true; this.placePlate(); });
@@ -122,6 +126,7 @@ export class SimPanel extends JobPanel {
     this.tag.clear();
     this.setDownloads(null);
     this.el['sim-metrics'].replaceChildren();
+    this.strike.show(null, false);
     this.el['sim-whole'].hidden = true;
     this.el['sim-time'].disabled = true;
     this.el['sim-play'].disabled = true;
@@ -156,6 +161,7 @@ export class SimPanel extends JobPanel {
         : placed ? `default: 1 cm above the palm's lowest point (${placed.low_m.toFixed(3)} m) on the target mode's orbit`
           : 'compute the modes first: the default plate height comes from the target mode\'s orbit';
     const z = Number(this.el['impact-z'].value);
+    this.strike.place(placed, this.el['impact-z'].value === '' ? NaN : z);
     this.view.setPlate(on && this.el['impact-z'].value !== '' ? z : null, placed?.p_xy ?? this.view.palmPosition().toArray());
   }
 
@@ -195,6 +201,11 @@ export class SimPanel extends JobPanel {
     return { ...plate, law: 'hunt_crossley', K: value('impact-hc-k'), lambda: value('impact-lambda'), n: value('impact-n') };
   }
 
+  // Strike learning is Energy Pumping's, with a plate to strike.
+  offerStrike() {
+    this.strike.setAvailable(this.el.controller.value === 'energy_pumping' && this.el.impacts.checked);
+  }
+
   fillParameters() {
     const grid = this.el['controller-params'];
     grid.replaceChildren(...PARAMETERS[this.el.controller.value].flatMap(([key, text, value]) => {
@@ -219,6 +230,8 @@ export class SimPanel extends JobPanel {
     // free release and the PD hold need no target; given, it feeds the distance-to-mode metric
     const target = { generator: Number(this.el['sim-generator'].value), energy: Number(this.el['sim-energy'].value) };
     controller.target = target;
+    const strike = this.strike.request();
+    if (strike) controller.strike = strike;
     const start = this.el['sim-initial'].value;
     const body = {
       ...this.setup.fields(),
@@ -242,7 +255,8 @@ export class SimPanel extends JobPanel {
   label(body) {
     const c = body.controller;
     return `${setupLabel(body, this.setup.modelName())}, ${c.type.replaceAll('_', ' ')}, G${c.target.generator} at ${c.target.energy} J, `
-      + `${body.duration} s${body.impacts ? `, impacts z* ${body.impacts.z ?? body.impacts.point[2]} m, ${body.impacts.law}` : ''}`;
+      + `${body.duration} s${body.impacts ? `, impacts z* ${body.impacts.z ?? body.impacts.point[2]} m, ${body.impacts.law}` : ''}`
+      + `${c.strike ? `, strike learning gain ${c.strike.gain}` : ''}`;
   }
 
   async run() {
@@ -251,6 +265,7 @@ export class SimPanel extends JobPanel {
     this.clear();
     this.runLabel = label;
     this.runKey = key;
+    this.askedStrike = Boolean(body.controller.strike); // a run that asked for strike learning says when it had no hit
     this.tag.show('running:', label, key);
     this.onShowing();
     this.running = true;
@@ -321,6 +336,7 @@ export class SimPanel extends JobPanel {
   // A stored run reopened from the history or a URL: entry is its GET /api/jobs entry.
   showStored(job, result, entry) {
     this.clear();
+    this.askedStrike = false; // the stored request is not at hand: a run without hits shows no strike plot
     this.tagStored(job, entry);
     this.finish(job, result);
   }
@@ -349,6 +365,7 @@ export class SimPanel extends JobPanel {
     this.palmMarks = marks.filter((m) => m.kind === kind).map((m) => m.tcp);
     this.events = result.events ?? [];
     this.setDownloads(job);
+    this.strike.show(result.strike ?? null, this.askedStrike);
     const metrics = result.metrics ?? {};
     this.el['sim-metrics'].replaceChildren(...Object.entries(metrics).flatMap(([key, value]) => {
       const dt = document.createElement('dt'), dd = document.createElement('dd');
