@@ -57,6 +57,7 @@ export async function strikeSteps(page, { check, shot, text, points }) {
   check('the miss plot has a point per hit of the result, and the last third\'s mean miss beside it',
     hits > 0 && plotted === hits && /mean miss over the last third \(\d+ hits\): [\d.e+-]+ mm/.test(summary),
     `${plotted} points, ${hits} hits, "${summary}"`);
+  await page.$eval('#strike-result', (el) => el.scrollIntoView({ block: 'end' }));
   await shot(page, '6b_strike_learning');
   await page.uncheck('#strike-on');
   await page.uncheck('#impacts');
