@@ -432,15 +432,19 @@ try {
   await page.waitForFunction(() => Number(document.querySelector('#plot-energy').dataset.points) > 5, null, { timeout: 120000 });
   const mask = [page.locator('#view-caption')];
   const early = await points(page, 'plot-energy');
+  // Up to four later shots against the first: on a busy machine two shots can land at the same phase of the swing
+  // (once 0.06 % changed), which says nothing about whether the arm moves.
   const poseA = await viewShot(page, mask);
-  await page.waitForTimeout(300);
-  const poseB = await viewShot(page, mask);
+  let moved = { changedFraction: 0 };
+  for (let shots = 0; shots < 4 && moved.changedFraction <= 1e-3; ++shots) {
+    await page.waitForTimeout(170 + 60 * shots);
+    moved = await imageStats(page, poseA, await viewShot(page, mask));
+  }
   const later = await points(page, 'plot-energy');
   const stillRunning = await page.$eval('#run', (el) => el.disabled);
   await shot(page, '3_energy_pumping_running');
-  check('both pose screenshots were taken while the run streamed', stillRunning);
+  check('the pose screenshots were taken while the run streamed', stillRunning);
   check('energy plot grows while the simulation runs', later > early, `${early} -> ${later} points`);
-  const moved = await imageStats(page, poseA, poseB);
   // SwiftShader renders a still scene to identical pixels (0 changed); the swinging arm and its trail change at
   // least a few thousand of the view's ~400k pixels: 0.1 % is far above noise and far below any real swing
   check('arm pose changes between two screenshots', moved.changedFraction > 1e-3,

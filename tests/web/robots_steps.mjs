@@ -1,9 +1,9 @@
 // Browser steps of issue 13's "every tab works on them", at the page: the shipped 7-DOF arms get joint labels that tell
 // their joints apart in the live sliders and the plots' menus (Panda's all begin "panda_joint"), and the Simulate
 // form stays inside the sidebar (the plate sweep's plots once widened it past its edge). On the iiwa 14 and the Panda
-// the Compare tab runs a comparison and the Design tab a small search, each to its end and drawn, with no console
-// error and no control or name of the tab cut or outside its panel; a switch of model names the new joints on the
-// generator plot's axes at once.
+// the Simulate tab runs Energy Pumping, the Compare tab a comparison and the Design tab a small search, each to its
+// end and drawn, with no console error and no control or name of the tab cut or outside its panel; a switch of model
+// names the new joints on the generator plot's axes at once.
 
 // Controls of `scope` (a selector) reaching past the left or right edge of `container` (shown ones only).
 const outsideOf = (page, scope, container) => page.evaluate(([inside, box]) => {
@@ -27,6 +27,20 @@ async function switchTo(page, id, { check }) {
   await page.waitForFunction((n) => document.querySelectorAll('.live-row label').length === n + 1, joints.length, { timeout: 30000 });
   const axes = await page.$eval('#plot-generator', (el) => el.dataset.axes ?? '');
   check(`${id}: after the switch the generator plot's axes name its joints`, axes === `${joints[0]} [deg] | ${joints.at(-1)} [deg]`, `"${axes}"`);
+}
+
+// The Simulate tab on this arm: a short Energy Pumping run to its end, its energy plot drawn, with no console error.
+async function simulateRuns(page, id, { check, consoleErrors }) {
+  const before = consoleErrors.length;
+  await page.click('#tab-simulate');
+  await page.selectOption('#controller', 'energy_pumping');
+  await page.fill('#duration', '2');
+  await page.click('#run');
+  await ended(page, '#run', '#sim-percent', '#sim-error');
+  const ran = await page.evaluate(() => ({ error: document.querySelector('#sim-error').textContent,
+    points: Number(document.querySelector('#plot-energy').dataset.points ?? 0) }));
+  check(`${id}: an Energy Pumping run ends with its energy plot drawn`, ran.error === '' && ran.points > 0, JSON.stringify(ran));
+  check(`${id}: no console error while simulating`, consoleErrors.length === before, consoleErrors.slice(before).join(' | '));
 }
 
 // The Compare tab on this arm: the four controllers' table drawn, its form whole and inside the sidebar.
@@ -80,6 +94,7 @@ export async function robotsSteps(page, ctx) {
   check('the Simulate form stays inside the sidebar', outside.length === 0, JSON.stringify(outside));
   for (const id of ['panda', 'iiwa14']) {
     if (id !== 'panda') await switchTo(page, id, ctx);
+    await simulateRuns(page, id, ctx);
     await compareRuns(page, id, ctx);
     await designRuns(page, id, ctx);
   }
