@@ -1,5 +1,7 @@
 #include "engine/dynamics/aba.hpp"
 
+#include <type_traits>
+
 #include "engine/dynamics/autodiff.hpp"
 #include "engine/dynamics/kinematics.hpp"
 
@@ -24,15 +26,11 @@ SpatialVector<S> bias_force(const SpatialMatrix<S>& I, const SpatialVector<S>& v
   return f;
 }
 
-}  // namespace
-
 // Featherstone, Rigid Body Dynamics Algorithms (2008), Table 7.1, in ground coordinates: no transforms between bodies,
-// so each pass is fixed-size 6-vector and 6x6 algebra read once per body, without temporaries. Flattened: at -O2 the
-// spatial cross products and Eigen's 3-vector cross were out-of-line calls.
+// so each pass is fixed-size 6-vector and 6x6 algebra read once per body, without temporaries.
 template <class S>
-[[gnu::flatten]] const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& data,
-                                                                const ConstVectorRef<S>& v,
-                                                                const ConstVectorRef<S>& tau) {
+const Eigen::VectorX<S>& aba_passes(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v,
+                                    const ConstVectorRef<S>& tau) {
   const int n = model.dof();
   // Velocities, velocity-product accelerations c = v_parent x S qd (S x S = 0), bias forces v x* I v; IA starts at I.
   for (int i = 0; i < n; ++i) {
@@ -83,6 +81,23 @@ template <class S>
     data.a_W[i] = a_pre + data.S_W[i] * data.qdd(i);
   }
   return data.qdd;
+}
+
+// Flattened in doubles only: at -O2 the spatial cross products and Eigen's 3-vector cross were out-of-line calls; the
+// AD instantiation flattened took gcc over 30 minutes to compile under ASan+UBSan.
+[[gnu::flatten]] const Eigen::VectorXd& aba_passes_flattened(const Model& model, DataTpl<double>& data,
+                                                             const ConstVectorRef<double>& v,
+                                                             const ConstVectorRef<double>& tau) {
+  return aba_passes<double>(model, data, v, tau);
+}
+
+}  // namespace
+
+template <class S>
+const Eigen::VectorX<S>& aba_at_position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v,
+                                               const ConstVectorRef<S>& tau) {
+  if constexpr (std::is_same_v<S, double>) return aba_passes_flattened(model, data, v, tau);
+  else return aba_passes<S>(model, data, v, tau);
 }
 
 template <class S>
