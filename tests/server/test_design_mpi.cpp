@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -86,9 +85,11 @@ TEST_F(DesignMpi, TwoProcessesGiveTheOneProcessCandidates) {
       << read_text(dir_ / "err.txt");
   // Rank 1 took part: its share line counts the tasks it evaluated.
   const std::string err = read_text(dir_ / "err.txt");
-  std::smatch share;
-  ASSERT_TRUE(std::regex_search(err, share, std::regex("rank 1 evaluated ([0-9]+) tasks"))) << err;
-  EXPECT_GT(std::stoi(share[1]), 0) << err;
+  // Plain string search, not <regex>: gcc 12 -Werror stops the ASan build with maybe-uninitialized inside it.
+  const std::string share = "rank 1 evaluated ";
+  const std::size_t at = err.find(share);
+  ASSERT_NE(at, std::string::npos) << err;
+  EXPECT_GT(std::stoi(err.substr(at + share.size())), 0) << err;
   const nlohmann::json one = read_json(dir_ / "one.json"), two = read_json(dir_ / "two.json");
   ASSERT_TRUE(one["found"].get<bool>()) << one["message"];
   EXPECT_EQ(one["timing"]["processes"], 1);
@@ -102,8 +103,10 @@ TEST_F(DesignMpi, TwoProcessesGiveTheOneProcessCandidates) {
 // and why.
 TEST_F(DesignMpi, ARankThatCannotReadItsInputsEndsEveryRank) {
   const std::string err = failed_run("missing.json");
-  const std::regex error_line("nnm design: error: [^\n]*\n");
-  EXPECT_EQ(std::distance(std::sregex_iterator(err.begin(), err.end(), error_line), std::sregex_iterator()), 1) << err;
+  const std::string error_line = "nnm design: error: ";
+  const std::size_t first = err.find(error_line);
+  EXPECT_NE(first, std::string::npos) << err;
+  EXPECT_EQ(err.find(error_line, first + 1), std::string::npos) << err;  // one error line, not one per rank
   EXPECT_NE(err.find("nnm design: error: rank 1: --spec: cannot read"), std::string::npos) << err;
 }
 
