@@ -1,5 +1,8 @@
 #include "engine/dynamics/kinematics.hpp"
 
+#include <algorithm>
+#include <type_traits>
+
 #include "engine/dynamics/autodiff.hpp"
 
 namespace nnm {
@@ -57,6 +60,21 @@ void set_spatial_inertia_W(const BodyInertia& inertia, const RigidTransform<S>& 
     }
 }
 
+// A pose's constant entries carry no derivatives in AD (a prismatic root's rotation, say), and Eigen resizes an empty
+// side only when both sides of a sum are plain vectors, not expressions: give every entry the pose's direction count.
+template <class S>
+void align_ad_directions(RigidTransform<S>& X) {
+  if constexpr (std::is_same_v<S, AdScalar>) {
+    Eigen::Index directions = 0;
+    for (const S& entry : X.rotation.reshaped()) directions = std::max(directions, entry.derivatives().size());
+    for (const S& entry : X.translation) directions = std::max(directions, entry.derivatives().size());
+    for (S& entry : X.rotation.reshaped())
+      if (entry.derivatives().size() == 0) entry.derivatives().setZero(directions);
+    for (S& entry : X.translation)
+      if (entry.derivatives().size() == 0) entry.derivatives().setZero(directions);
+  }
+}
+
 }  // namespace
 
 template <class S>
@@ -90,6 +108,7 @@ const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, Dat
       X_WB.translation.noalias() += X_WP.rotation * p_PB;
       axis_W.noalias() = X_WP.rotation * joint.axis_P.cast<S>();
     }
+    align_ad_directions(X_WB);
     SpatialVector<S>& S_W = data.S_W[i];
     if (body.kind == JointKind::revolute) {
       S_W.template head<3>() = X_WB.translation.cross(axis_W);

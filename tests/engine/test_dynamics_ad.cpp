@@ -202,7 +202,7 @@ TEST_P(AdDynamics, AdValuesEqualDoubleValues) {
   EXPECT_LT(relative_error(J_values, frame_jacobian(model_, data, q, frame)), 1e-14);
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, AdDynamics, testing::Values("tree", "iiwa14", "david_arm", "david_arm_hammer"));
+INSTANTIATE_TEST_SUITE_P(Robots, AdDynamics, testing::Values("tree", "slider_arm", "iiwa14", "david_arm", "david_arm_hammer"));
 
 }  // namespace
 }  // namespace nnm

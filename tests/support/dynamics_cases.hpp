@@ -48,9 +48,24 @@ inline constexpr const char* kTreeUrdf = R"(<?xml version="1.0"?>
     <inertia ixx="0.001" ixy="0.0001" ixz="0" iyy="0.002" iyz="0" izz="0.0015"/></inertial></link>
 </robot>)";
 
-// The parameterised dynamics tests' model: "tree" (above), or a robot_urdf name; nullopt when its URDF is absent.
+// A prismatic root (its rotation is constant, so AD sees poses whose entries carry no derivatives) under a revolute link.
+inline constexpr const char* kSliderArmUrdf = R"(<?xml version="1.0"?>
+<robot name="slider_arm">
+  <link name="base"/>
+  <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/>
+    <axis xyz="1 0 0"/><limit lower="-0.5" upper="0.5" effort="1" velocity="1"/></joint>
+  <link name="carriage"><inertial><origin xyz="0.03 0 0.01" rpy="0 0.3 0"/><mass value="3.0"/>
+    <inertia ixx="0.02" ixy="0.001" ixz="0" iyy="0.03" iyz="0" izz="0.02"/></inertial></link>
+  <joint name="swing" type="revolute"><parent link="carriage"/><child link="rod"/>
+    <origin xyz="0.1 0 0" rpy="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <link name="rod"><inertial><origin xyz="0 0 -0.25" rpy="0 0 0"/><mass value="0.7"/>
+    <inertia ixx="0.015" ixy="0" ixz="0" iyy="0.015" iyz="0" izz="0.001"/></inertial></link>
+</robot>)";
+
+// The parameterised dynamics tests' model: "tree" or "slider_arm" (above), or a robot_urdf name; nullopt when its URDF is absent.
 inline std::optional<Model> load_case_model(const std::string& name) {
   if (name == "tree") return load_urdf_string(kTreeUrdf, std::filesystem::temp_directory_path());
+  if (name == "slider_arm") return load_urdf_string(kSliderArmUrdf, std::filesystem::temp_directory_path());
   const std::filesystem::path urdf = robot_urdf(name);
   if (urdf.empty()) return std::nullopt;
   return load_urdf_file(urdf);
