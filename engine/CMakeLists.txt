@@ -17,11 +17,10 @@
 find_package(NLopt REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
-# SUNDIALS (CVODES with forward sensitivities, dense linear algebra) for engine/sundials.
+# SUNDIALS (CVODES with forward sensitivities, its dense matrix) for engine/sundials; the linear solver is our own.
 find_library(NNM_SUNDIALS_CVODES sundials_cvodes REQUIRED)
 find_library(NNM_SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)
 find_library(NNM_SUNDIALS_SUNMATRIXDENSE sundials_sunmatrixdense REQUIRED)
-find_library(NNM_SUNDIALS_SUNLINSOLDENSE sundials_sunlinsoldense REQUIRED)
 
 # nnm_engine_layer(<folder> [LINKS targets...]): the library nnm_<folder> of engine/<folder>/*.cpp.
 function(nnm_engine_layer folder)
@@ -38,7 +37,7 @@ endfunction()
 nnm_engine_layer(common)
 nnm_engine_layer(elastic LINKS nnm_common)
 nnm_engine_layer(sundials LINKS nnm_common ${NNM_SUNDIALS_CVODES} ${NNM_SUNDIALS_NVECSERIAL}
-                 ${NNM_SUNDIALS_SUNMATRIXDENSE} ${NNM_SUNDIALS_SUNLINSOLDENSE})
+                 ${NNM_SUNDIALS_SUNMATRIXDENSE})
 nnm_engine_layer(metrics LINKS nnm_common)
 nnm_engine_layer(model LINKS nnm_elastic nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
 nnm_engine_layer(dynamics LINKS nnm_model)

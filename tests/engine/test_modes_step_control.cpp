@@ -34,7 +34,7 @@ ModesRequest request_for(const DavidSetup& setup) {
 
 bool physical_stop(StopReason reason) {
   return reason == StopReason::joint_limit || reason == StopReason::deflection_bound ||
-         reason == StopReason::energy_limit;
+         reason == StopReason::energy_limit || reason == StopReason::closed_curve;
 }
 
 class DavidStepControl : public testing::TestWithParam<DavidSetup> {};
