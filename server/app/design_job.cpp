@@ -15,7 +15,9 @@ std::string sample_line(const char* what, const DesignSample& s) {
   return line;
 }
 
-jobs::JobOutput run_design_job(const Robot& robot, const DesignSpec& spec, jobs::JobContext& context) {
+// The result keeps the spec as posted, so that a stored design reopens with its form filled in any browser.
+jobs::JobOutput run_design_job(const Robot& robot, const DesignSpec& spec, const nlohmann::json& body,
+                               jobs::JobContext& context) {
   DesignCallbacks callbacks;
   callbacks.cancel = &context.stop_flag();
   bool new_best = false;  // the callbacks run one at a time: on_best before on_progress of the same setup
@@ -26,7 +28,8 @@ jobs::JobOutput run_design_job(const Robot& robot, const DesignSpec& spec, jobs:
     new_best = false;
   };
   const DesignResult result = run_design(robot, spec, callbacks);
-  const nlohmann::json json = api::design_result_to_json(result, robot);
+  nlohmann::json json = api::design_result_to_json(result, robot);
+  json["spec"] = body;
   return {json.dump(), {{"evaluations", result.evaluations}, {"seconds", result.seconds}, {"found", json["found"]}}};
 }
 
@@ -42,7 +45,9 @@ JobKind design_job_kind() {
     check_energy(spec.target.energy_J, "target.energy", limits);
     std::shared_ptr<const Robot> robot = model.robot;
     return jobs::JobSpec{"design", cache_key(api::canonical_design_json(spec, model.id), model),
-                         [robot, spec](jobs::JobContext& context) { return run_design_job(*robot, spec, context); }};
+                         [robot, spec, body](jobs::JobContext& context) {
+                           return run_design_job(*robot, spec, body, context);
+                         }};
   };
   kind.csv = [](const nlohmann::json& result) { return api::design_csv(result); };
   return kind;

@@ -51,6 +51,7 @@ void print_progress(const DesignProgress& p) {
 struct DesignInputs {
   Robot robot;
   DesignSpec spec;
+  nlohmann::json body;            // the spec file as read: the result keeps it
   std::uint64_t fingerprint = 0;  // of the spec and the model's files: the same on every rank of one design
 };
 
@@ -66,7 +67,7 @@ DesignInputs read_inputs(const Options& options) {
   }
   const std::string files =
       body.dump() + read_file(robot.model_path.string(), "--model") + read_file(robot.urdf_path.string(), "--model");
-  return {std::move(robot), std::move(spec), std::hash<std::string>{}(files)};
+  return {std::move(robot), std::move(spec), body, std::hash<std::string>{}(files)};
 }
 
 std::ofstream open_out(const Options& options) {
@@ -82,7 +83,8 @@ int design_and_write(const DesignInputs& inputs, const DesignExecutor& executor,
   callbacks.on_progress = print_progress;
   callbacks.executor = executor;
   const DesignResult result = run_design(inputs.robot, inputs.spec, callbacks);
-  const nlohmann::json json = api::design_result_to_json(result, inputs.robot);
+  nlohmann::json json = api::design_result_to_json(result, inputs.robot);
+  json["spec"] = inputs.body;
   out << json.dump() << "\n";
   std::cerr << "\r" << result.evaluations << " continuations in " << std::setprecision(3) << result.seconds << " s"
             << std::string(40, ' ') << "\n";

@@ -37,6 +37,7 @@ TEST(DesignJob, RunsAsAJobWithCsvAndCacheHit) {
   ASSERT_FALSE(result["candidates"].empty());
   EXPECT_EQ(result["candidates"][0]["generator"], 3);
   EXPECT_GE(result["samples"].size(), 2u);
+  EXPECT_EQ(result["spec"], small_design());  // kept as posted: a reopened design refills its form in any browser
   const std::string csv = http.get("/api/results/" + std::to_string(job) + ".csv").body;
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), result["candidates"].size() + 1);
   const HttpAnswer cached = http.post("/api/designs", small_design());

@@ -145,9 +145,11 @@ const formSpec = (page) => page.evaluate(() => {
 });
 
 // A reload of #/designs/ID shows that design's map and candidates, and its spec in the form (the reload alone would
-// leave the form's defaults: 32 samples, no ranged elbow); the history lists it.
+// leave the form's defaults: 32 samples, no ranged elbow) from the result, not this browser's storage (cleared first,
+// as in another browser); the history lists it.
 async function reloadShowsIt(page, { base, check }, route, spec) {
   await page.goto(`${base}${route}`);
+  await page.evaluate(() => localStorage.clear());
   await page.reload();
   await page.waitForSelector('body[data-ready=true]', { timeout: 30000 });
   await page.waitForFunction(() => Number(document.querySelector('#design-map').dataset.points) > 0, null, { timeout: 30000 }).catch(() => {});

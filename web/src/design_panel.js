@@ -1,7 +1,6 @@
 // The Design tab (issue 11): the spec form, Run (a search or a plain sweep, POST /api/designs), the progress bar, the
 // live map of the evaluated setups (design_sample messages as they come, the result's samples at the end) and the
 // ranked candidates; a click on a candidate opens its modes (onOpen).
-import { api } from './api.js';
 import { runJob } from './jobs.js';
 import { JobPanel } from './job_panel.js';
 import { JOB_KINDS } from './routes.js';
@@ -11,18 +10,11 @@ import { showCandidates, markCandidate } from './design_candidates.js';
 import { sampleVariables } from './design_quantities.js';
 import { setResultLinks } from './download_link.js';
 
-// The results store no spec (a design's result is the CLI's): the page keeps the ones it ran, in localStorage per
-// server, with the job's creation time, so that a job id reused by a server with a fresh --data gets none.
-const specKey = (job) => `nnmlab.design-spec.${job}`;
-
-async function rememberSpec(job, body) {
-  const entry = await api.jobEntry(job);
-  if (entry) localStorage.setItem(specKey(job), JSON.stringify({ created_unix_s: entry.created_unix_s, body }));
-}
-
-function rememberedSpec(job, entry) {
-  const kept = JSON.parse(localStorage.getItem(specKey(job)) ?? 'null');
-  return kept && kept.created_unix_s === entry.created_unix_s && kept.body.model === entry.model ? kept.body : null;
+// A stored result's spec as the form can show it: the page's own requests name sigma_deg and q_eq_deg or theta_deg;
+// one posted by a script or a spec file may leave them to the model's defaults, which the form does not guess.
+function fillableSpec(result) {
+  const spec = result.spec;
+  return spec && spec.target && spec.sigma_deg !== undefined && Array.isArray(spec.q_eq_deg ?? spec.theta_deg) ? spec : null;
 }
 
 export class DesignPanel extends JobPanel {
@@ -82,7 +74,6 @@ export class DesignPanel extends JobPanel {
         onMessage: (m) => { if (m.type === 'design_sample') this.sampled(m); },
       });
       this.show(result, variables);
-      await rememberSpec(job, body);
       this.progress(1, `${result.samples.length} setups in ${result.timing.seconds.toFixed(1)} s${cached ? ' (cached)' : ''}`);
       this.tag.show(`job ${job}:`, label, key);
       this.setCsv(job);
@@ -100,14 +91,14 @@ export class DesignPanel extends JobPanel {
     if (message.new_best) this.el['design-message'].textContent = `new best: ${this.map.describe(message.sample)}`;
   }
 
-  // A stored result reopened from the history or a URL: the form gets its spec when this browser ran it; its map
-  // offers the variables its samples vary.
+  // A stored result reopened from the history or a URL: the form gets the spec the result keeps; its map offers the
+  // variables its samples vary.
   showStored(job, result, entry) {
-    const spec = rememberedSpec(job, entry);
+    const spec = fillableSpec(result);
     if (spec) this.form.fill(spec);
     this.show(result, sampleVariables(result.samples, result.joints));
     this.progress(1, `job ${job} from the result store${spec ? ', its spec in the form'
-      : '; its spec is not known to this browser (it keeps the specs it ran), the form is as it was'}`);
+      : '; its spec leaves sigma or the equilibrium to the model\'s defaults (or it was stored before results kept their spec): the form is as it was'}`);
     this.tagStored(job, entry);
     this.setCsv(job);
   }
