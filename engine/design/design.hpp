@@ -77,12 +77,10 @@ struct DesignTerms {
   double stable = 0.0;           // 1 when the stability asked for is not met
 };
 
-// One setup: a stiffness preset and its equilibrium (both q_eq and theta_0, whichever was searched).
+// One setup: a stiffness preset and the equilibrium searched (q_eq or theta_0), and both once an evaluation found it.
 struct DesignSetup {
-  DesignEquilibrium given = DesignEquilibrium::link;  // which of q_eq and theta_0 the setup was made from
-  Eigen::VectorXd sigma_rad;
-  Eigen::VectorXd q_eq_rad;
-  Eigen::VectorXd theta_rad;
+  SetupRequest request;                    // a point of the design space
+  std::optional<Equilibrium> equilibrium;  // its q_eq and theta_0; none until screened, or when there is none
 };
 
 // One generator of one setup judged against the target, at the target energy (nonlinear) or at small energy (screen).

@@ -45,10 +45,8 @@ void judge(const DesignTarget& target, DesignEvaluation& e) {
 }
 
 std::vector<DesignEvaluation> screen_setup(const Robot& robot, const DesignTarget& target, DesignSetup& setup) {
-  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, setup.sigma_rad));
-  const Equilibrium eq = setup.given == DesignEquilibrium::link ? equilibrium_from_link(*arm, setup.q_eq_rad)
-                                                                : equilibrium_from_motors(*arm, setup.theta_rad);
-  setup.q_eq_rad = eq.q_rad, setup.theta_rad = eq.theta_rad;
+  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, setup.request.sigma_rad));
+  const Equilibrium& eq = setup.equilibrium.emplace(resolve_equilibrium(*arm, setup.request));
   LockedMotorArm system(arm, eq.theta_rad);
   const std::vector<LinearMode> modes = linear_modes(system, eq.q_rad);
   Data data(robot.rigid);
@@ -75,9 +73,7 @@ std::vector<DesignEvaluation> screen_setup(const Robot& robot, const DesignTarge
 
 ModesRequest design_modes_request(const DesignSetup& setup, int generator, double energy_J) {
   ModesRequest request;
-  request.equilibrium.sigma_rad = setup.sigma_rad;
-  if (setup.given == DesignEquilibrium::link) request.equilibrium.q_eq_rad = setup.q_eq_rad;
-  else request.equilibrium.theta_rad = setup.theta_rad;
+  request.setup = setup.request;
   request.generators = {generator};
   request.max_energy_J = energy_J;
   request.threads = 1;  // the design spreads setups over the cores
@@ -95,7 +91,7 @@ std::variant<DesignEvaluation, std::string> continue_setup(const Robot& robot, c
   } catch (const InputError& e) {
     return "no equilibrium: " + std::string(e.what());
   }
-  setup.q_eq_rad = modes.equilibrium.q_rad, setup.theta_rad = modes.equilibrium.theta_rad;
+  setup.equilibrium = modes.equilibrium;
   const GeneratorResult& g = modes.generators.front();
   if (g.stop_reason != StopReason::energy_limit || g.points.empty())
     return "generator " + std::to_string(generator) + " does not reach " + std::to_string(target.energy_J) +

@@ -16,28 +16,29 @@ DesignVariables::DesignVariables(const DesignSpace& space) : space_(space) {
 DesignSetup DesignVariables::setup_at(const Eigen::VectorXd& x) const {
   const int n = static_cast<int>(space_.sigma_rad.size());
   DesignSetup setup;
-  setup.given = space_.equilibrium;
-  setup.sigma_rad.resize(n);
+  Eigen::VectorXd& sigma = setup.request.sigma_rad;
+  sigma.resize(n);
   Eigen::VectorXd equilibrium(n);
-  for (int i = 0; i < n; ++i) setup.sigma_rad(i) = space_.sigma_rad[i].lower, equilibrium(i) = space_.equilibrium_rad[i].lower;
+  for (int i = 0; i < n; ++i) sigma(i) = space_.sigma_rad[i].lower, equilibrium(i) = space_.equilibrium_rad[i].lower;
   for (int v = 0; v < count(); ++v) {
     const Variable& var = free_[v];
     // Exactly the ends at x = 0 and x = 1 (a grid's first and last points).
     const double value = (1.0 - x(v)) * var.interval.lower + x(v) * var.interval.upper;
     if (!var.sigma) equilibrium(var.joint) = value;
-    else if (space_.sigma_shared) setup.sigma_rad.setConstant(value);
-    else setup.sigma_rad(var.joint) = value;
+    else if (space_.sigma_shared) sigma.setConstant(value);
+    else sigma(var.joint) = value;
   }
-  (space_.equilibrium == DesignEquilibrium::link ? setup.q_eq_rad : setup.theta_rad) = equilibrium;
+  (space_.equilibrium == DesignEquilibrium::link ? setup.request.q_eq_rad : setup.request.theta_rad) = equilibrium;
   return setup;
 }
 
 Eigen::VectorXd DesignVariables::unit_of(const DesignSetup& setup) const {
-  const Eigen::VectorXd& equilibrium = space_.equilibrium == DesignEquilibrium::link ? setup.q_eq_rad : setup.theta_rad;
+  const SetupRequest& r = setup.request;
+  const Eigen::VectorXd& equilibrium = space_.equilibrium == DesignEquilibrium::link ? *r.q_eq_rad : *r.theta_rad;
   Eigen::VectorXd x(count());
   for (int v = 0; v < count(); ++v) {
     const Variable& var = free_[v];
-    const double value = var.sigma ? setup.sigma_rad(var.joint) : equilibrium(var.joint);
+    const double value = var.sigma ? r.sigma_rad(var.joint) : equilibrium(var.joint);
     x(v) = (value - var.interval.lower) / (var.interval.upper - var.interval.lower);
   }
   return x;

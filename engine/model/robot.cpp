@@ -23,10 +23,9 @@ Robot load_robot(const std::filesystem::path& model_path) {
   return std::move(*check.robot);
 }
 
-std::vector<ElasticElement> elastic_elements_at(const Robot& robot, const Eigen::VectorXd& sigma_rad) {
+void check_sigma(const Robot& robot, const Eigen::VectorXd& sigma_rad) {
   if (sigma_rad.size() != robot.dof())
-    throw InputError("sigma_deg", "needs one value or " + std::to_string(robot.dof()) + " values");
-  std::vector<ElasticElement> elements;
+    throw InputError("sigma_deg", "must have " + std::to_string(robot.dof()) + " entries");
   for (int i = 0; i < robot.dof(); ++i) {
     const SigmaRange range = sigma_range(robot.elastic[i]);
     const bool adjustable = range.upper_rad > range.lower_rad;
@@ -35,8 +34,13 @@ std::vector<ElasticElement> elastic_elements_at(const Robot& robot, const Eigen:
                                         robot.rigid.bodies[i].joint_name + "' is outside " +
                                         std::to_string(range.lower_rad / kRadPerDeg) + " .. " +
                                         std::to_string(range.upper_rad / kRadPerDeg) + " deg");
-    elements.push_back(make_elastic_element(robot.elastic[i], sigma_rad[i]));
   }
+}
+
+std::vector<ElasticElement> elastic_elements_at(const Robot& robot, const Eigen::VectorXd& sigma_rad) {
+  check_sigma(robot, sigma_rad);
+  std::vector<ElasticElement> elements;
+  for (int i = 0; i < robot.dof(); ++i) elements.push_back(make_elastic_element(robot.elastic[i], sigma_rad[i]));
   return elements;
 }
 

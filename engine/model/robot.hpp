@@ -59,6 +59,9 @@ ModelCheck check_model_file(const std::filesystem::path& model_path);
 // check_model_file's robot; throws its first InputError.
 Robot load_robot(const std::filesystem::path& model_path);
 
+// One sigma per joint, each finite and inside its element's range; InputError("sigma_deg") otherwise.
+void check_sigma(const Robot& robot, const Eigen::VectorXd& sigma_rad);
+
 // The elastic elements at a stiffness preset (one sigma per joint); throws InputError("sigma_deg") out of range.
 std::vector<ElasticElement> elastic_elements_at(const Robot& robot, const Eigen::VectorXd& sigma_rad);
 

@@ -120,4 +120,14 @@ Equilibrium equilibrium_from_link(const ElasticArm& arm, const Eigen::VectorXd& 
   return eq;
 }
 
+Equilibrium resolve_equilibrium(const ElasticArm& arm, const SetupRequest& setup) {
+  validate_setup(arm.robot, setup);
+  return setup.q_eq_rad ? equilibrium_from_link(arm, *setup.q_eq_rad, "q_eq_deg")
+                        : equilibrium_from_motors(arm, *setup.theta_rad, "theta_deg");
+}
+
+Equilibrium checked_equilibrium(const Robot& robot, const SetupRequest& setup) {
+  return resolve_equilibrium(make_elastic_arm(robot, setup.sigma_rad), setup);
+}
+
 }  // namespace nnm

@@ -3,6 +3,7 @@
 // minimum of V inside the joint limits and deflection bounds.
 #include <string>
 
+#include "engine/model/setup_request.hpp"
 #include "engine/modes/conservative_system.hpp"
 #include "engine/modes/modes.hpp"
 #include "engine/plant/elastic_arm.hpp"
@@ -22,5 +23,12 @@ Equilibrium equilibrium_from_motors(const ElasticArm& arm, const Eigen::VectorXd
 // g(q_eq) within its deflection bound, or q_eq is not a strict minimum inside the joint limits.
 Equilibrium equilibrium_from_link(const ElasticArm& arm, const Eigen::VectorXd& q_eq_rad,
                                   const std::string& field = "q_eq_deg");
+
+// The equilibrium of a setup on `arm` (the robot at setup.sigma_rad): from q_eq or from theta_0, whichever it gives.
+// Throws InputError "sigma_deg", "q_eq_deg" or "theta_deg" (validate_setup, then the checks above).
+Equilibrium resolve_equilibrium(const ElasticArm& arm, const SetupRequest& setup);
+
+// The same for the robot at the setup's sigma: the check of a request before anything is computed.
+Equilibrium checked_equilibrium(const Robot& robot, const SetupRequest& setup);
 
 }  // namespace nnm

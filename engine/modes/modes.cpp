@@ -34,9 +34,7 @@ const char* stop_reason_name(StopReason reason) {
 namespace {
 
 void validate(const Robot& robot, const ModesRequest& request) {
-  const EquilibriumRequest& eq = request.equilibrium;
-  if (eq.q_eq_rad.has_value() == eq.theta_rad.has_value())
-    throw InputError("q_eq_deg", "give exactly one of q_eq and theta");
+  validate_setup(robot, request.setup);
   for (int k : request.generators)
     if (k < 1 || k > robot.dof())
       throw InputError("generators", "mode " + std::to_string(k) + " does not exist (1.." + std::to_string(robot.dof()) + ")");
@@ -68,10 +66,9 @@ OrbitBounds orbit_bounds(const ElasticArm& arm, const Equilibrium& eq) {
 ModesResult compute_modes(const Robot& robot, const ModesRequest& request, const ModesCallbacks& callbacks) {
   const auto start = std::chrono::steady_clock::now();
   validate(robot, request);
-  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, request.equilibrium.sigma_rad));
+  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, request.setup.sigma_rad));
   ModesResult result;
-  result.equilibrium = request.equilibrium.q_eq_rad ? equilibrium_from_link(*arm, *request.equilibrium.q_eq_rad)
-                                                    : equilibrium_from_motors(*arm, *request.equilibrium.theta_rad);
+  result.equilibrium = resolve_equilibrium(*arm, request.setup);
   result.deflection_bounds = arm->deflection_bounds;
   LockedMotorArm system(arm, result.equilibrium.theta_rad);
   result.linear_modes = linear_modes(system, result.equilibrium.q_rad);

@@ -5,21 +5,14 @@
 #include <atomic>
 #include <complex>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/model/robot.hpp"
+#include "engine/model/setup_request.hpp"
 #include "engine/modes/fourier_reference.hpp"
 
 namespace nnm {
-
-// How the equilibrium is given: exactly one of q_eq_rad (the study's way) and theta_rad.
-struct EquilibriumRequest {
-  Eigen::VectorXd sigma_rad;                 // stiffness preset, one per joint
-  std::optional<Eigen::VectorXd> q_eq_rad;   // desired link equilibrium: theta_0 = q_eq + psi^-1(g(q_eq))
-  std::optional<Eigen::VectorXd> theta_rad;  // locked motor positions theta_0: q_eq solves dV/dq = 0 from theta_0
-};
 
 // Numerical settings of shooting and continuation; the defaults meet physics.md's tolerances on the David-like arm.
 struct ContinuationOptions {
@@ -42,7 +35,7 @@ struct ContinuationOptions {
 
 // A modes computation: equilibrium, which generators, and the budget of each.
 struct ModesRequest {
-  EquilibriumRequest equilibrium;
+  SetupRequest setup;
   std::vector<int> generators;           // 1-based mode numbers; empty = all
   double max_energy_J = 10.0;            // stop a generator above this orbit energy
   int max_points = 50;                   // points per generator

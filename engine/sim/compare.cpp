@@ -13,9 +13,7 @@ ComparisonResult compare(const Robot& robot, const ComparisonRequest& request, c
   const auto start = std::chrono::steady_clock::now();
   check_comparison_request(robot, request);
   SimulationRequest base;
-  base.sigma_rad = request.sigma_rad;
-  base.q_eq_rad = request.q_eq_rad;
-  base.theta_0_rad = request.theta_0_rad;
+  base.setup = request.setup;
   base.initial.kind = InitialState::Kind::on_generator;
   base.initial.mode = request.target;
   base.controller.target = request.target;

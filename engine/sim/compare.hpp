@@ -12,9 +12,7 @@ namespace nnm {
 enum class FrictionLevel { baseline, doubled };
 
 struct ComparisonRequest {
-  Eigen::VectorXd sigma_rad;
-  Eigen::VectorXd q_eq_rad;
-  Eigen::VectorXd theta_0_rad;                        // or the motors (exactly one given)
+  SetupRequest setup;                                 // sigma and the equilibrium (q_eq or theta_0)
   ModeTarget target;
   FrictionLevel friction = FrictionLevel::baseline;
   EspReferenceKind esp_reference = EspReferenceKind::fourier;   // ESP tracking's reference

@@ -196,18 +196,10 @@ void check_strike_learning(const Robot& robot, const SimulationRequest& request)
 
 }  // namespace
 
-Equilibrium checked_equilibrium(const Robot& robot, const Eigen::VectorXd& sigma_rad, const Eigen::VectorXd& q_eq_rad,
-                                const Eigen::VectorXd& theta_0_rad) {
-  const bool link = q_eq_rad.size() > 0;
-  if (link == (theta_0_rad.size() > 0)) throw InputError("q_eq_deg", "give exactly one of preset, q_eq_deg and theta_deg");
-  const ElasticArm arm = make_elastic_arm(robot, sigma_rad);
-  return link ? equilibrium_from_link(arm, q_eq_rad, "q_eq_deg") : equilibrium_from_motors(arm, theta_0_rad, "theta_deg");
-}
-
 void check_simulation_request(const Robot& robot, const SimulationRequest& request) {
   const int n = robot.dof();
   check_timing(request.duration_s, request.sample_rate_Hz);
-  checked_equilibrium(robot, request.sigma_rad, request.q_eq_rad, request.theta_0_rad);
+  checked_equilibrium(robot, request.setup);
   for (const NamedModeTarget& named : named_mode_targets(robot, request))
     check_positive_up_to(named.target.energy_J, B::max_energy_J, named.energy_field, " J");
   check_controller(request.controller, n);
@@ -223,7 +215,7 @@ void check_simulation_request(const Robot& robot, const SimulationRequest& reque
 
 void check_comparison_request(const Robot& robot, const ComparisonRequest& request) {
   check_timing(request.duration_s, request.sample_rate_Hz);
-  checked_equilibrium(robot, request.sigma_rad, request.q_eq_rad, request.theta_0_rad);
+  checked_equilibrium(robot, request.setup);
   if (request.target.generator < 1 || request.target.generator > robot.dof())
     throw InputError("generator", "mode " + std::to_string(request.target.generator) +
                                       " does not exist: the model has modes 1.." + std::to_string(robot.dof()));

@@ -32,12 +32,6 @@ struct ScenarioBounds {
   static constexpr double max_eps = 10.0, max_velocity_scale_rad2_s = 1e4;  // energy pumping
 };
 
-// The equilibrium of sigma with exactly one of q_eq_rad and theta_0_rad given (the other empty), checked as the modes
-// need it (strict minimum, inside the joint limits and deflection bounds); InputError "sigma_deg", "q_eq_deg" or
-// "theta_deg".
-Equilibrium checked_equilibrium(const Robot& robot, const Eigen::VectorXd& sigma_rad, const Eigen::VectorXd& q_eq_rad,
-                                const Eigen::VectorXd& theta_0_rad);
-
 // Everything of a simulation request that does not need the modes (an energy beyond a branch's reach does).
 void check_simulation_request(const Robot& robot, const SimulationRequest& request);
 

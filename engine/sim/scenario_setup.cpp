@@ -77,17 +77,6 @@ void require_springs(const ElasticArm& arm, const std::string& field) {
                                   arm.model().bodies[i].joint_name + "' has none");
 }
 
-// Sizes of sigma and of exactly one of q_eq and theta_0.
-void check_equilibrium_fields(const Robot& robot, const SimulationRequest& request) {
-  const int n = robot.dof();
-  if (request.sigma_rad.size() != n) throw InputError("sigma_deg", "must have " + std::to_string(n) + " entries");
-  const bool link = request.q_eq_rad.size() > 0, motors = request.theta_0_rad.size() > 0;
-  if (link == motors) throw InputError("q_eq_deg", "give exactly one of preset, q_eq_deg and theta_deg");
-  if (link && request.q_eq_rad.size() != n) throw InputError("q_eq_deg", "must have " + std::to_string(n) + " entries");
-  if (motors && request.theta_0_rad.size() != n)
-    throw InputError("theta_deg", "must have " + std::to_string(n) + " entries");
-}
-
 }  // namespace
 
 std::vector<NamedModeTarget> named_mode_targets(const Robot& robot, const SimulationRequest& request) {
@@ -121,7 +110,6 @@ std::vector<ModeTarget> modes_needed(const Robot& robot, const SimulationRequest
 
 ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& request,
                                  const std::vector<ModeTarget>& needed, const std::function<bool()>& cancelled) {
-  check_equilibrium_fields(robot, request);
   // The continuation polls an atomic; the caller's predicate is asked after each point found.
   std::atomic<bool> stop{false};
   ModesCallbacks callbacks;
@@ -133,9 +121,7 @@ ModesResult compute_needed_modes(const Robot& robot, const SimulationRequest& re
   ModesResult all;
   for (const auto& [energy_J, generators] : generators_by_energy) {
     ModesRequest modes;
-    modes.equilibrium.sigma_rad = request.sigma_rad;
-    if (request.q_eq_rad.size() > 0) modes.equilibrium.q_eq_rad = request.q_eq_rad;
-    else modes.equilibrium.theta_rad = request.theta_0_rad;
+    modes.setup = request.setup;
     modes.generators = generators;
     modes.max_energy_J = energy_J;
     modes.max_points = kModePointBudget;
@@ -356,9 +342,8 @@ void set_initial_state(const SimulationRequest& request, const std::optional<Gen
 
 PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
   PreparedScenario s;
-  s.arm = std::make_unique<ElasticArm>(make_elastic_arm(robot, request.sigma_rad));
-  s.equilibrium = request.q_eq_rad.size() > 0 ? equilibrium_from_link(*s.arm, request.q_eq_rad, "q_eq_deg")
-                                              : equilibrium_from_motors(*s.arm, request.theta_0_rad, "theta_deg");
+  s.arm = std::make_unique<ElasticArm>(make_elastic_arm(robot, request.setup.sigma_rad));
+  s.equilibrium = resolve_equilibrium(*s.arm, request.setup);
   s.plant = plant_parameters(robot, request, s.equilibrium);
   const NamedOrbits orbits = resolve_orbits(robot, request, modes, s);
   const bool has_startup = request.startup.has_value();

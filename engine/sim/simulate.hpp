@@ -12,6 +12,7 @@
 #include "engine/control/strike_learning.hpp"
 #include "engine/metrics/simulation_record.hpp"
 #include "engine/model/robot.hpp"
+#include "engine/model/setup_request.hpp"
 
 namespace nnm {
 
@@ -190,9 +191,7 @@ struct IntegratorSettings {
 };
 
 struct SimulationRequest {
-  Eigen::VectorXd sigma_rad;                          // stiffness preset, one per joint
-  Eigen::VectorXd q_eq_rad;                           // link equilibrium; theta_0 = q_eq + psi^-1(g(q_eq))
-  Eigen::VectorXd theta_0_rad;                        // or the motors; q_eq then solves dV/dq = 0 (exactly one given)
+  SetupRequest setup;                                 // sigma and the equilibrium (q_eq or theta_0)
   InitialState initial;
   ControllerSpec controller;
   std::optional<StartupParams> startup;

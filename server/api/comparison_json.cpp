@@ -6,6 +6,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
+#include "server/api/setup_json.hpp"
 #include "server/api/simulation_json.hpp"
 
 namespace nnm::api {
@@ -38,10 +39,7 @@ ComparisonRequest comparison_request_from_json(const json& body, const Robot& ro
                           {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg", "generator", "energy", "friction",
                            "esp_reference", "esp_reference_step", "duration", "sample_rate"});
   ComparisonRequest request;
-  const EquilibriumFields equilibrium = equilibrium_fields_from_json(body, robot);
-  request.sigma_rad = equilibrium.sigma_rad;
-  request.q_eq_rad = equilibrium.q_eq_rad;
-  request.theta_0_rad = equilibrium.theta_0_rad;
+  request.setup = setup_request_from_json(body, robot);
   request.target.generator = mode_number(jf::member(body, "", "generator"), "generator");
   request.target.energy_J = jf::positive_number(jf::member(body, "", "energy"), "energy");
   if (body.contains("friction")) {
@@ -58,10 +56,7 @@ ComparisonRequest comparison_request_from_json(const json& body, const Robot& ro
 }
 
 json canonical_comparison_json(const ComparisonRequest& r, const std::string& model_id) {
-  return {{"model", model_id},
-          {"sigma_rad", vector_json(r.sigma_rad)},
-          {"q_eq_rad", vector_json(r.q_eq_rad)},
-          {"theta_0_rad", vector_json(r.theta_0_rad)},
+  json canonical = {{"model", model_id},
           {"generator", r.target.generator},
           {"energy", r.target.energy_J},
           {"friction", friction_level_name(r.friction)},
@@ -71,6 +66,8 @@ json canonical_comparison_json(const ComparisonRequest& r, const std::string& mo
           {"sample_rate", r.sample_rate_Hz},
           {"metrics", {{"settle_time", r.metric_windows.settle_time_s},
                        {"power_window", {r.metric_windows.power_start_s, r.metric_windows.power_end_s}}}}};
+  canonical.update(setup_json(r.setup, AngleUnit::rad));
+  return canonical;
 }
 
 json comparison_result_to_json(const ComparisonResult& result, const Robot& robot) {

@@ -7,6 +7,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
+#include "server/api/setup_json.hpp"
 #include "server/api/simulation_json.hpp"
 
 namespace nnm::api {
@@ -16,7 +17,6 @@ namespace jf = json_fields;
 using json = nlohmann::json;
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 std::string at(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
@@ -152,17 +152,11 @@ DesignSpec design_spec_from_json(const json& body, const Robot& robot) {
 
 namespace {
 
-json degrees_or_null(const Eigen::VectorXd& rad) {
-  if (rad.size() == 0) return nullptr;
-  json out = json::array();
-  for (double x : rad) out.push_back(x * kDegPerRad);
-  return out;
-}
-
-json setup_json(const DesignSetup& setup) {
-  return {{"sigma_deg", degrees_or_null(setup.sigma_rad)},
-          {"q_eq_deg", degrees_or_null(setup.q_eq_rad)},
-          {"theta_deg", degrees_or_null(setup.theta_rad)}};
+// The setup as searched, with both q_eq and theta once its equilibrium was found.
+json sample_setup_json(const DesignSetup& setup) {
+  SetupRequest shown = setup.request;
+  if (setup.equilibrium) shown.q_eq_rad = setup.equilibrium->q_rad, shown.theta_rad = setup.equilibrium->theta_rad;
+  return setup_json(shown, AngleUnit::deg);
 }
 
 json evaluation_json(const DesignEvaluation& e) {
@@ -183,7 +177,7 @@ json evaluation_json(const DesignEvaluation& e) {
 }  // namespace
 
 json design_sample_to_json(const DesignSample& s) {
-  json out = setup_json(s.setup);
+  json out = sample_setup_json(s.setup);
   out["index"] = s.index;
   out["continued"] = s.continued;
   out["screen"] = s.screen ? evaluation_json(*s.screen) : json(nullptr);
@@ -195,7 +189,7 @@ json design_sample_to_json(const DesignSample& s) {
 
 json design_candidate_to_json(const DesignSample& candidate) {
   json out = evaluation_json(candidate.mode.value());
-  out.update(setup_json(candidate.setup));
+  out.update(sample_setup_json(candidate.setup));
   out["index"] = candidate.index;
   return out;
 }

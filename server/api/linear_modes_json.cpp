@@ -6,7 +6,7 @@
 #include "engine/model/json_fields.hpp"
 #include "engine/modes/linear_modes.hpp"
 #include "engine/modes/locked_motor_arm.hpp"
-#include "engine/sim/request_checks.hpp"
+#include "engine/modes/equilibrium.hpp"
 #include "server/api/modes_json.hpp"
 
 namespace nnm::api {
@@ -14,11 +14,10 @@ namespace nnm::api {
 nlohmann::json linear_modes_answer(const nlohmann::json& body, const Robot& robot) {
   // only the setup: generators, energies and budgets mean nothing here and are refused, not ignored
   json_fields::require_keys_within(body, "", {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg"});
-  const EquilibriumRequest request = modes_request_from_json(body, robot).equilibrium;
+  const SetupRequest setup = modes_request_from_json(body, robot).setup;
+  const auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, setup.sigma_rad));
   ModesResult linear;
-  linear.equilibrium = checked_equilibrium(robot, request.sigma_rad, request.q_eq_rad.value_or(Eigen::VectorXd()),
-                                           request.theta_rad.value_or(Eigen::VectorXd()));
-  const auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, request.sigma_rad));
+  linear.equilibrium = resolve_equilibrium(*arm, setup);
   linear.deflection_bounds = arm->deflection_bounds;
   LockedMotorArm system(arm, linear.equilibrium.theta_rad);
   linear.linear_modes = linear_modes(system, linear.equilibrium.q_rad);

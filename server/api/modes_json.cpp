@@ -9,7 +9,7 @@
 #include "engine/model/equilibrium_margins.hpp"
 #include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"
-#include "server/api/simulation_json.hpp"
+#include "server/api/setup_json.hpp"
 
 namespace nnm::api {
 namespace {
@@ -73,11 +73,7 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
                           {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg", "generators", "max_energy", "max_points",
                            "stop_at_branch_point"});
   ModesRequest request;
-  const EquilibriumFields fields = equilibrium_fields_from_json(body, robot);
-  request.equilibrium.sigma_rad = fields.sigma_rad;
-  if (fields.q_eq_rad.size() > 0) request.equilibrium.q_eq_rad = fields.q_eq_rad;
-  if (fields.theta_0_rad.size() > 0) request.equilibrium.theta_rad = fields.theta_0_rad;
-  elastic_elements_at(robot, request.equilibrium.sigma_rad);  // sigma in range, InputError("sigma_deg") otherwise
+  request.setup = setup_request_from_json(body, robot);
   if (body.contains("generators")) request.generators = generators_from_json(body["generators"], robot.dof());
   if (body.contains("max_energy")) {
     request.max_energy_J = jf::positive_number(body["max_energy"], "max_energy");
@@ -100,12 +96,9 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
 json canonical_modes_json(const ModesRequest& r, const std::string& model_id) {
   std::vector<int> generators = r.generators;
   if (generators.empty())
-    for (int k = 1; k <= static_cast<int>(r.equilibrium.sigma_rad.size()); ++k) generators.push_back(k);
+    for (int k = 1; k <= static_cast<int>(r.setup.sigma_rad.size()); ++k) generators.push_back(k);
   const ContinuationOptions& c = r.continuation;
-  return {{"model", model_id},
-          {"sigma_rad", vector_json(r.equilibrium.sigma_rad)},
-          {"q_eq_rad", r.equilibrium.q_eq_rad ? vector_json(*r.equilibrium.q_eq_rad) : json(nullptr)},
-          {"theta_rad", r.equilibrium.theta_rad ? vector_json(*r.equilibrium.theta_rad) : json(nullptr)},
+  json canonical = {{"model", model_id},
           {"generators", generators},
           {"max_energy_J", r.max_energy_J},
           {"max_points", r.max_points},
@@ -118,6 +111,8 @@ json canonical_modes_json(const ModesRequest& r, const std::string& model_id) {
             {"max_relative_step", c.max_relative_step}, {"min_step_rad", c.min_step_rad},
             {"max_turn_deg", c.max_turn_deg}, {"max_period_jump", c.max_period_jump},
             {"stop_at_branch_point", c.stop_at_branch_point}, {"rtol", c.rtol}}}};
+  canonical.update(setup_json(r.setup, AngleUnit::rad));
+  return canonical;
 }
 
 json generator_point_to_json(const GeneratorPoint& p) {

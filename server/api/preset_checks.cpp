@@ -1,7 +1,7 @@
 #include "server/api/preset_checks.hpp"
 
 #include "engine/model/equilibrium_margins.hpp"
-#include "engine/sim/request_checks.hpp"
+#include "engine/modes/equilibrium.hpp"
 
 namespace nnm::api {
 
@@ -11,7 +11,7 @@ PresetCheck check_presets(const Robot& robot) {
     const Preset& preset = robot.presets[i];
     const std::string path = "presets[" + std::to_string(i) + "]";
     try {
-      const Equilibrium eq = checked_equilibrium(robot, preset.sigma_rad, preset.q_eq_rad, Eigen::VectorXd());
+      const Equilibrium eq = checked_equilibrium(robot, preset_setup(preset));
       std::vector<DeflectionBound> bounds;
       for (const ElasticElement& element : elastic_elements_at(robot, preset.sigma_rad))
         bounds.push_back(elastic_deflection_bound(element));

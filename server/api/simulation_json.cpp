@@ -13,6 +13,7 @@
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"
+#include "server/api/setup_json.hpp"
 
 namespace nnm::api {
 namespace {
@@ -474,36 +475,12 @@ const char* palm_mark_name(PalmMark::Kind kind) {
 
 }  // namespace
 
-EquilibriumFields equilibrium_fields_from_json(const json& body, const Robot& robot) {
-  const int n = robot.dof();
-  const int given = static_cast<int>(body.contains("preset")) + static_cast<int>(body.contains("q_eq_deg")) +
-                    static_cast<int>(body.contains("theta_deg"));
-  if (given != 1) throw InputError(body.contains("preset") ? "preset" : "q_eq_deg",
-                                   "give exactly one of preset, q_eq_deg and theta_deg");
-  EquilibriumFields fields;
-  if (body.contains("preset")) {
-    if (body.contains("sigma_deg")) throw InputError("sigma_deg", "a preset brings its own sigma: leave sigma_deg out");
-    const Preset& preset = robot.preset(jf::text(body["preset"], "preset"));
-    fields.sigma_rad = preset.sigma_rad;
-    fields.q_eq_rad = preset.q_eq_rad;
-    return fields;
-  }
-  fields.sigma_rad = body.contains("sigma_deg") ? Eigen::VectorXd(kRadPerDeg * jf::scalar_or_array(body["sigma_deg"], "sigma_deg", n))
-                                                : robot.sigma_default_rad;
-  if (body.contains("q_eq_deg")) fields.q_eq_rad = kRadPerDeg * jf::number_array(body["q_eq_deg"], "q_eq_deg", n);
-  else fields.theta_0_rad = kRadPerDeg * jf::number_array(body["theta_deg"], "theta_deg", n);
-  return fields;
-}
-
 SimulationRequest simulation_request_from_json(const json& scenario, const Robot& robot) {
   jf::require_keys_within(scenario, "",
                           {"model", "sigma_deg", "q_eq_deg", "theta_deg", "preset", "initial", "controller", "startup",
                            "friction", "impacts", "torque_limit_Nm", "duration", "sample_rate", "metrics", "integrator"});
   SimulationRequest request;
-  const EquilibriumFields equilibrium = equilibrium_fields_from_json(scenario, robot);
-  request.sigma_rad = equilibrium.sigma_rad;
-  request.q_eq_rad = equilibrium.q_eq_rad;
-  request.theta_0_rad = equilibrium.theta_0_rad;
+  request.setup = setup_request_from_json(scenario, robot);
   if (scenario.contains("initial")) request.initial = initial_state(scenario["initial"]);
   request.controller = controller_spec(jf::member(scenario, "", "controller"), robot);
   if (scenario.contains("startup")) request.startup = startup_params(scenario["startup"]);
@@ -537,11 +514,8 @@ SimulationRequest simulation_request_from_json(const json& scenario, const Robot
 }
 
 json canonical_simulation_json(const SimulationRequest& r, const std::string& model_id) {
-  json c;
+  json c = setup_json(r.setup, AngleUnit::rad);
   c["model"] = model_id;
-  c["sigma_rad"] = vector_json(r.sigma_rad);
-  c["q_eq_rad"] = vector_json(r.q_eq_rad);
-  c["theta_0_rad"] = vector_json(r.theta_0_rad);
   c["initial"] = r.initial.kind == InitialState::Kind::equilibrium
                      ? json{{"at", "equilibrium"}}
                      : json{{"on_generator", r.initial.mode.generator}, {"energy", r.initial.mode.energy_J}};

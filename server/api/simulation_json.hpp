@@ -10,15 +10,6 @@
 
 namespace nnm::api {
 
-// The stiffness preset and equilibrium of a request body: sigma_deg (number or one per joint; default the model's)
-// with exactly one of q_eq_deg and theta_deg, or a preset name (which brings its sigma). Shared with comparisons.
-struct EquilibriumFields {
-  Eigen::VectorXd sigma_rad;
-  Eigen::VectorXd q_eq_rad;              // one of these two is empty
-  Eigen::VectorXd theta_0_rad;
-};
-EquilibriumFields equilibrium_fields_from_json(const nlohmann::json& body, const Robot& robot);
-
 // A 1-based mode number: an integer within int's range (else "must be an integer", 400) and >= 1 (else 422); whether
 // the model has that mode is the engine's request check.
 int mode_number(const nlohmann::json& value, const std::string& path);

@@ -94,7 +94,7 @@ std::string design_summary(const json& request) {
 std::string setup_summary(const std::string& kind, const json& request) {
   if (kind == "design") return design_summary(request);  // its sigma and equilibrium are ranges, not one setup
   std::string out = "sigma " + degrees(request.at("sigma_rad"));
-  // a modes request holds the equilibrium as given (links or motors); the others always hold q_eq
+  // every request but a design holds the equilibrium as given: q_eq or theta, the other null
   for (const auto& [key, name] : {std::pair{"q_eq_rad", ", q_eq "}, std::pair{"theta_rad", ", theta "}}) {
     if (!request.contains(key) || !request[key].is_array()) continue;
     out += name + degrees(request[key]);

@@ -1,7 +1,7 @@
 // POST /api/modes: the options of `nnm modes`; generator points are streamed as they are found.
 #include "engine/common/errors.hpp"
 #include "engine/modes/modes.hpp"
-#include "engine/sim/request_checks.hpp"
+#include "engine/modes/equilibrium.hpp"
 #include "server/api/modes_json.hpp"
 #include "server/app/job_kind.hpp"
 #include "server/app/request_limits.hpp"
@@ -38,9 +38,7 @@ JobKind modes_job_kind() {
   kind.prepare = [](const nlohmann::json& body, const ModelEntry& model, const RequestLimits& limits) {
     ModesRequest request = api::modes_request_from_json(body, *model.robot);
     request.threads = limits.threads_per_job;  // not part of the cache key: it changes the speed, not the result
-    const EquilibriumRequest& eq = request.equilibrium;  // sigma and the equilibrium: 422 now, not a failed job later
-    checked_equilibrium(*model.robot, eq.sigma_rad, eq.q_eq_rad.value_or(Eigen::VectorXd()),
-                        eq.theta_rad.value_or(Eigen::VectorXd()));
+    checked_equilibrium(*model.robot, request.setup);  // the equilibrium: 422 now, not a failed job later
     check_energy(request.max_energy_J, "max_energy", limits);
     if (request.max_points > limits.max_points)
       throw InputError("max_points", "is above this server's maximum of " + std::to_string(limits.max_points) +

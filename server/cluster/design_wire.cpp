@@ -49,16 +49,34 @@ DesignEvaluation evaluation_from(const json& j) {
 
 json optional_evaluation(const std::optional<DesignEvaluation>& e) { return e ? evaluation_json(*e) : json(nullptr); }
 
+json optional_vector(const std::optional<Eigen::VectorXd>& v) { return v ? vector_json(*v) : json(nullptr); }
+
+std::optional<Eigen::VectorXd> optional_vector_from(const json& j) {
+  if (j.is_null()) return std::nullopt;
+  return vector_from(j);
+}
+
+json optional_equilibrium(const std::optional<Equilibrium>& eq) {
+  if (!eq) return nullptr;
+  return {{"q_rad", vector_json(eq->q_rad)}, {"theta_rad", vector_json(eq->theta_rad)}, {"potential_J", eq->potential_J}};
+}
+
+std::optional<Equilibrium> optional_equilibrium_from(const json& j) {
+  if (j.is_null()) return std::nullopt;
+  return Equilibrium{vector_from(j.at("q_rad")), vector_from(j.at("theta_rad")), number(j.at("potential_J"))};
+}
+
 std::optional<DesignEvaluation> optional_evaluation_from(const json& j) {
   if (j.is_null()) return std::nullopt;
   return evaluation_from(j);
 }
 
 json sample_json(const DesignSample& s) {
+  const SetupRequest& r = s.setup.request;
   return {{"index", s.index}, {"grid_index", s.grid_index},
-          {"given", s.setup.given == DesignEquilibrium::link ? "link" : "motors"},
-          {"sigma_rad", vector_json(s.setup.sigma_rad)}, {"q_eq_rad", vector_json(s.setup.q_eq_rad)},
-          {"theta_rad", vector_json(s.setup.theta_rad)}, {"screen", optional_evaluation(s.screen)},
+          {"sigma_rad", vector_json(r.sigma_rad)}, {"q_eq_rad", optional_vector(r.q_eq_rad)},
+          {"theta_rad", optional_vector(r.theta_rad)}, {"equilibrium", optional_equilibrium(s.setup.equilibrium)},
+          {"screen", optional_evaluation(s.screen)},
           {"continued", s.continued}, {"mode", optional_evaluation(s.mode)}, {"failure", s.failure}};
 }
 
@@ -66,10 +84,10 @@ DesignSample sample_from(const json& j) {
   DesignSample s;
   s.index = j.at("index").get<int>();
   s.grid_index = j.at("grid_index").get<std::vector<int>>();
-  s.setup.given = j.at("given") == "link" ? DesignEquilibrium::link : DesignEquilibrium::motors;
-  s.setup.sigma_rad = vector_from(j.at("sigma_rad"));
-  s.setup.q_eq_rad = vector_from(j.at("q_eq_rad"));
-  s.setup.theta_rad = vector_from(j.at("theta_rad"));
+  s.setup.request.sigma_rad = vector_from(j.at("sigma_rad"));
+  s.setup.request.q_eq_rad = optional_vector_from(j.at("q_eq_rad"));
+  s.setup.request.theta_rad = optional_vector_from(j.at("theta_rad"));
+  s.setup.equilibrium = optional_equilibrium_from(j.at("equilibrium"));
   s.screen = optional_evaluation_from(j.at("screen"));
   s.continued = j.at("continued").get<bool>();
   s.mode = optional_evaluation_from(j.at("mode"));

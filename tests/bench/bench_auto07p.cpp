@@ -118,8 +118,8 @@ double relative_period_error(const State& x0, double period_s) {
 
 nnm::ModesRequest nnm_request(const nnm::Robot& robot, int threads) {
   nnm::ModesRequest request;
-  request.equilibrium.sigma_rad = robot.sigma_default_rad;
-  request.equilibrium.q_eq_rad = Eigen::VectorXd::Zero(robot.dof());
+  request.setup.sigma_rad = robot.sigma_default_rad;
+  request.setup.q_eq_rad = Eigen::VectorXd::Zero(robot.dof());
   request.max_energy_J = kMaxEnergy_J;
   request.max_points = kMaxPoints;
   request.threads = threads;

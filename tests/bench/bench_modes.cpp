@@ -17,8 +17,8 @@ void run_modes(benchmark::State& state, const std::filesystem::path& model, cons
   const nnm::Robot robot = nnm::load_robot(model);
   const nnm::Preset& preset = robot.preset(preset_name);
   nnm::ModesRequest request;
-  request.equilibrium.sigma_rad = preset.sigma_rad;
-  request.equilibrium.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.max_energy_J = max_energy_J;
   request.max_points = max_points;
   request.threads = static_cast<int>(state.range(0));

@@ -24,8 +24,8 @@ struct Case {
 nnm::SimulationRequest candidate2_request(const nnm::Robot& robot, Scenario scenario) {
   const nnm::Preset& preset = robot.preset("candidate 2");
   nnm::SimulationRequest r;
-  r.sigma_rad = preset.sigma_rad;
-  r.q_eq_rad = preset.q_eq_rad;
+  r.setup.sigma_rad = preset.sigma_rad;
+  r.setup.q_eq_rad = preset.q_eq_rad;
   r.controller.target = nnm::ModeTarget{1, 2.0};
   if (scenario == Scenario::esp_tracking) {
     r.initial.kind = nnm::InitialState::Kind::equilibrium;

@@ -39,8 +39,8 @@ double angle_deg_sign_ignored(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 // A per-joint sigma in no preset and an equilibrium between the study's candidates.
 DesignSetup planted_setup() {
   DesignSetup setup;
-  setup.sigma_rad = kRad * Eigen::Vector4d(3.0, 7.0, 4.0, 6.0);
-  setup.q_eq_rad = kRad * Eigen::Vector4d(-28.0, 8.0, 2.0, 90.0);
+  setup.request.sigma_rad = kRad * Eigen::Vector4d(3.0, 7.0, 4.0, 6.0);
+  setup.request.q_eq_rad = kRad * Eigen::Vector4d(-28.0, 8.0, 2.0, 90.0);
   return setup;
 }
 
@@ -50,9 +50,10 @@ DesignInterval fixed_rad(double x) { return {x, x}; }
 // Around the planted setup, not centred on it: sigma of the shoulders and the two distal angles free.
 DesignSpec planted_spec(const DesignSetup& planted, double energy_J, const PalmMode& mode) {
   DesignSpec spec;
-  spec.space.sigma_rad = {range_deg(1.5, 5.5), range_deg(5.0, 10.0), fixed_rad(planted.sigma_rad(2)),
-                          fixed_rad(planted.sigma_rad(3))};
-  spec.space.equilibrium_rad = {fixed_rad(planted.q_eq_rad(0)), fixed_rad(planted.q_eq_rad(1)), range_deg(-3.0, 5.0),
+  spec.space.sigma_rad = {range_deg(1.5, 5.5), range_deg(5.0, 10.0), fixed_rad(planted.request.sigma_rad(2)),
+                          fixed_rad(planted.request.sigma_rad(3))};
+  const Eigen::VectorXd& q_eq_rad = *planted.request.q_eq_rad;
+  spec.space.equilibrium_rad = {fixed_rad(q_eq_rad(0)), fixed_rad(q_eq_rad(1)), range_deg(-3.0, 5.0),
                                 range_deg(85.0, 100.0)};
   spec.target.energy_J = energy_J;
   spec.target.frequency_hz = mode.frequency_hz;
@@ -92,7 +93,7 @@ TEST(Design, FindsAPlantedTargetThatNnmModesConfirms) {
   EXPECT_NEAR(again.frequency_hz / target.frequency_hz, 1.0, 0.01);
   EXPECT_LT(angle_deg_sign_ignored(again.direction_W, target.direction_W), 3.0);
   EXPECT_EQ(recheck.equilibrium.theta_rad.size(), 4);
-  EXPECT_LT((recheck.equilibrium.theta_rad - best.setup.theta_rad).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((recheck.equilibrium.theta_rad - best.setup.equilibrium->theta_rad).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // A cheap design: few samples, a short polish, a small energy.
@@ -117,7 +118,7 @@ TEST(Design, SameResultOnOneThreadAndTwo) {
   for (std::size_t i = 0; i < one.candidates.size(); ++i) {
     EXPECT_EQ(one.candidates[i].index, two.candidates[i].index);
     EXPECT_EQ(one.candidates[i].mode->score, two.candidates[i].mode->score);  // bitwise: the same computation
-    EXPECT_EQ(one.candidates[i].setup.sigma_rad, two.candidates[i].setup.sigma_rad);
+    EXPECT_EQ(one.candidates[i].setup.request.sigma_rad, two.candidates[i].setup.request.sigma_rad);
   }
   EXPECT_EQ(one.evaluations, two.evaluations);
   // Best first.
@@ -151,14 +152,14 @@ TEST(DesignPolish, ProbesAreTheRunsFirstEvaluations) {
     SCOPED_TRACE("evaluation " + std::to_string(k));
     EXPECT_EQ(probed[k].index, 100 + static_cast<int>(k));
     EXPECT_EQ(probed[k].index, alone[k].index);
-    EXPECT_EQ(probed[k].setup.sigma_rad, alone[k].setup.sigma_rad);  // bitwise: the same points
-    EXPECT_EQ(probed[k].setup.q_eq_rad, alone[k].setup.q_eq_rad);
+    EXPECT_EQ(probed[k].setup.request.sigma_rad, alone[k].setup.request.sigma_rad);  // bitwise: the same points
+    EXPECT_EQ(probed[k].setup.request.q_eq_rad, alone[k].setup.request.q_eq_rad);
     ASSERT_EQ(probed[k].mode.has_value(), alone[k].mode.has_value());
     if (alone[k].mode) {
       EXPECT_EQ(probed[k].mode->score, alone[k].mode->score);
     }
     if (k < probes.size()) {
-      EXPECT_EQ(probes[k].setup.sigma_rad, alone[k].setup.sigma_rad);
+      EXPECT_EQ(probes[k].setup.request.sigma_rad, alone[k].setup.request.sigma_rad);
     }
   }
 }
@@ -223,18 +224,18 @@ TEST(DesignGrid, HasItsSizeItsEndsAndTheLastVariableRunningFastest) {
   ASSERT_EQ(variables.count(), 4);
   const DesignSetup upper = variables.setup_at(Eigen::Vector4d::Ones());
   const DesignSetup lower = variables.setup_at(Eigen::Vector4d::Zero());
-  EXPECT_EQ(upper.sigma_rad(0), space.sigma_rad[0].upper);
-  EXPECT_EQ(lower.sigma_rad(0), space.sigma_rad[0].lower);
-  EXPECT_EQ(upper.q_eq_rad(3), space.equilibrium_rad[3].upper);
-  EXPECT_EQ(lower.q_eq_rad(2), space.equilibrium_rad[2].lower);
+  EXPECT_EQ(upper.request.sigma_rad(0), space.sigma_rad[0].upper);
+  EXPECT_EQ(lower.request.sigma_rad(0), space.sigma_rad[0].lower);
+  EXPECT_EQ((*upper.request.q_eq_rad)(3), space.equilibrium_rad[3].upper);
+  EXPECT_EQ((*lower.request.q_eq_rad)(2), space.equilibrium_rad[2].lower);
 }
 
 // A sweep over one variable: the elbow angle of the planted setup, every other variable fixed.
 DesignSpec grid_spec(int points) {
   DesignSpec spec = small_spec();
   const DesignSetup planted = planted_setup();
-  for (int i = 0; i < 4; ++i) spec.space.sigma_rad[i] = fixed_rad(planted.sigma_rad(i));
-  spec.space.equilibrium_rad[2] = fixed_rad(planted.q_eq_rad(2));
+  for (int i = 0; i < 4; ++i) spec.space.sigma_rad[i] = fixed_rad(planted.request.sigma_rad(i));
+  spec.space.equilibrium_rad[2] = fixed_rad((*planted.request.q_eq_rad)(2));
   spec.target.generators = {1};
   spec.grid = {points};
   return spec;
@@ -250,7 +251,7 @@ TEST(DesignGrid, ContinuesEveryPointAndRanksThemByScore) {
     EXPECT_EQ(s.index, i);
     EXPECT_EQ(s.grid_index, std::vector<int>{i});
     EXPECT_TRUE(s.continued);
-    EXPECT_NEAR(s.setup.q_eq_rad(3), spec.space.equilibrium_rad[3].lower +
+    EXPECT_NEAR((*s.setup.request.q_eq_rad)(3), spec.space.equilibrium_rad[3].lower +
                                        0.5 * i * (spec.space.equilibrium_rad[3].upper - spec.space.equilibrium_rad[3].lower), 1e-15)
         << "i = " << i;
   }

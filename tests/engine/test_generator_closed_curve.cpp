@@ -24,8 +24,8 @@ class ClosedGenerator : public testing::TestWithParam<ClosedSetup> {};
 
 TEST_P(ClosedGenerator, StopsWhereQPlusMeetsQMinus) {
   ModesRequest request;
-  request.equilibrium.sigma_rad = kRad * GetParam().sigma_deg;
-  request.equilibrium.q_eq_rad = kRad * GetParam().q_eq_deg;
+  request.setup.sigma_rad = kRad * GetParam().sigma_deg;
+  request.setup.q_eq_rad = kRad * GetParam().q_eq_deg;
   request.generators = {1};
   request.max_energy_J = 0.5;  // the study's design energy, out of this generator's reach
   const ModesResult result = compute_modes(test::david_arm(), request);

@@ -20,8 +20,8 @@ constexpr double kRad = std::numbers::pi / 180.0;
 ModesRequest preset_request(const Robot& robot, const std::string& name) {
   const Preset& preset = robot.preset(name);
   ModesRequest request;
-  request.equilibrium.sigma_rad = preset.sigma_rad;
-  request.equilibrium.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   return request;
 }
 

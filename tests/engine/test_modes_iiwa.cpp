@@ -22,8 +22,8 @@ TEST(IiwaModes, SevenGeneratorsComputeToTheSpecsTolerances) {
   ASSERT_EQ(robot.dof(), 7);
   const Preset& preset = robot.preset("bent");
   ModesRequest request;
-  request.equilibrium.sigma_rad = preset.sigma_rad;
-  request.equilibrium.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.max_energy_J = 2.0;
   request.max_points = 40;
   request.threads = 1;  // the time per point of one core

@@ -20,8 +20,8 @@ constexpr double kG = 9.81;
 
 ModesRequest at_theta(const Robot& robot, double max_energy, int max_points) {
   ModesRequest request;
-  request.equilibrium.sigma_rad = robot.sigma_default_rad;
-  request.equilibrium.theta_rad = Eigen::VectorXd::Zero(robot.dof());
+  request.setup.sigma_rad = robot.sigma_default_rad;
+  request.setup.theta_rad = Eigen::VectorXd::Zero(robot.dof());
   request.max_energy_J = max_energy;
   request.max_points = max_points;
   return request;

@@ -23,11 +23,11 @@ struct DavidSetup {
 ModesRequest request_for(const DavidSetup& setup) {
   ModesRequest request;
   if (setup.preset) {
-    request.equilibrium.sigma_rad = david_arm().preset(setup.preset).sigma_rad;
-    request.equilibrium.q_eq_rad = david_arm().preset(setup.preset).q_eq_rad;
+    request.setup.sigma_rad = david_arm().preset(setup.preset).sigma_rad;
+    request.setup.q_eq_rad = david_arm().preset(setup.preset).q_eq_rad;
   } else {
-    request.equilibrium.sigma_rad = Eigen::VectorXd::Zero(4);
-    request.equilibrium.q_eq_rad = Eigen::Vector4d(-26.0, 9.0, 7.5, 60.0) * kRad;
+    request.setup.sigma_rad = Eigen::VectorXd::Zero(4);
+    request.setup.q_eq_rad = Eigen::Vector4d(-26.0, 9.0, 7.5, 60.0) * kRad;
   }
   return request;
 }

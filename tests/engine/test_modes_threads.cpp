@@ -15,8 +15,8 @@ namespace {
 std::set<std::thread::id> callback_threads(int threads) {
   const Robot robot = load_robot(test::david_dir() / "david_arm.json");
   ModesRequest request;
-  request.equilibrium.sigma_rad = robot.preset("candidate 1").sigma_rad;
-  request.equilibrium.q_eq_rad = robot.preset("candidate 1").q_eq_rad;
+  request.setup.sigma_rad = robot.preset("candidate 1").sigma_rad;
+  request.setup.q_eq_rad = robot.preset("candidate 1").q_eq_rad;
   request.max_points = 3;  // four generators of three points each: enough work for four threads
   request.threads = threads;
   std::set<std::thread::id> seen;

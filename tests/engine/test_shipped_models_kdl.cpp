@@ -122,8 +122,8 @@ class ShippedModel : public testing::TestWithParam<std::string> {
   ModesResult modes() const {
     const Preset& preset = robot_.presets.at(0);
     ModesRequest request;
-    request.equilibrium.sigma_rad = preset.sigma_rad;
-    request.equilibrium.q_eq_rad = preset.q_eq_rad;
+    request.setup.sigma_rad = preset.sigma_rad;
+    request.setup.q_eq_rad = preset.q_eq_rad;
     request.generators = {1};
     request.max_energy_J = 1.0;
     request.max_points = 6;

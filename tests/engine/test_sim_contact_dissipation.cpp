@@ -71,8 +71,8 @@ ClosedFormImpact closed_form_impact() {
 TEST(ContactDissipation, PointMassOnALinearPlateMatchesTheClosedForm) {
   const Robot robot = spring_slider();
   SimulationRequest request;
-  request.sigma_rad = robot.sigma_default_rad;
-  request.q_eq_rad = Eigen::VectorXd::Zero(1);
+  request.setup.sigma_rad = robot.sigma_default_rad;
+  request.setup.q_eq_rad = Eigen::VectorXd::Zero(1);
   request.controller.params.emplace<FreeReleaseParams>();  // no link damping, the motor locked: only the plate takes energy
   ImpactParams plate(0.0, kPlateK_N_m, kPlateD_Ns_m);
   plate.oriented = true;

@@ -47,8 +47,8 @@ TEST_P(EnergyBalance, SuppliedEnergyMatchesTheChangeOfE) {
   const Robot& robot = test::david_arm();
   const Preset& preset = robot.preset("candidate 1");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   const ModeTarget mode{3, 1.0};  // candidate 1's elbow-driven mode (6 Hz), released at 1 J
   request.startup = c.startup;
   if (!c.startup) {

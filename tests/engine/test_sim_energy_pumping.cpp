@@ -20,8 +20,8 @@ TEST_P(EnergyPumpingOnMode1, HoldsTheModeWhereTheFreeArmDecays) {
   const Preset& preset = robot.preset("candidate 2");
   const ModeTarget mode{1, target_energy_J};
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.initial.kind = InitialState::Kind::on_generator;
   request.initial.mode = mode;
   request.controller.target = mode;

@@ -25,8 +25,8 @@ TEST_P(EspDampingRegulationRun, EnergyReachesTheTargetBand) {
   const Robot& robot = test::david_arm();
   const Preset& preset = robot.preset("candidate 1");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.initial.kind = InitialState::Kind::on_generator;
   request.initial.mode = {3, start.initial_J};
   const EspDampingRegulationParams params;

@@ -21,8 +21,8 @@ Tracked track(InitialState::Kind start, const FrictionOverride& friction, double
   const Robot robot = load_robot(test::david_dir() / "david_arm.json");
   const Preset& preset = robot.preset("candidate 2");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.initial.kind = start;
   request.initial.mode = {1, 2.0};
   request.controller.params = EspTrackingParams{};

@@ -16,8 +16,8 @@ TEST(Events, JointLimitsAreReportedAndTheDeflectionBoundStopsTheRun) {
   const Robot robot = load_robot(test::david_dir() / "david_arm.json");
   const Preset& preset = robot.preset("candidate 1");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.initial.kind = InitialState::Kind::on_generator;
   request.initial.mode = {2, 3.5};
   request.controller.params = FreeReleaseParams{-0.1, MotorHoldKind::locked};

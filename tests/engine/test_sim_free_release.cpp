@@ -25,8 +25,8 @@ struct Candidate2 {
 
   Candidate2() {
     const Preset& preset = robot.preset("candidate 2");
-    base.sigma_rad = preset.sigma_rad;
-    base.q_eq_rad = preset.q_eq_rad;
+    base.setup.sigma_rad = preset.sigma_rad;
+    base.setup.q_eq_rad = preset.q_eq_rad;
     base.initial.kind = InitialState::Kind::on_generator;
   }
 

@@ -152,7 +152,7 @@ TEST(Hardening, MeaninglessScenarioNumbersAreRefusedNamingTheField) {
   r.initial.mode = {5, 1.0};  // 4 joints, 4 modes
   EXPECT_EQ(failing_field(r), "initial.on_generator");
   r = test::candidate_1_pd_hold(1.0);
-  r.q_eq_rad(0) = 3.0;  // shoulder_1's upper limit is 2.37 rad
+  (*r.setup.q_eq_rad)(0) = 3.0;  // shoulder_1's upper limit is 2.37 rad
   EXPECT_EQ(failing_field(r), "q_eq_deg");
 }
 

@@ -23,8 +23,8 @@ Robot fsj_pendulum() { return load_robot(test::source_dir() / "tests" / "fixture
 // energy changes only at the plate.
 SimulationRequest conservative_release(const Robot& robot, double q_eq_rad) {
   SimulationRequest request;
-  request.sigma_rad = robot.sigma_default_rad;
-  request.q_eq_rad = Eigen::VectorXd::Constant(1, q_eq_rad);
+  request.setup.sigma_rad = robot.sigma_default_rad;
+  request.setup.q_eq_rad = Eigen::VectorXd::Constant(1, q_eq_rad);
   request.initial.kind = InitialState::Kind::on_generator;
   request.initial.mode = {1, 0.5};
   request.controller.params = FreeReleaseParams{0.0, MotorHoldKind::locked};
@@ -127,7 +127,7 @@ TEST(HuntCrossley, TiltedPlateEqualsTheHorizontalOneRotated) {
     if (hunt_crossley) plate.law = ContactLaw::hunt_crossley;
     level.impacts = plate;
     SimulationRequest tilted = level;
-    tilted.q_eq_rad(0) += alpha_rad;
+    (*tilted.setup.q_eq_rad)(0) += alpha_rad;
     tilted.impacts->oriented = true;
     tilted.impacts->plane = PlatePlane{R * Eigen::Vector3d(0.0, 0.0, plate.plate_height_m), R * Eigen::Vector3d::UnitZ()};
     const SimulationResult a = simulate(robot, level, {});

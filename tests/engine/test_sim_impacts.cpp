@@ -19,8 +19,8 @@ TEST(Impacts, PalmVarianceGrowsAndTheContactForceNeverPulls) {
   const Preset& preset = robot.preset("candidate 1");
   const ModeTarget mode{3, 1.0};  // elbow-driven, 6 Hz
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.initial.kind = InitialState::Kind::on_generator;
   request.initial.mode = mode;
   request.controller.params.emplace<EnergyPumpingParams>();  // not `= {}`: gcc 12 -O2 warns of the unset strike's flag

@@ -44,8 +44,8 @@ std::string failing_field(const json& scenario) {
 TEST(Scenario, MapsToTheRequestItNames) {
   const SimulationRequest r = api::simulation_request_from_json(good_scenario(), david_arm());
   const Preset& preset = david_arm().preset("candidate 2");
-  EXPECT_EQ(r.sigma_rad, preset.sigma_rad);
-  EXPECT_EQ(r.q_eq_rad, preset.q_eq_rad);
+  EXPECT_EQ(r.setup.sigma_rad, preset.sigma_rad);
+  EXPECT_EQ(r.setup.q_eq_rad, preset.q_eq_rad);
   EXPECT_EQ(r.initial.kind, InitialState::Kind::on_generator);
   EXPECT_EQ(r.initial.mode.generator, 1);
   ASSERT_TRUE(std::holds_alternative<EnergyPumpingParams>(r.controller.params));

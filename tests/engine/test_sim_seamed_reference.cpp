@@ -82,8 +82,8 @@ TEST(SeamedReference, OneSimulatedPeriodFollowsTheModesFourierSeries) {
   const Robot& robot = test::david_arm();
   const Preset& preset = robot.preset("candidate 1");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.controller.params = EspTrackingParams{};
   request.controller.target = ModeTarget{3, 1.0};
   const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request));

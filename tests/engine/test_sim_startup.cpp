@@ -15,8 +15,8 @@ TEST(Startup, ThenLinkDampingRegulationConvergesToTheTargetEnergy) {
   const Robot robot = load_robot(test::david_dir() / "david_arm.json");
   const Preset& preset = robot.preset("candidate 2");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.startup = StartupParams{};  // ramp 1 s, switch at 2 s
   request.controller.params = LinkDampingRegulationParams{0.2, MotorHoldKind::pd};
   request.controller.target = ModeTarget{1, 2.0};

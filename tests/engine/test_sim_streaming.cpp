@@ -18,7 +18,7 @@ using test::david_arm;
 SimulationRequest hold_request(double duration_s) {
   SimulationRequest request = test::candidate_1_pd_hold(duration_s);
   const Eigen::VectorXd theta_0 =
-      equilibrium_from_link(make_elastic_arm(david_arm(), request.sigma_rad), request.q_eq_rad).theta_rad;
+      equilibrium_from_link(make_elastic_arm(david_arm(), request.setup.sigma_rad), *request.setup.q_eq_rad).theta_rad;
   request.controller.hold_theta_d_rad = {theta_0(0) + 0.1, theta_0(1), theta_0(2), theta_0(3)};
   return request;
 }

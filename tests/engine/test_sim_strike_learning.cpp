@@ -20,8 +20,8 @@ constexpr double kEnergy_J = 0.3;
 SimulationRequest strike_request(double plate_z_m, const std::optional<StrikeLearningParams>& strike) {
   const Preset& preset = test::david_arm().preset("candidate 1");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.initial.kind = InitialState::Kind::on_generator;
   request.initial.mode = {3, kEnergy_J};
   EnergyPumpingParams pumping;

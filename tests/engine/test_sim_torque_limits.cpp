@@ -21,8 +21,8 @@ constexpr double kGravityTorqueScale_Nm = 10.0 * 9.81 * 0.5;  // m g l
 // At rest at q = 0 (theta_0 = 0), the PD holding theta_d, with the link friction D_l given (the motor's D_m = 20).
 SimulationRequest pendulum_hold(const Robot& robot, double theta_d_rad, double limit_Nm, double link_friction_Nms_rad) {
   SimulationRequest request;
-  request.sigma_rad = robot.sigma_default_rad;
-  request.q_eq_rad = Eigen::VectorXd::Zero(1);
+  request.setup.sigma_rad = robot.sigma_default_rad;
+  request.setup.q_eq_rad = Eigen::VectorXd::Zero(1);
   request.controller.params = PdHoldParams{};
   request.controller.hold_theta_d_rad = {theta_d_rad};
   request.friction.motor_Nms_rad = Eigen::VectorXd::Constant(1, 20.0);
@@ -53,7 +53,7 @@ TEST(TorqueLimits, SaturatedHoldSettlesWhereTheLimitBalancesGravity) {
   EXPECT_DOUBLE_EQ(result.metrics.saturated_time_s(0), request.duration_s);
   // At rest the motor gives L = psi(theta - q) (2) and the link balances it against gravity (1): m g l sin q = L.
   const SimulationFrame& last = result.frames.back();
-  const ElasticArm arm = make_elastic_arm(robot, request.sigma_rad);
+  const ElasticArm arm = make_elastic_arm(robot, request.setup.sigma_rad);
   EXPECT_NEAR(std::abs(last.q_rad(0)), std::asin(limit_Nm / kGravityTorqueScale_Nm), 1e-6);
   EXPECT_GT(last.q_rad(0), 0.0);  // towards theta_d
   EXPECT_NEAR(elastic_torque(arm.elements[0], last.theta_rad(0) - last.q_rad(0)), limit_Nm, 1e-5);
@@ -100,7 +100,7 @@ TEST(TorqueLimits, TransientSaturationEndsAndTheHoldReachesItsSetPoint) {
   }
   // Unsaturated at the end: the hold's static point, theta = theta_d and psi(theta_d - q) = m g l sin q.
   const SimulationFrame& last = result.frames.back();
-  const ElasticArm arm = make_elastic_arm(robot, request.sigma_rad);
+  const ElasticArm arm = make_elastic_arm(robot, request.setup.sigma_rad);
   EXPECT_NEAR(last.theta_rad(0), 10.0 * kRadPerDeg, 1e-6);
   EXPECT_NEAR(elastic_torque(arm.elements[0], last.theta_rad(0) - last.q_rad(0)),
               kGravityTorqueScale_Nm * std::sin(last.q_rad(0)), 1e-5);

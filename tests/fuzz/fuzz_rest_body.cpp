@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "engine/modes/equilibrium.hpp"
 #include "engine/sim/request_checks.hpp"
 #include "fuzz_support.hpp"
 #include "server/api/comparison_json.hpp"
@@ -20,8 +21,7 @@ constexpr const char* kModelId = "david_arm";
 
 void modes(const nlohmann::json& body, const Robot& robot) {
   const ModesRequest request = api::modes_request_from_json(body, robot);
-  const EquilibriumRequest& eq = request.equilibrium;
-  checked_equilibrium(robot, eq.sigma_rad, eq.q_eq_rad.value_or(Eigen::VectorXd()), eq.theta_rad.value_or(Eigen::VectorXd()));
+  checked_equilibrium(robot, request.setup);
   api::canonical_modes_json(request, kModelId).dump();
 }
 

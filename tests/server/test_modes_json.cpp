@@ -27,9 +27,9 @@ std::string field_of_error(const json& body) {
 
 TEST(ModesJson, MapsTheDocumentedRequests) {
   const ModesRequest preset = modes_request_from_json({{"model", "david_arm"}, {"preset", "candidate 1"}}, david_arm());
-  EXPECT_TRUE(preset.equilibrium.q_eq_rad.has_value());
-  EXPECT_FALSE(preset.equilibrium.theta_rad.has_value());
-  EXPECT_NEAR((*preset.equilibrium.q_eq_rad)(3), 79.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_TRUE(preset.setup.q_eq_rad.has_value());
+  EXPECT_FALSE(preset.setup.theta_rad.has_value());
+  EXPECT_NEAR((*preset.setup.q_eq_rad)(3), 79.0 * std::numbers::pi / 180.0, 1e-15);
   EXPECT_TRUE(preset.generators.empty());  // all
   const ModesRequest values = modes_request_from_json(
       json::parse(R"({"model": "david_arm", "sigma_deg": 5, "q_eq_deg": [-26, 9, 7.5, 79], "generators": "all",
@@ -40,9 +40,9 @@ TEST(ModesJson, MapsTheDocumentedRequests) {
   const ModesRequest theta = modes_request_from_json(
       json::parse(R"({"model": "david_arm", "sigma_deg": [5, 5, 6, 6], "theta_deg": [-27, 10, 7, 81], "generators": [3, 1]})"),
       david_arm());
-  EXPECT_TRUE(theta.equilibrium.theta_rad.has_value());
+  EXPECT_TRUE(theta.setup.theta_rad.has_value());
   EXPECT_EQ(theta.generators, (std::vector<int>{1, 3}));
-  EXPECT_NEAR(theta.equilibrium.sigma_rad(2), 6.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_NEAR(theta.setup.sigma_rad(2), 6.0 * std::numbers::pi / 180.0, 1e-15);
 }
 
 TEST(ModesJson, RejectsBadFieldsNamingThem) {

@@ -17,8 +17,8 @@ inline const Robot& david_arm() {
 inline SimulationRequest candidate_1_pd_hold(double duration_s) {
   const Preset& preset = david_arm().preset("candidate 1");
   SimulationRequest request;
-  request.sigma_rad = preset.sigma_rad;
-  request.q_eq_rad = preset.q_eq_rad;
+  request.setup.sigma_rad = preset.sigma_rad;
+  request.setup.q_eq_rad = preset.q_eq_rad;
   request.controller.params = PdHoldParams{};
   request.duration_s = duration_s;
   request.sample_rate_Hz = 100.0;
