@@ -5,7 +5,6 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/modes/equilibrium.hpp"
-#include "engine/plant/elastic_arm.hpp"
 #include "engine/sim/scenario_setup.hpp"
 
 namespace nnm {
