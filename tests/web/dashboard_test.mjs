@@ -126,6 +126,19 @@ async function viewShot(page, mask = []) {
   return page.screenshot({ clip: box, mask });
 }
 
+// How much of the view changed between a shot and up to four later ones (the first that changes more than 0.1 %): on
+// a busy machine two shots can land at the same phase of the swing (once 0.06 %, once 0.07 % changed), which says
+// nothing about whether the arm moves; a still arm stays below it in every shot.
+async function swingChange(page, mask) {
+  const first = await viewShot(page, mask);
+  let moved = { changedFraction: 0 };
+  for (let shots = 0; shots < 4 && moved.changedFraction <= 1e-3; ++shots) {
+    await page.waitForTimeout(170 + 60 * shots);
+    moved = await imageStats(page, first, await viewShot(page, mask));
+  }
+  return moved;
+}
+
 const points = (page, id) => page.$eval(`#${id}`, (el) => Number(el.dataset.points ?? 0));
 const shot = (page, name) => page.screenshot({ path: path.join(outDir, `${name}.png`) });
 const text = (page, selector) => page.$eval(selector, (el) => el.textContent);
@@ -432,14 +445,7 @@ try {
   await page.waitForFunction(() => Number(document.querySelector('#plot-energy').dataset.points) > 5, null, { timeout: 120000 });
   const mask = [page.locator('#view-caption')];
   const early = await points(page, 'plot-energy');
-  // Up to four later shots against the first: on a busy machine two shots can land at the same phase of the swing
-  // (once 0.06 % changed), which says nothing about whether the arm moves.
-  const poseA = await viewShot(page, mask);
-  let moved = { changedFraction: 0 };
-  for (let shots = 0; shots < 4 && moved.changedFraction <= 1e-3; ++shots) {
-    await page.waitForTimeout(170 + 60 * shots);
-    moved = await imageStats(page, poseA, await viewShot(page, mask));
-  }
+  const moved = await swingChange(page, mask);
   const later = await points(page, 'plot-energy');
   const stillRunning = await page.$eval('#run', (el) => el.disabled);
   await shot(page, '3_energy_pumping_running');
@@ -545,7 +551,7 @@ try {
   const afterFail = { plot: await points(page, 'plot-generator'), tag: await text(page, '#modes-result') };
   check('a failed compute leaves no old result on screen', afterFail.plot === 0 && /failed/.test(afterFail.tag), JSON.stringify(afterFail));
   await shot(page, '5_sigma_out_of_range');
-  await designSteps(page, { base, check, shot, nextFrames, countPosts, imageStats, viewShot }); // issue 11
+  await designSteps(page, { base, check, shot, nextFrames, countPosts, swingChange }); // issue 11
   await uploadSteps(page, { check, shot });
   await robotsSteps(page, { check, shot, cutNames, consoleErrors }); // issue 13: the 7-DOF arms at the page
 } catch (error) {

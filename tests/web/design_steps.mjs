@@ -1,5 +1,5 @@
 // Browser steps of the Design tab (issue 11), called once from dashboard_test.mjs. ctx: {base, check, shot,
-// nextFrames, countPosts, imageStats, viewShot} of that test.
+// nextFrames, countPosts, swingChange} of that test.
 
 const value = (page, selector) => page.$eval(selector, (el) => el.value);
 const data = (page, selector, key) => page.$eval(selector, (el, k) => el.dataset[k] ?? '', key);
@@ -86,7 +86,7 @@ async function smallSearch(page, { check }, posts) {
 }
 
 // A click on the best candidate: the Modes tab with that setup computed, the arm swinging on its generator at its energy.
-async function candidateOpensModes(page, { check, imageStats, viewShot }) {
+async function candidateOpensModes(page, { check, swingChange }) {
   const best = await page.evaluate(async () => (await (await fetch(`/api/results/${location.hash.split('/').at(-1)}`)).json()).candidates[0]);
   await page.click('#design-candidates tbody tr:first-child .design-open');
   await page.waitForFunction(() => document.querySelector('#modes-percent').textContent === '100 %' && !document.querySelector('#compute').disabled
@@ -102,10 +102,7 @@ async function candidateOpensModes(page, { check, imageStats, viewShot }) {
     && near(opened.sigma, best.sigma_deg) && near(opened.q_eq, best.q_eq_deg), JSON.stringify({ opened, best: [best.sigma_deg, best.q_eq_deg] }));
   check('design: ... on its generator at its energy', opened.generator === best.generator && Math.abs(opened.energy - best.energy) < 0.01 * best.energy,
     `generator ${opened.generator} at ${opened.energy} J, candidate ${best.generator} at ${best.energy} J`);
-  const mask = [page.locator('#view-caption')];
-  const a = await viewShot(page, mask);
-  await page.waitForTimeout(300);
-  const moved = await imageStats(page, a, await viewShot(page, mask));
+  const moved = await swingChange(page, [page.locator('#view-caption')]);
   check('design: ... and the arm swings on it', moved.changedFraction > 1e-3, `${(100 * moved.changedFraction).toFixed(2)} % of the view changed`);
 }
 
