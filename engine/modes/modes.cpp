@@ -33,8 +33,8 @@ const char* stop_reason_name(StopReason reason) {
 
 namespace {
 
+// The setup is resolve_equilibrium's check.
 void validate(const Robot& robot, const ModesRequest& request) {
-  validate_setup(robot, request.setup);
   for (int k : request.generators)
     if (k < 1 || k > robot.dof())
       throw InputError("generators", "mode " + std::to_string(k) + " does not exist (1.." + std::to_string(robot.dof()) + ")");

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/common/errors.hpp"
 #include "engine/metrics/simulation_metrics.hpp"
 #include "engine/sundials/context.hpp"
 #include "engine/sundials/cvode.hpp"
@@ -340,7 +341,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       bool learned = false;
       try {
         learned = learn_from_hits(scenario.strike_learning.get(), result.palm_marks, marks_before);
-      } catch (const std::exception& e) {
+      } catch (const InputError& e) {
         // The moved equilibrium not found: the learned offset has left the arm's static range.
         result.stop_reason = SimulationStopReason::integrator_failure;
         result.stop_message = std::string(e.what()) + at_time(t);

@@ -8,13 +8,14 @@
 #include "engine/modes/locked_motor_arm.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "server/api/modes_json.hpp"
+#include "server/api/setup_json.hpp"
 
 namespace nnm::api {
 
 nlohmann::json linear_modes_answer(const nlohmann::json& body, const Robot& robot) {
   // only the setup: generators, energies and budgets mean nothing here and are refused, not ignored
   json_fields::require_keys_within(body, "", {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg"});
-  const SetupRequest setup = modes_request_from_json(body, robot).setup;
+  const SetupRequest setup = setup_request_from_json(body, robot);
   const auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, setup.sigma_rad));
   ModesResult linear;
   linear.equilibrium = resolve_equilibrium(*arm, setup);
