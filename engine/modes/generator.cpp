@@ -7,7 +7,9 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <utility>
 
+#include "engine/modes/branch_switch.hpp"
 #include "engine/modes/brake_orbit_shooter.hpp"
 #include "engine/modes/floquet.hpp"
 
@@ -100,7 +102,11 @@ class GeneratorTracer {
   bool jumped(const Corrected& c, const Eigen::VectorXd& predicted, const Eigen::VectorXd& t_new) const;
   std::optional<Event> first_event_crossed(const EventValues& reached) const;
   bool finish_at_event(Event event, double h, Candidate beyond);
-  bool flag_branch_point(GeneratorPoint& p, double determinant_test, double floquet_test);
+  // What follows a point: the same branch, the end, or the switch to the branch bifurcating before it.
+  enum class AfterPoint { go_on, stop, switch_branch };
+  AfterPoint flag_branch_point(GeneratorPoint& p, double determinant_test, double floquet_test);
+  void switch_to_bifurcating_branch(const BranchState& before);
+  bool starts_past_an_event(const EventValues& ev);
   double next_step(double h, const Corrected& c, const Eigen::VectorXd& predicted) const;
   // Lands on the first event crossed between the current point (step 0) and step h: the final candidate, or nullopt.
   std::optional<Candidate> land_on_event(Event event, double h, Candidate beyond);
@@ -126,6 +132,7 @@ class GeneratorTracer {
   BranchState branch_;
   Eigen::VectorXd curvature_;  // dt/ds, empty until two points exist
   bool done_ = false;          // a stop reason is set
+  bool switched_ = false;      // on the bifurcating branch of the first branch point
   GeneratorResult result_;
 };
 
@@ -229,6 +236,7 @@ Candidate GeneratorTracer::make_candidate(const Corrected& c) {
   p.residual_rad_s = shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
   p.floquet = brake_orbit_floquet_multipliers(shot.flow_jacobian);
   p.stable = floquet_stable(p.floquet);
+  p.switched_branch = switched_;
   ev.energy = (p.energy_J - setup_.max_energy_J) / setup_.max_energy_J;
   if (!result_.points.empty()) ev.closure = closure_value(result_.points.back(), p);
 
@@ -387,12 +395,15 @@ bool GeneratorTracer::start() {
   branch_.floquet_test = floquet_branch_test(first.point.floquet);
   branch_.events = first.events;
   accept(std::move(first.point));
-  const EventValues& ev = branch_.events;
-  if (ev.energy > 0.0 || ev.joint > 0.0 || ev.deflection > 0.0) {
-    stop_for(ev.joint > 0.0 ? Event::joint : ev.deflection > 0.0 ? Event::deflection : Event::energy,
-             result_.points.back(), ev);
-    return false;
-  }
+  return !starts_past_an_event(branch_.events);
+}
+
+// The first point of a branch (the seed, or the first after a switch) already past a limit ends the generator there.
+bool GeneratorTracer::starts_past_an_event(const EventValues& ev) {
+  if (!(ev.energy > 0.0 || ev.joint > 0.0 || ev.deflection > 0.0)) return false;
+  stop_for(ev.joint > 0.0 ? Event::joint : ev.deflection > 0.0 ? Event::deflection : Event::energy,
+           result_.points.back(), ev);
+  done_ = true;
   return true;
 }
 
@@ -452,16 +463,65 @@ bool GeneratorTracer::finish_at_event(Event event, double h, Candidate beyond) {
 }
 
 // Flags p when a branch-point test changed sign since the last point (a singular tangent system, or a multiplier
-// pair through +1 to or from the positive real axis); true when the generator stops there.
-bool GeneratorTracer::flag_branch_point(GeneratorPoint& p, double determinant_test, double floquet_test) {
-  p.branch_point = (determinant_test > 0.0) != (branch_.determinant_test > 0.0) ||
-                   (floquet_test > 0.0) != (branch_.floquet_test > 0.0);
-  if (!p.branch_point || !options_.stop_at_branch_point) return false;
+// pair through +1 to or from the positive real axis), and says what the options make of it. Only a singular tangent
+// system has another branch of brake orbits to switch to; a multiplier pair alone is flagged and passed.
+GeneratorTracer::AfterPoint GeneratorTracer::flag_branch_point(GeneratorPoint& p, double determinant_test,
+                                                               double floquet_test) {
+  const bool singular = (determinant_test > 0.0) != (branch_.determinant_test > 0.0);
+  p.branch_point = singular || (floquet_test > 0.0) != (branch_.floquet_test > 0.0);
+  if (!p.branch_point) return AfterPoint::go_on;
+  switch (options_.at_branch_point) {
+    case BranchPointAction::continue_through: return AfterPoint::go_on;
+    case BranchPointAction::switch_branch:
+      return singular && !switched_ ? AfterPoint::switch_branch : AfterPoint::go_on;
+    case BranchPointAction::stop: {
+      std::ostringstream detail;
+      detail.precision(4);
+      detail << "branch point between E = " << result_.points.back().energy_J << " J and " << p.energy_J << " J";
+      stop(StopReason::branch_point, detail.str());
+      return AfterPoint::stop;
+    }
+  }
+  return AfterPoint::stop;
+}
+
+// From the branch point between `before` and the current point (where det [J; t^T] is zero by linear interpolation)
+// along the bifurcating direction d: the first orbit on the hyperplane d^T (zeta - zeta_bp) = h, by exact Newton
+// (the interpolated Jacobian is singular there), towards higher energy first, halving h when neither side converges.
+void GeneratorTracer::switch_to_bifurcating_branch(const BranchState& before) {
+  const int n = n_;
+  const double w = before.determinant_test / (before.determinant_test - branch_.determinant_test);
+  const Eigen::VectorXd zeta_bp = before.zeta + w * (branch_.zeta - before.zeta);
+  const Eigen::MatrixXd jacobian_bp = before.jacobian + w * (branch_.jacobian - before.jacobian);
+  const Eigen::VectorXd t_bp = (before.tangent + w * (branch_.tangent - before.tangent)).normalized();
+  Eigen::VectorXd d = bifurcating_direction(jacobian_bp, t_bp);
+  double h = (branch_.zeta - before.zeta).norm();
+  const auto energy_at = [&](const Eigen::VectorXd& zeta) { return system_.potential(setup_.q_eq_rad + zeta.head(n)); };
+  if (energy_at(zeta_bp - h * d) > energy_at(zeta_bp + h * d)) d = -d;
+  for (int attempt = 0; attempt < 4 && !cancelled(); ++attempt, h *= 0.5) {
+    for (const double side : {1.0, -1.0}) {
+      const Eigen::VectorXd direction = side * d;
+      const std::optional<Corrected> c = correct(zeta_bp + h * direction, direction, Eigen::MatrixXd());
+      if (!c) continue;
+      const Eigen::VectorXd t = tangent(c->jacobian, direction);
+      switched_ = true;
+      Candidate candidate = make_candidate(*c);
+      branch_ = {c->zeta, t, c->jacobian, branch_test(c->jacobian, t), floquet_branch_test(candidate.point.floquet),
+                 candidate.events};
+      branch_.events.closure = -1.0;
+      curvature_.resize(0);  // the old branch's curvature would bend the new branch's first prediction
+      accept(std::move(candidate.point));
+      starts_past_an_event(branch_.events);
+      return;
+    }
+  }
+  if (cancelled()) return stop(StopReason::cancelled, "cancelled");
   std::ostringstream detail;
   detail.precision(4);
-  detail << "branch point between E = " << result_.points.back().energy_J << " J and " << p.energy_J << " J";
+  const std::size_t flagged = result_.points.size() - 1;  // the point past the branch point; one before it exists
+  detail << "the branch bifurcating between E = " << result_.points[flagged - 1].energy_J << " J and "
+         << result_.points[flagged].energy_J << " J could not be followed";
   stop(StopReason::branch_point, detail.str());
-  return true;
 }
 
 // Step control by the predictor's error e = |zeta - zeta_predicted| in the continuation variables: a predictor of
@@ -489,13 +549,15 @@ double GeneratorTracer::step(double h) {
     return finish_at_event(*crossed, h, std::move(candidate)) ? h : 0.5 * h;
   const double determinant_test = branch_test(c->jacobian, t_new);
   const double floquet_test = floquet_branch_test(candidate.point.floquet);
-  const bool stops = flag_branch_point(candidate.point, determinant_test, floquet_test);
+  const AfterPoint after = flag_branch_point(candidate.point, determinant_test, floquet_test);
   accept(std::move(candidate.point));
-  if (stops) return h;
+  if (after == AfterPoint::stop) return h;
   const double next = next_step(h, *c, predicted);
   curvature_ = (t_new - branch_.tangent) / (c->zeta - branch_.zeta).norm();
-  branch_ = {c->zeta, t_new, c->jacobian, determinant_test, floquet_test, candidate.events};
+  const BranchState before = std::exchange(branch_, {c->zeta, t_new, c->jacobian, determinant_test, floquet_test,
+                                                     candidate.events});
   branch_.events.closure = -1.0;  // the next strokes are measured against this point's
+  if (after == AfterPoint::switch_branch) switch_to_bifurcating_branch(before);
   return next;
 }
 

@@ -31,6 +31,15 @@ const char* stop_reason_name(StopReason reason) {
   return "unknown";
 }
 
+const char* branch_point_action_name(BranchPointAction action) {
+  switch (action) {
+    case BranchPointAction::continue_through: return "continue";
+    case BranchPointAction::stop: return "stop";
+    case BranchPointAction::switch_branch: return "switch";
+  }
+  return "unknown";
+}
+
 namespace {
 
 // The setup is resolve_equilibrium's check.

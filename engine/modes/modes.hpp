@@ -14,6 +14,14 @@
 
 namespace nnm {
 
+// What a generator does at a branch point (a brake-orbit branch crossing it: det [J; t^T] changes sign).
+// continue_through: flag the point and go on along the same branch; stop: end there (StopReason::branch_point);
+// switch_branch: at the first one, follow the bifurcating branch instead (AUTO's and NNMcont's branch switching).
+enum class BranchPointAction { continue_through, stop, switch_branch };
+
+// "continue", "stop", "switch".
+const char* branch_point_action_name(BranchPointAction action);
+
 // Numerical settings of shooting and continuation; the defaults meet physics.md's tolerances on the David-like arm.
 struct ContinuationOptions {
   double seed_energy_J = 1e-4;           // energy of the first orbit (physics.md 2: about 1e-4 J)
@@ -29,7 +37,7 @@ struct ContinuationOptions {
   double min_step_rad = 1e-7;            // below this: stop with StopReason::min_step
   double max_turn_deg = 30.0;            // branch-jump guard: largest tangent turn per step
   double max_period_jump = 0.1;          // branch-jump guard: largest relative corrector change of tau per step
-  bool stop_at_branch_point = false;     // true: stop at the first branch point; false: flag it and continue through
+  BranchPointAction at_branch_point = BranchPointAction::continue_through;
   double rtol = 1e-12;                   // CVODES relative tolerance; absolute ones scale with the amplitude
 };
 
@@ -78,6 +86,7 @@ struct GeneratorPoint {
   std::vector<std::complex<double>> floquet;  // all 2n multipliers of the monodromy over one period
   bool stable = false;                   // every |mu| <= 1 + 1e-6 apart from the trivial pair at +1
   bool branch_point = false;             // a multiplier pair crossed +1 between the previous point and this one
+  bool switched_branch = false;          // on the bifurcating branch followed from the generator's first branch point
   Eigen::VectorXd max_deflection_rad;    // max |theta_0 - q(t)| per joint along the orbit
   bool within_limits = true;             // q(t) inside the joint limits along the orbit
   bool within_deflection_bounds = true;  // theta_0 - q(t) inside every elastic deflection bound along the orbit

@@ -61,6 +61,13 @@ json orbit_json(const OrbitSamples& orbit) {
           {"palm", columns_json(orbit.p_WTcp_m)}};
 }
 
+BranchPointAction branch_point_action_from_json(const json& value) {
+  for (BranchPointAction action :
+       {BranchPointAction::continue_through, BranchPointAction::stop, BranchPointAction::switch_branch})
+    if (value.is_string() && value.get<std::string>() == branch_point_action_name(action)) return action;
+  throw InputError("at_branch_point", "must be \"continue\", \"stop\" or \"switch\"");
+}
+
 void csv_header(std::ostream& out, const json& joints, std::initializer_list<const char*> signals) {
   for (const char* signal : signals)
     for (const json& joint : joints) out << "," << signal << "_" << joint.get<std::string>();
@@ -71,7 +78,7 @@ void csv_header(std::ostream& out, const json& joints, std::initializer_list<con
 ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
   jf::require_keys_within(body, "",
                           {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg", "generators", "max_energy", "max_points",
-                           "stop_at_branch_point"});
+                           "at_branch_point"});
   ModesRequest request;
   request.setup = setup_request_from_json(body, robot);
   if (body.contains("generators")) request.generators = generators_from_json(body["generators"], robot.dof());
@@ -85,11 +92,8 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
     if (request.max_points < 1 || request.max_points > kMaxModesPoints)
       throw InputError("max_points", "must be 1.." + std::to_string(kMaxModesPoints));
   }
-  if (body.contains("stop_at_branch_point")) {
-    const json& stop = body["stop_at_branch_point"];
-    if (!stop.is_boolean()) throw InputError("stop_at_branch_point", "must be true or false");
-    request.continuation.stop_at_branch_point = stop.get<bool>();
-  }
+  if (body.contains("at_branch_point"))
+    request.continuation.at_branch_point = branch_point_action_from_json(body["at_branch_point"]);
   return request;
 }
 
@@ -110,7 +114,7 @@ json canonical_modes_json(const ModesRequest& r, const std::string& model_id) {
             {"max_step_factor", c.max_step_factor}, {"max_step_rad", c.max_step_rad},
             {"max_relative_step", c.max_relative_step}, {"min_step_rad", c.min_step_rad},
             {"max_turn_deg", c.max_turn_deg}, {"max_period_jump", c.max_period_jump},
-            {"stop_at_branch_point", c.stop_at_branch_point}, {"rtol", c.rtol}}}};
+            {"at_branch_point", branch_point_action_name(c.at_branch_point)}, {"rtol", c.rtol}}}};
   canonical.update(setup_json(r.setup, AngleUnit::rad));
   return canonical;
 }
@@ -126,6 +130,7 @@ json generator_point_to_json(const GeneratorPoint& p) {
           {"floquet", floquet},
           {"stable", p.stable},
           {"branch_point", p.branch_point},
+          {"switched_branch", p.switched_branch},
           {"max_deflection", vector_json(p.max_deflection_rad)},
           {"within_limits", p.within_limits},
           {"within_deflection_bounds", p.within_deflection_bounds}};
@@ -177,7 +182,8 @@ std::string modes_csv(const json& result) {
   const json& joints = result.at("joints");
   std::ostringstream out;
   out << std::setprecision(12);
-  out << "generator,point,energy,period,frequency_hz,stable,branch_point,within_limits,within_deflection_bounds";
+  out << "generator,point,energy,period,frequency_hz,stable,branch_point,switched_branch,within_limits,"
+         "within_deflection_bounds";
   csv_header(out, joints, {"q_plus", "q_minus", "max_deflection"});
   out << "\n";
   for (const json& g : result.at("generators")) {
@@ -185,7 +191,7 @@ std::string modes_csv(const json& result) {
     for (const json& p : g.at("points")) {
       out << g.at("index").get<int>() << "," << index++ << "," << p.at("energy").get<double>() << ","
           << p.at("period").get<double>() << "," << p.at("frequency_hz").get<double>();
-      for (const char* flag : {"stable", "branch_point", "within_limits", "within_deflection_bounds"})
+      for (const char* flag : {"stable", "branch_point", "switched_branch", "within_limits", "within_deflection_bounds"})
         out << "," << (p.at(flag).get<bool>() ? 1 : 0);
       for (const char* vector : {"q_plus", "q_minus", "max_deflection"})
         for (const json& value : p.at(vector)) out << "," << value.get<double>();

@@ -15,7 +15,8 @@ inline constexpr int kMaxModesPoints = 500;
 
 // The request for robot ("model" may be present: the caller resolved it): preset | sigma_deg + q_eq_deg |
 // sigma_deg + theta_deg, generators ("all" or 1-based mode numbers, listed once each), max_energy [J], max_points,
-// stop_at_branch_point (default false: branch points are flagged and continued through).
+// at_branch_point ("continue", the default: flag and go on; "stop": end there; "switch": follow the branch bifurcating
+// at the first one).
 // Strict: an unknown key, a wrong type, a non-finite number or a value out of range throws InputError naming the JSON
 // path. Generators come out sorted.
 ModesRequest modes_request_from_json(const nlohmann::json& body, const Robot& robot);
@@ -25,8 +26,8 @@ ModesRequest modes_request_from_json(const nlohmann::json& body, const Robot& ro
 nlohmann::json canonical_modes_json(const ModesRequest& request, const std::string& model_id);
 
 // One generator point as in the result's "points" (and the WebSocket's generator_point messages): energy, q_plus,
-// q_minus, period, frequency_hz, floquet [[re, im], ..], stable, branch_point, max_deflection, within_limits,
-// within_deflection_bounds.
+// q_minus, period, frequency_hz, floquet [[re, im], ..], stable, branch_point, switched_branch, max_deflection,
+// within_limits, within_deflection_bounds.
 nlohmann::json generator_point_to_json(const GeneratorPoint& point);
 
 // The result of `nnm modes --out` and GET /api/results/{id}: joints, equilibrium {q, theta, V}, linear_modes [{index,
@@ -36,7 +37,7 @@ nlohmann::json generator_point_to_json(const GeneratorPoint& point);
 nlohmann::json modes_result_to_json(const ModesResult& result, const Robot& robot);
 
 // One row per generator point of a modes result JSON: generator, point, energy, period, frequency_hz, stable,
-// branch_point, within_limits, within_deflection_bounds, q_plus_*, q_minus_*, max_deflection_*.
+// branch_point, switched_branch, within_limits, within_deflection_bounds, q_plus_*, q_minus_*, max_deflection_*.
 std::string modes_csv(const nlohmann::json& result);
 
 // The eigenmanifold samples of one generator (index 1-based) of a modes result JSON, one row per sample: point, t,

@@ -30,7 +30,8 @@ const CommandSpec kModes{
      {"generators", "all|k,..", "which modes, 1-based by ascending frequency (default: all)"},
      {"max-energy", "J", "energy limit of every generator [J] (default: 10)"},
      {"max-points", "N", "point budget of every generator (default: 50)"},
-     {"stop-at-branch-point", "", "end a generator at its first branch point (default: flag it and continue)"},
+     {"at-branch-point", "continue|stop|switch",
+      "at a branch point: flag it and continue (default), end the generator, or follow the bifurcating branch"},
      {"out", "FILE", "result JSON (what GET /api/results/{id} answers)"},
      {"csv", "DIR", "generators.csv (one row per point) and orbits_<k>.csv (eigenmanifold samples) in DIR"}}};
 
@@ -49,7 +50,7 @@ nlohmann::json request_body(const Options& options) {
     body["generators"] = options.value("generators") == "all" ? nlohmann::json("all") : list("generators");
   if (options.has("max-energy")) body["max_energy"] = options.number("max-energy");
   if (options.has("max-points")) body["max_points"] = options.number("max-points");
-  if (options.has("stop-at-branch-point")) body["stop_at_branch_point"] = true;
+  if (options.has("at-branch-point")) body["at_branch_point"] = options.value("at-branch-point");
   return body;
 }
 
@@ -58,7 +59,7 @@ std::string option_of(const std::string& field) {
   std::string name = field.substr(0, field.find('['));
   std::replace(name.begin(), name.end(), '_', '-');
   if (name == "max-energy" || name == "max-points" || name == "generators" || name == "preset" || name == "sigma-deg" ||
-      name == "q-eq-deg" || name == "theta-deg" || name == "stop-at-branch-point")
+      name == "q-eq-deg" || name == "theta-deg" || name == "at-branch-point")
     return "--" + name;
   return field;
 }

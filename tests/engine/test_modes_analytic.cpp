@@ -99,7 +99,6 @@ TEST(KerschenTwoDof, BackbonesHardenAndPassThroughThePublishedPoints) {
   for (int mode = 1; mode <= 2; ++mode) {
     GeneratorSetup setup = setup_for(system, mode, mode == 1 ? 200.0 : 2000.0, 200);
     setup.options.max_step_rad = 0.25;
-    setup.options.stop_at_branch_point = false;
     const GeneratorResult g = trace_generator(system, setup);
     EXPECT_EQ(g.stop_reason, StopReason::energy_limit) << g.stop_detail;
     expect_spec_tolerances(g);
@@ -129,7 +128,7 @@ TEST(KerschenTwoDof, InPhaseGeneratorStopsAtItsBranchPoint) {
   ConstantMassSystem system = kerschen_two_dof();
   GeneratorSetup setup = setup_for(system, 1, 200.0, 200);
   setup.options.max_step_rad = 0.25;
-  setup.options.stop_at_branch_point = true;
+  setup.options.at_branch_point = BranchPointAction::stop;
   const GeneratorResult g = trace_generator(system, setup);
   EXPECT_EQ(g.stop_reason, StopReason::branch_point) << g.stop_detail;
   ASSERT_GE(g.points.size(), 2u);

@@ -78,7 +78,7 @@ TEST(DavidBranchPoints, FlaggedAndContinuedThroughUnlessAskedToStop) {
   ASSERT_LT(first_branch + 1, through.points.size()) << "a flagged branch point, and points beyond it";
   EXPECT_GT(through.points.back().energy_J, 10.0 * through.points[first_branch].energy_J);
 
-  request.continuation.stop_at_branch_point = true;
+  request.continuation.at_branch_point = BranchPointAction::stop;
   const GeneratorResult stopped = compute_modes(david_arm(), request).generators.at(0);
   EXPECT_EQ(stopped.stop_reason, StopReason::branch_point) << stopped.stop_detail;
   ASSERT_EQ(stopped.points.size(), first_branch + 1);

@@ -43,6 +43,12 @@ TEST(ModesJson, MapsTheDocumentedRequests) {
   EXPECT_TRUE(theta.setup.theta_rad.has_value());
   EXPECT_EQ(theta.generators, (std::vector<int>{1, 3}));
   EXPECT_NEAR(theta.setup.sigma_rad(2), 6.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(values.continuation.at_branch_point, BranchPointAction::continue_through);  // the default
+  for (BranchPointAction action :
+       {BranchPointAction::continue_through, BranchPointAction::stop, BranchPointAction::switch_branch}) {
+    const json body = {{"preset", "candidate 1"}, {"at_branch_point", branch_point_action_name(action)}};
+    EXPECT_EQ(modes_request_from_json(body, david_arm()).continuation.at_branch_point, action);
+  }
 }
 
 TEST(ModesJson, RejectsBadFieldsNamingThem) {
@@ -62,6 +68,8 @@ TEST(ModesJson, RejectsBadFieldsNamingThem) {
   EXPECT_EQ(field_of_error(with("generators", json::array({1, 5}))), "generators[1]");
   EXPECT_EQ(field_of_error(with("generators", json::array({2, 2}))), "generators[1]");
   EXPECT_EQ(field_of_error(with("generators", "some")), "generators");
+  EXPECT_EQ(field_of_error(with("at_branch_point", "jump")), "at_branch_point");
+  EXPECT_EQ(field_of_error(with("at_branch_point", true)), "at_branch_point");
   EXPECT_EQ(field_of_error(with("sigma_deg", 5)), "sigma_deg");  // a preset brings its sigma
   EXPECT_EQ(field_of_error({{"preset", "candidate 9"}}), "preset");
   EXPECT_EQ(field_of_error({{"sigma_deg", 50}, {"q_eq_deg", {-26, 9, 7.5, 79}}}), "sigma_deg");
@@ -80,6 +88,9 @@ TEST(ModesJson, CanonicalFormIsTheSameForTheSameComputation) {
   const json c = canonical_modes_json(
       modes_request_from_json({{"preset", "candidate 1"}, {"max_points", 20}}, david_arm()), "david_arm");
   EXPECT_NE(a.dump(), c.dump());
+  const json switched = canonical_modes_json(
+      modes_request_from_json({{"preset", "candidate 1"}, {"at_branch_point", "switch"}}, david_arm()), "david_arm");
+  EXPECT_NE(a.dump(), switched.dump());
   EXPECT_NE(a.dump(), canonical_modes_json(modes_request_from_json(by_preset, david_arm()), "other_model").dump());
 }
 

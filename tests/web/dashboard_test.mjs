@@ -8,6 +8,7 @@ import path from 'node:path';
 import { createRequire } from 'node:module';
 import { fileURLToPath } from 'node:url';
 import * as contract from '../schema/api_contract.mjs';
+import { branchSteps } from './branch_steps.mjs';
 import { designSteps } from './design_steps.mjs';
 import { robotsSteps } from './robots_steps.mjs';
 import { studySteps } from './study_steps.mjs';
@@ -527,6 +528,7 @@ try {
   await shot(page, '1d_live_sliders_900x700');
   await page.setViewportSize({ width: 1280, height: 720 });
 
+  await branchSteps(page, { check, shot }); // issue 10
   await studySteps(page, { check, shot, text, points });
   await strikeSteps(page, { check, shot, text, points });
 

@@ -107,16 +107,24 @@ export class ModePlots {
     this.generatorPlot.options.yLabel = `${names[j]} [deg]`;
     this.generatorPlot.set(series);
 
-    const freq = [], unstableSeries = [];
+    const freq = [], marks = { unstable: [], branch: [] };
+    const mark = (kind, points, style) => {
+      if (points.length) marks[kind].push({ type: 'scatter', x: points.map((p) => p.energy), y: points.map((p) => p.frequency_hz),
+        hollow: true, width: 1, ...style, label: marks[kind].length ? undefined : style.label });
+    };
     for (const g of generators) {
       const x = g.points.map((p) => p.energy), y = g.points.map((p) => p.frequency_hz), color = generatorColor(g.index);
-      freq.push({ type: 'line', x, y, color, width: g === chosen ? 2.5 : 1.5, label: `G${g.index}` });
+      const width = g === chosen ? 2.5 : 1.5;
+      // A switched branch leaves from the branch point (the last point before it) dashed.
+      const first = g.points.findIndex((p) => p.switched_branch), end = first < 0 ? x.length : first;
+      freq.push({ type: 'line', x: x.slice(0, end), y: y.slice(0, end), color, width, label: `G${g.index}` });
+      if (first > 0) freq.push({ type: 'line', x: x.slice(first - 1), y: y.slice(first - 1), color, width, dash: [6, 4],
+        label: `G${g.index} switched` });
       freq.push({ type: 'scatter', x, y, color, radius: g === chosen ? 3 : 2, pickable: true, pickId: g.index });
-      const unstable = g.points.filter((p) => p.stable === false);
-      if (unstable.length) unstableSeries.push({ type: 'scatter', x: unstable.map((p) => p.energy), y: unstable.map((p) => p.frequency_hz),
-        color: '#ff6b6b', radius: 4.5, hollow: true, width: 1, label: unstableSeries.length ? undefined : 'unstable' });
+      mark('unstable', g.points.filter((p) => p.stable === false), { color: '#ff6b6b', radius: 4.5, label: 'unstable' });
+      mark('branch', g.points.filter((p) => p.branch_point), { color: '#ffd166', radius: 7, width: 1.5, label: 'branch point' });
     }
-    freq.push(...unstableSeries);
+    freq.push(...marks.unstable, ...marks.branch);
     const p = chosen?.points[selection.point];
     if (p) freq.push({ type: 'scatter', x: [p.energy], y: [p.frequency_hz], color: '#ffffff', radius: 6, hollow: true });
     this.frequencyPlot.set(freq);

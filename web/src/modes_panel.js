@@ -7,7 +7,7 @@ import { JOB_KINDS } from './routes.js';
 
 export class ModesPanel extends JobPanel {
   constructor({ live, setup, onStart, onResult, onDone }) {
-    super({ live, setup, prefix: 'modes', ids: ['modes-form', 'generator-checks', 'max-energy', 'max-points', 'compute', 'compute-cancel',
+    super({ live, setup, prefix: 'modes', ids: ['modes-form', 'generator-checks', 'max-energy', 'max-points', 'at-branch-point', 'compute', 'compute-cancel',
       'modes-summary'] });
     this.onResult = onResult; // (result, {final}) on every new point and at the end
     this.onStart = onStart; // a new computation begins: the old result leaves the screen
@@ -38,6 +38,7 @@ export class ModesPanel extends JobPanel {
       generators: chosen.length === boxes.length ? 'all' : chosen,
       max_energy: Number(this.el['max-energy'].value),
       max_points: Number(this.el['max-points'].value),
+      at_branch_point: this.el['at-branch-point'].value,
     };
   }
 

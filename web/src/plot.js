@@ -99,7 +99,10 @@ export class Plot {
     g.setTransform(ratio, 0, 0, ratio, 0, 0);
     g.clearRect(0, 0, L.width, L.height);
     canvas.dataset.points = String(this.pointCount());
-    canvas.dataset.boxes = this.series.filter((s) => s.type === 'rect').map((s) => s.label).join(',');
+    const labels = (type) => this.series.filter((s) => s.type === type && s.label).map((s) => s.label).join(',');
+    canvas.dataset.boxes = labels('rect'); // the legend's entries by kind, for the browser test
+    canvas.dataset.lines = labels('line');
+    canvas.dataset.marks = labels('scatter');
     canvas.dataset.axes = `${this.options.xLabel} | ${this.options.yLabel}`; // the labels drawn, for the browser test
     const style = getComputedStyle(canvas);
     const ink = style.getPropertyValue('--plot-ink').trim() || '#ddd';
