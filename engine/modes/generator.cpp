@@ -324,14 +324,19 @@ void GeneratorTracer::stop_for(Event event, const GeneratorPoint& p, const Event
 
 std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, Candidate beyond) {
   // Regula falsi (Illinois) on g(step) between the current point (g < 0) and the crossing step (g > 0). The energy
-  // limit keeps the last point at or below it, limits, bounds and the closure keep the first point beyond them.
-  double lo = 0.0, g_lo = value_of(event, branch_.events), hi = h, g_hi = value_of(event, beyond.events);
+  // limit keeps the last point at or below it (g in (-tol, 0]), limits, bounds and the closure keep the first point
+  // beyond them (g in (0, tol)). It aims at the middle of that window, so the first shot inside it ends the search
+  // instead of a one-sided approach to g = 0 (the presets' eight landings took 30 shots, now 17).
   const double tolerance = event == Event::energy ? 1e-3 : 1e-4;
-  std::optional<Candidate> inside;
-  int same_side = 0;
+  const auto landed = [&](double g) {
+    return event == Event::energy ? g <= 0.0 && g > -tolerance : g > 0.0 && g < tolerance;
+  };
+  if (landed(value_of(event, beyond.events))) return beyond;
+  const double aim = event == Event::energy ? -0.5 * tolerance : 0.5 * tolerance;
+  double lo = 0.0, f_lo = value_of(event, branch_.events) - aim, hi = h, f_hi = value_of(event, beyond.events) - aim;
+  int last_side = 0;  // +1: the last shot replaced hi, -1: lo; twice on one side halves the other end's value
   for (int iteration = 0; iteration < 10; ++iteration) {
-    if (event == Event::energy ? (inside && g_lo > -tolerance) : (g_hi < tolerance)) break;
-    double step = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+    double step = lo + (hi - lo) * f_lo / (f_lo - f_hi);
     if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);
     const std::optional<Corrected> c = correct(predict(branch_.zeta, branch_.tangent, step), branch_.tangent,
                                                branch_.jacobian);
@@ -342,18 +347,18 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
     }
     Candidate candidate = make_candidate(*c);
     const double g = value_of(event, candidate.events);
-    if (g > 0.0) {
-      hi = step, g_hi = g, beyond = std::move(candidate);
-      if (++same_side >= 2) g_lo *= 0.5;
+    if (landed(g)) return candidate;
+    if (g > aim) {
+      hi = step, f_hi = g - aim;
+      if (last_side == 1) f_lo *= 0.5;
+      last_side = 1;
     } else {
-      lo = step, g_lo = g, inside = std::move(candidate);
-      same_side = 0;
+      lo = step, f_lo = g - aim;
+      if (last_side == -1) f_hi *= 0.5;
+      last_side = -1;
     }
   }
-  // Not landed within the iterations (a long step, corrections failing near the event): the caller shortens the step.
-  if (event == Event::energy) return inside && g_lo > -tolerance ? inside : std::nullopt;
-  if (!(g_hi < tolerance)) return std::nullopt;
-  return beyond;
+  return std::nullopt;  // not landed (a long step, corrections failing near the event): the caller shortens the step
 }
 
 void GeneratorTracer::stop(StopReason reason, std::string detail) {
@@ -412,15 +417,24 @@ bool GeneratorTracer::may_step(double h) {
   return !done_;
 }
 
-// Branch-jump guard: the tangent may not turn sharply, the period and the far turning point may not jump.
+// Branch-jump guard: the step must look like an arc of one curve (on a circular arc the new tangent is the old one
+// mirrored about the chord; a corrector that lands on a crossing branch brings that branch's tangent instead, about a
+// whole turn away from the mirror image, while a smooth arc stays within a third of its turn), the tangent may not
+// turn back, the period and the far turning point may not jump. Turns under 2 deg count as 2: on a nearly straight
+// stretch an inflection's S puts the mirror image a few tenths of a degree off.
 bool GeneratorTracer::jumped(const Corrected& c, const Eigen::VectorXd& predicted, const Eigen::VectorXd& t_new) const {
   const int n = n_;
-  const double turn_deg = std::acos(std::clamp(t_new.dot(branch_.tangent), -1.0, 1.0)) * kDegPerRad;
+  const auto angle_deg = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * kDegPerRad;
+  };
+  const double turn_deg = angle_deg(t_new, branch_.tangent);
+  const Eigen::VectorXd chord = (c.zeta - branch_.zeta).normalized();
+  const double arc_deviation_deg = angle_deg(t_new, 2.0 * chord.dot(branch_.tangent) * chord - branch_.tangent);
   const double period_jump = std::abs(c.zeta(n) - predicted(n)) / branch_.zeta(n);
   const double q_plus_change = (c.zeta.head(n) - branch_.zeta.head(n)).norm();
   const double q_minus_change = (c.shot.q_end_rad - result_.points.back().q_minus_rad).norm();
-  return turn_deg > options_.max_turn_deg || period_jump > options_.max_period_jump ||
-         q_minus_change > 5.0 * q_plus_change + 1e-9;
+  return turn_deg > options_.max_turn_deg || arc_deviation_deg > options_.max_arc_deviation * std::max(turn_deg, 2.0) ||
+         period_jump > options_.max_period_jump || q_minus_change > 5.0 * q_plus_change + 1e-9;
 }
 
 // The first event crossed along the step to an orbit with event values `reached`, by linear interpolation of each.
@@ -467,26 +481,26 @@ bool GeneratorTracer::flag_branch_point(GeneratorPoint& p, double determinant_te
 // Step control by the predictor's error e = |zeta - zeta_predicted| in the continuation variables: a predictor of
 // order p errs as h^(p+1) (p = 2 with the curvature, 1 before), so h (target / e)^(1/(p+1)) puts the next error near
 // the target. Points then lie densely where the curve bends and sparsely where it is straight, evenly along what the
-// plots show instead of crowding at low energy. A corrector that needed many iterations shrinks the step anyway.
+// plots show instead of crowding at low energy. The corrector's iteration count does not shrink the step: 6 to 10
+// shots are its normal work from a 1e-2 rad miss, and halving on them made the step see-saw (18 % more points on the
+// presets).
 double GeneratorTracer::next_step(double h, const Corrected& c, const Eigen::VectorXd& predicted) const {
   const double error = (c.zeta - predicted).norm();
   const double order = curvature_.size() > 0 ? 3.0 : 2.0;
-  double factor = error > 0.0 ? std::pow(options_.predictor_error_target_rad / error, 1.0 / order) : kInf;
-  factor = std::clamp(factor, options_.min_step_factor, options_.max_step_factor);
-  if (c.shots > options_.target_newton_iterations + 2) factor = std::min(factor, options_.min_step_factor);
-  return h * factor;
+  const double factor = error > 0.0 ? std::pow(options_.predictor_error_target_rad / error, 1.0 / order) : kInf;
+  return h * std::clamp(factor, options_.min_step_factor, options_.max_step_factor);
 }
 
 // One continuation step of size h: a point accepted, or an event landed on; returns the next step size.
 double GeneratorTracer::step(double h) {
   const Eigen::VectorXd predicted = predict(branch_.zeta, branch_.tangent, h);
   const std::optional<Corrected> c = correct(predicted, branch_.tangent, branch_.jacobian);
-  if (!c) return 0.5 * h;
+  if (!c) return options_.min_step_factor * h;
   const Eigen::VectorXd t_new = tangent(c->jacobian, branch_.tangent);
-  if (jumped(*c, predicted, t_new)) return 0.5 * h;
+  if (jumped(*c, predicted, t_new)) return options_.min_step_factor * h;
   Candidate candidate = make_candidate(*c);
   if (const std::optional<Event> crossed = first_event_crossed(candidate.events))
-    return finish_at_event(*crossed, h, std::move(candidate)) ? h : 0.5 * h;
+    return finish_at_event(*crossed, h, std::move(candidate)) ? h : options_.min_step_factor * h;
   const double determinant_test = branch_test(c->jacobian, t_new);
   const double floquet_test = floquet_branch_test(candidate.point.floquet);
   const bool stops = flag_branch_point(candidate.point, determinant_test, floquet_test);

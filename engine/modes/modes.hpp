@@ -18,16 +18,17 @@ namespace nnm {
 struct ContinuationOptions {
   double seed_energy_J = 1e-4;           // energy of the first orbit (physics.md 2: about 1e-4 J)
   double residual_tol_rad_s = 5e-10;     // Newton stops below this; half the spec's 1e-9 leaves room for integration error
-  int max_newton_iterations = 8;         // exact Newton iterations per point; more: the step is halved
-  int target_newton_iterations = 5;      // integrations per point: more than 2 beyond this, the step shrinks
+  int max_newton_iterations = 8;         // exact Newton iterations per point; more: the step shrinks
   // Step control: the next step aims at this distance between predicted and corrected point in (q, omega_k tau).
-  double predictor_error_target_rad = 5e-3;
-  double min_step_factor = 0.5;          // bounds of the step's change from one point to the next
-  double max_step_factor = 4.0;
-  double max_step_rad = 0.1;             // arclength step cap in (q, omega_k tau) [rad]
-  double max_relative_step = 1.0;        // step cap relative to the amplitude |q+ - q_eq|: at most doubling it
+  double predictor_error_target_rad = 1.5e-2;
+  double min_step_factor = 0.6;          // bounds of the step's change from one point to the next; a rejected step
+  double max_step_factor = 4.0;          // is retried min_step_factor times as long
+  double max_step_rad = 0.3;             // arclength step cap in (q, omega_k tau) [rad]
+  double max_relative_step = 1.5;        // step cap relative to the amplitude |q+ - q_eq|: at most 2.5 times it
   double min_step_rad = 1e-7;            // below this: stop with StopReason::min_step
-  double max_turn_deg = 30.0;            // branch-jump guard: largest tangent turn per step
+  double max_turn_deg = 90.0;            // branch-jump guard: largest tangent turn per step (more turns back)
+  double max_arc_deviation = 0.5;        // branch-jump guard: the new tangent's angle to the old one mirrored about
+                                         // the chord (0 on a circular arc), at most this times the turn
   double max_period_jump = 0.1;          // branch-jump guard: largest relative corrector change of tau per step
   bool stop_at_branch_point = false;     // true: stop at the first branch point; false: flag it and continue through
   double rtol = 1e-12;                   // CVODES relative tolerance; absolute ones scale with the amplitude

@@ -105,10 +105,11 @@ json canonical_modes_json(const ModesRequest& r, const std::string& model_id) {
           {"orbit_samples", r.orbit_samples},
           {"continuation",
            {{"seed_energy_J", c.seed_energy_J}, {"residual_tol_rad_s", c.residual_tol_rad_s},
-            {"max_newton_iterations", c.max_newton_iterations}, {"target_newton_iterations", c.target_newton_iterations},
+            {"max_newton_iterations", c.max_newton_iterations},
             {"predictor_error_target_rad", c.predictor_error_target_rad}, {"min_step_factor", c.min_step_factor},
             {"max_step_factor", c.max_step_factor}, {"max_step_rad", c.max_step_rad},
             {"max_relative_step", c.max_relative_step}, {"min_step_rad", c.min_step_rad},
+            {"max_arc_deviation", c.max_arc_deviation},
             {"max_turn_deg", c.max_turn_deg}, {"max_period_jump", c.max_period_jump},
             {"stop_at_branch_point", c.stop_at_branch_point}, {"rtol", c.rtol}}}};
   canonical.update(setup_json(r.setup, AngleUnit::rad));

@@ -1,6 +1,7 @@
 // Step control by the predictor's error and continuation through branch points on the David-like arm: every generator
-// of the study's presets reaches its physical end (a joint limit, a deflection bound or the energy limit) within 30
-// points (a fixed growth of the step took 39 to 49).
+// of the study's presets and of the soft set-up reaches its physical end (a joint limit, a deflection bound, the energy
+// limit or its closure) within 30 points, on the curve a run with short steps traces. A fixed growth of the step took
+// 39 to 49 points on the presets; at sigma 0 75 and 81 for generators 3 and 4, the first step control 52, 46, 38, 32.
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -56,13 +57,35 @@ TEST_P(DavidStepControl, EveryGeneratorReachesItsPhysicalEndWithin30Points) {
   }
 }
 
+// No branch jump: the long steps end where steps of at most 0.02 rad (15x shorter than the default cap, 1.6 to 5 times
+// the points) end, for the same reason. A jump to another generator shows as another end: with the turn guard alone
+// (90 deg, no arc test) generator 2 of the soft set-up ended on generator 3's bound at 6.13 J (steps up to 2.5x the
+// amplitude) and generator 1 closed at 0.305 J instead of 0.328 J (steps aiming at 1e-2 rad). The end energies may
+// differ by the landing window (the stop orbit is within 1e-4 rad past its bound, 1e-3 in relative energy below the
+// limit): measured at most 8e-4 relative (generator 3 of the soft set-up, 6.134 against 6.139 J, whose deflection grows
+// slowly there), so 2e-3 is asserted.
+TEST_P(DavidStepControl, LongStepsEndWhereShortStepsEnd) {
+  ModesRequest request = request_for(GetParam());
+  request.max_points = 30;
+  const ModesResult long_steps = compute_modes(david_arm(), request);
+  request.max_points = 400;
+  request.continuation.max_step_rad = 0.02;
+  const ModesResult short_steps = compute_modes(david_arm(), request);
+  ASSERT_EQ(long_steps.generators.size(), short_steps.generators.size());
+  for (std::size_t k = 0; k < long_steps.generators.size(); ++k) {
+    const GeneratorResult &a = long_steps.generators[k], &b = short_steps.generators[k];
+    SCOPED_TRACE("generator " + std::to_string(a.index) + ": " + a.stop_detail + " / " + b.stop_detail);
+    EXPECT_EQ(a.stop_reason, b.stop_reason);
+    EXPECT_NEAR(a.points.back().energy_J / b.points.back().energy_J, 1.0, 2e-3);
+  }
+}
+
 const auto kSetupName = [](const testing::TestParamInfo<DavidSetup>& info) { return std::string(info.param.name); };
 INSTANTIATE_TEST_SUITE_P(David, DavidStepControl,
                          testing::Values(DavidSetup{"Candidate1", "candidate 1"}, DavidSetup{"Candidate2", "candidate 2"}),
                          kSetupName);
-// Not met yet: at sigma 0 the 30 points reach 1.20, 1.67, 4.54 and 3.98 J (generators 3 and 4 end at 6.13 and 5.29 J).
-// Longer steps (0.1 rad cap, 5 mrad target now) would need the presets' own test (at least 10 points) rechecked.
-INSTANTIATE_TEST_SUITE_P(DISABLED_DavidSoft, DavidStepControl, testing::Values(DavidSetup{"Sigma0Elbow60", nullptr}),
+// Generator 1 folds at 1.54 J and closes at 0.328 J, 2 to 4 end on their deflection bounds at 8.88, 6.13 and 5.29 J.
+INSTANTIATE_TEST_SUITE_P(DavidSoft, DavidStepControl, testing::Values(DavidSetup{"Sigma0Elbow60", nullptr}),
                          kSetupName);
 
 // Generator 2 of the soft set-up meets a branch point near 0.012 J: flagged and passed by default, the end on request.
