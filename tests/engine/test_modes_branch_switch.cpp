@@ -81,7 +81,9 @@ GeneratorResult anti_phase_generator(BranchPointAction action) {
   setup.potential_eq_J = 0.0;
   setup.mode = linear_modes(system, setup.q_eq_rad)[1];  // omega^2 = 1 + 2k
   setup.max_energy_J = 2.0;
-  setup.max_points = 40;
+  setup.max_points = 200;
+  // Short steps put the first points of the new branch near the branch point, where its expansion below holds.
+  setup.options.max_step_rad = 0.02;
   setup.options.at_branch_point = action;
   return trace_generator(system, setup);
 }
@@ -114,8 +116,8 @@ TEST(CoupledDuffings, TheSwitchFollowsTheLocalizedModeFromTheAntiPhaseBranchPoin
   EXPECT_LT(E_bp, through.points[flagged].energy_J);
 
   // The new branch meets the anti-phase one there: near a pitchfork E = E_bp + c1 a^2 + c2 a^4 + .. in the asymmetry
-  // a = (x0 + y0) / (x0 - y0). The quadratic in a^2 through its first three points, at a = 0, leaves out the a^6 term:
-  // the divided differences (0.44, 0.53, 0.65 at a^2 up to 0.16) put it near 0.3 % of E_bp; 1 %.
+  // a = (x0 + y0) / (x0 - y0). The quadratic in a^2 through its first three points (a^2 = 0.0015 .. 0.013), at a = 0,
+  // leaves out the a^6 term, about a0^2 a1^2 a2^2 = 1.2e-7 times a coefficient of order one; 1e-5 (measured 4e-7).
   ASSERT_GT(switched.points.size(), flagged + 3);
   double a2[3], E[3];
   for (int j = 0; j < 3; ++j) {
@@ -126,7 +128,7 @@ TEST(CoupledDuffings, TheSwitchFollowsTheLocalizedModeFromTheAntiPhaseBranchPoin
   const double d01 = (E[1] - E[0]) / (a2[1] - a2[0]), d12 = (E[2] - E[1]) / (a2[2] - a2[1]);
   const double d012 = (d12 - d01) / (a2[2] - a2[0]);
   const double E_meet = E[0] - d01 * a2[0] + d012 * a2[0] * a2[1];
-  EXPECT_NEAR(E_meet / E_bp, 1.0, 1e-2) << "E_bp " << E_bp << " J";
+  EXPECT_NEAR(E_meet / E_bp, 1.0, 1e-5) << "E_bp " << E_bp << " J";
 
   // Up to the branch point both runs trace the same orbits; from the next point on, the bifurcating branch.
   ASSERT_GT(switched.points.size(), flagged + 5);
@@ -184,8 +186,8 @@ TEST(KerschenTwoDof, AMultiplierPairAloneHasNoBranchToSwitchTo) {
   EXPECT_EQ(flagged, 1);
 }
 
-// Generator 2 of the soft setup (sigma 0, q_eq (-26, 9, 7.5, 60) deg) meets a branch point near 0.006 J, after a
-// fold at 0.012 J: through it the generator goes on to lower frequencies, the switch takes the other branch, whose
+// Generator 2 of the soft setup (sigma 0, q_eq (-26, 9, 7.5, 60) deg) meets a branch point between 7 and 12 mJ, after
+// a fold at 12 mJ: through it the generator goes on to lower frequencies, the switch takes the other branch, whose
 // frequency rises. Both are brake orbits within the spec's tolerances.
 TEST(DavidBranchSwitch, Generator2TakesTheOtherBranchThroughItsBranchPoint) {
   ModesRequest request;
@@ -208,7 +210,7 @@ TEST(DavidBranchSwitch, Generator2TakesTheOtherBranchThroughItsBranchPoint) {
     EXPECT_LT(p.energy_drift, 1e-8);
   }
   // Beyond the branch point the frequency of the other branch rises, that of the one continued through falls
-  // (measured two points on: 1.791 Hz at 0.035 J and 1.766 Hz at 0.029 J, against 1.773 Hz at the branch point).
+  // (measured two points on: 1.797 Hz at 0.072 J and 1.738 Hz at 0.149 J, against 1.770 Hz at the branch point).
   const double f_bp_hz = switched.points[first - 1].frequency_hz;
   EXPECT_GT(switched.points[first + 2].frequency_hz, f_bp_hz);
   EXPECT_LT(through.points[first + 2].frequency_hz, f_bp_hz);
