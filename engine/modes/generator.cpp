@@ -156,8 +156,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     if (!(tau > 0.0) || !c.zeta.allFinite()) return std::nullopt;
     const ShotSensitivities kind = next;
     try {
-      // Only the full shot's samples make the point; Newton's shots need the end state alone (same steps either way).
-      c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, kind == ShotSensitivities::full ? intervals : 1, kind);
+      c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, intervals, kind);
     } catch (const CvodeError&) {
       return std::nullopt;  // the caller halves the step
     }
