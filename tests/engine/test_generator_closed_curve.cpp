@@ -42,9 +42,10 @@ TEST_P(ClosedGenerator, StopsWhereQPlusMeetsQMinus) {
   EXPECT_NE(g.stop_detail.find("q+ meets q-"), std::string::npos) << g.stop_detail;
 
   // The last orbit: q+ = q- to the landing's accuracy (the stroke's part along the last point's stroke below 1e-4 of
-  // it, so 1e-4 of the amplitude; measured 1e-9 rad), and so (reversibility, not imposed by the shooting) at rest at
-  // T/4, the middle sample of its half period: its speed there is first order in |q+ - q-|, 1e-3 of the fastest
-  // leaves a factor 10 for the orbit's frequency content (measured 2e-9).
+  // it, so 1e-4 of the amplitude; measured 3e-7 rad, the landing aiming at the middle of that window), and so
+  // (reversibility, not imposed by the shooting) at rest at T/4, the middle sample of its half period: its speed there
+  // is first order in |q+ - q-|, 1e-3 of the fastest leaves a factor 10 for the orbit's frequency content (measured
+  // 1e-6).
   const GeneratorPoint& last = g.points.back();
   EXPECT_LT((last.q_plus_rad - last.q_minus_rad).norm(), 1e-4 * largest_amplitude_rad);
   const Eigen::MatrixXd& qd = last.orbit.qd_rad_s;
