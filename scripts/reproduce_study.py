@@ -67,11 +67,33 @@ def compare(nnm, raw, preset, generator, energy, friction, reference="fourier"):
 # --- geometry of generators ------------------------------------------------------------------------------------
 
 
+def catmull_rom(points, per_segment=16):
+    """A centripetal Catmull-Rom spline through points (Barry-Goldman), per_segment vertices per span: the generator's
+    points lie up to 0.3 rad apart, and the chords between them would add their sag to every distance measured."""
+    if len(points) < 3:
+        return points
+    ext = [[2 * a - b for a, b in zip(points[0], points[1])]] + points + \
+          [[2 * a - b for a, b in zip(points[-1], points[-2])]]
+    out = []
+    for p0, p1, p2, p3 in zip(ext, ext[1:], ext[2:], ext[3:]):
+        t0, t1 = 0.0, max(math.dist(p0, p1) ** 0.5, 1e-12)
+        t2 = t1 + max(math.dist(p1, p2) ** 0.5, 1e-12)
+        t3 = t2 + max(math.dist(p2, p3) ** 0.5, 1e-12)
+        mix = lambda a, b, ta, tb, t: [((tb - t) * x + (t - ta) * y) / (tb - ta) for x, y in zip(a, b)]  # noqa: E731
+        for k in range(per_segment):
+            t = t1 + (t2 - t1) * k / per_segment
+            a1, a2, a3 = mix(p0, p1, t0, t1, t), mix(p1, p2, t1, t2, t), mix(p2, p3, t2, t3, t)
+            out.append(mix(mix(a1, a2, t0, t2, t), mix(a2, a3, t1, t3, t), t1, t2, t))
+    out.append(points[-1])
+    return out
+
+
 def generator_curve(generator):
-    """The generator as a polyline in joint space: q- points (reversed), the equilibrium side, then q+ points."""
+    """The generator as a dense polyline in joint space: a spline through its q- points (reversed), the equilibrium
+    side, then its q+ points."""
     minus = [p["q_minus"] for p in generator["points"]][::-1]
     plus = [p["q_plus"] for p in generator["points"]]
-    return minus + plus
+    return catmull_rom(minus + plus)
 
 
 def distance_to_polyline(q, curve):
