@@ -12,15 +12,14 @@ summary() {  # points and stop reasons of a result file
   python3 -c "import json,sys; d=json.load(open(sys.argv[1])); g=d['generators']; print(sum(len(x['points']) for x in g), 'points:', ' '.join(x['stop_reason'] for x in g))" "$1"
 }
 run() {  # label binary case
-  case $3 in
-    candidate1) set -- "$1" "$2" --model "$root/meshes/david_arm/david_arm.json" --preset "candidate 1" ;;
-    iiwa) set -- "$1" "$2" --model "$root/tests/fixtures/iiwa14_elastic.json" --preset bent --max-energy 2 --max-points 40 ;;
+  label=$1 binary=$2 name=$3
+  case $name in
+    candidate1) set -- --model "$root/meshes/david_arm/david_arm.json" --preset "candidate 1" ;;
+    iiwa) set -- --model "$root/tests/fixtures/iiwa14_elastic.json" --preset bent --max-energy 2 --max-points 40 ;;
   esac
-  label=$1 binary=$2
-  shift 2
   /usr/bin/time -f "%e %U %S" -o "$out/time" "$binary" modes "$@" --out "$out/result.json" >/dev/null 2>&1
   read -r wall user sys < "$out/time"
-  printf '%-4s %-10s wall %5.2f s  cpu %5.2f s  %s\n' "$label" "$case_name" "$wall" "$(awk "BEGIN { print $user + $sys }")" \
+  printf '%-4s %-10s wall %5.2f s  cpu %5.2f s  %s\n' "$label" "$name" "$wall" "$(awk "BEGIN { print $user + $sys }")" \
     "$(summary "$out/result.json")"
 }
 for i in $(seq "$runs"); do

@@ -67,8 +67,11 @@ double anti_phase_branch_point_energy(double A_low, double A_high) {
   EXPECT_LT(f_low * symmetric_perturbation_rate_at_half_period(A_high), 0.0) << "the bracket must hold a sign change";
   while (A_high - A_low > 1e-12) {
     const double A = 0.5 * (A_low + A_high), f = symmetric_perturbation_rate_at_half_period(A);
-    (f * f_low > 0.0 ? A_low : A_high) = A;
-    if (f * f_low > 0.0) f_low = f;
+    if (f * f_low > 0.0) {
+      A_low = A, f_low = f;
+    } else {
+      A_high = A;
+    }
   }
   const double A = 0.5 * (A_low + A_high);
   return potential(A, -A);
@@ -200,6 +203,7 @@ TEST(DavidBranchSwitch, Generator2TakesTheOtherBranchThroughItsBranchPoint) {
   const GeneratorResult switched = compute_modes(test::david_arm(), request).generators.at(0);
   std::size_t first = 0;
   while (first < switched.points.size() && !switched.points[first].switched_branch) ++first;
+  ASSERT_GT(first, 0u) << "the seed is on the generator's own branch";
   ASSERT_LT(first + 3, switched.points.size()) << "a switch, and points on the new branch";
   ASSERT_TRUE(switched.points[first - 1].branch_point);
   for (std::size_t i = 0; i < first; ++i) EXPECT_EQ(switched.points[i].energy_J, through.points[i].energy_J);
