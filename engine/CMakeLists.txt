@@ -43,10 +43,10 @@ nnm_engine_layer(model LINKS nnm_elastic nlohmann_json::nlohmann_json PkgConfig:
 nnm_engine_layer(dynamics LINKS nnm_model)
 nnm_engine_layer(inspect LINKS nnm_dynamics)
 nnm_engine_layer(plant LINKS nnm_dynamics)
-nnm_engine_layer(modes LINKS nnm_plant nnm_sundials Threads::Threads)
+nnm_engine_layer(modes LINKS nnm_plant Threads::Threads)
 nnm_engine_layer(control LINKS nnm_modes)
 nnm_engine_layer(design LINKS nnm_modes NLopt::nlopt Boost::headers)
-nnm_engine_layer(sim LINKS nnm_control nnm_metrics)
+nnm_engine_layer(sim LINKS nnm_control nnm_metrics nnm_sundials)
 
 # The whole engine for server/ and tests/, which include their own headers by path from the project root.
 add_library(nnm_engine INTERFACE)

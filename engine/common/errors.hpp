@@ -17,4 +17,16 @@ class InputError : public std::runtime_error {
   std::string reason_;
 };
 
+// An integration that failed (CVODES' error, a step size below rounding, too many steps) or was interrupted.
+class IntegrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The caller's cancel flag or interrupt predicate held inside an integration: the caller asked to stop.
+class IntegrationInterrupted : public IntegrationError {
+ public:
+  IntegrationInterrupted() : IntegrationError("interrupted") {}
+};
+
 }  // namespace nnm

@@ -1,14 +1,13 @@
 #pragma once
 // One shooting evaluation (physics.md 2, "Shooting"): integrate (q, q')' = (q', q''(q, q')) from rest at q0 for tau with
-// CVODES, and the flow Jacobian from the variational equations (forward sensitivities whose right-hand side is the exact
-// Jacobian of the dynamics, never differences of trajectories).
+// DOP853, and the flow Jacobian from the variational equations (integrated with the state, their right-hand side the
+// exact Jacobian of the dynamics, never differences of trajectories).
 #include <Eigen/Core>
 #include <atomic>
 #include <memory>
 
 #include "engine/modes/conservative_system.hpp"
-#include "engine/sundials/context.hpp"
-#include "engine/sundials/cvode.hpp"
+#include "engine/modes/dormand_prince_853.hpp"
 
 namespace nnm {
 
@@ -34,34 +33,32 @@ struct BrakeOrbitShot {
 class BrakeOrbitShooter {
  public:
   // q_ref (the equilibrium) is the origin of the integrated coordinates, so that the tolerances, relative to the
-  // amplitude |q0 - q_ref|, hold at every energy. rtol is CVODES' relative tolerance. Once *cancel is set, a running
-  // shot ends with CvodeInterrupted.
+  // amplitude |q0 - q_ref|, hold at every energy. rtol is the integrator's relative tolerance. Once *cancel is set, a
+  // running shot ends with IntegrationInterrupted.
   BrakeOrbitShooter(ConservativeSystem& system, const Eigen::VectorXd& q_ref_rad, double rtol,
                     const std::atomic<bool>* cancel = nullptr);
   ~BrakeOrbitShooter();
 
   // From rest at q0 for tau [s], with N = sample_intervals >= 1 uniform samples, and the flow Jacobian's columns asked
-  // for (full ones cost several plain integrations on a stiff arm). Throws CvodeError on failure or cancellation.
+  // for (full ones cost several plain integrations on a stiff arm). Throws IntegrationError on failure or cancellation.
   const BrakeOrbitShot& shoot(const Eigen::VectorXd& q0_rad, double tau_s, int sample_intervals,
                               ShotSensitivities sensitivities);
 
  private:
-  void update_jacobian(const Eigen::Ref<const Eigen::VectorXd>& y);
-  std::unique_ptr<Cvode> make_cvode(const std::atomic<bool>* cancel);
+  void state_rhs(const Eigen::VectorXd& y, Eigen::VectorXd& ydot);
+  void variational_rhs(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Ydot);
+  DormandPrince853 make_integrator(int columns, const std::atomic<bool>* cancel);
+  DormandPrince853& integrator(ShotSensitivities sensitivities);
 
   ConservativeSystem& system_;
   Eigen::VectorXd q_ref_;
   double rtol_;
   int n_;
-  SundialsContext context_;
-  // One integrator per sensitivity count (CVODES fixes it at CVodeSensInit): position (plain shots too) and full.
-  std::unique_ptr<Cvode> position_cvode_, full_cvode_;
-  CvodeSensitivityOptions position_options_, full_options_;
+  // One integrator per column count of Y = [y, S]: plain (1), position (1 + n) and full (1 + 2n).
+  DormandPrince853 plain_, position_, full_;
   BrakeOrbitShot shot_;
-  // The dynamics' Jacobian at the last state asked for: CVODES' staggered corrector asks at one state many times.
-  Eigen::VectorXd jacobian_state_, q_work_, qdd_work_;
-  Eigen::MatrixXd dqdd_dq_, dqdd_dv_;
-  bool jacobian_valid_ = false;
+  Eigen::VectorXd q_work_, qdd_work_, output_times_s_;
+  Eigen::MatrixXd dqdd_dq_, dqdd_dv_, Y0_, outputs_;
 };
 
 }  // namespace nnm

@@ -157,7 +157,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     const ShotSensitivities kind = next;
     try {
       c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, intervals, kind);
-    } catch (const CvodeError&) {
+    } catch (const IntegrationError&) {
       return std::nullopt;  // the caller halves the step
     }
     ++c.shots;

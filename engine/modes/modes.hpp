@@ -39,7 +39,7 @@ struct ContinuationOptions {
                                          // the chord (0 on a circular arc), at most this times the turn
   double max_period_jump = 0.1;          // branch-jump guard: largest relative corrector change of tau per step
   BranchPointAction at_branch_point = BranchPointAction::continue_through;
-  double rtol = 1e-12;                   // CVODES relative tolerance; absolute ones scale with the amplitude
+  double rtol = 1e-12;                   // the shots' relative tolerance (DOP853); absolute ones scale with the amplitude
 };
 
 // A modes computation: equilibrium, which generators, and the budget of each.

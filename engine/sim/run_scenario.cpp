@@ -323,7 +323,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       reached = cvode.step_towards(duration);
       output.emit_until(cvode.time(), cvode, loop, result.frames);
       if (loop.contact_active()) contacts.step(loop, cvode, t_before, result.contacts);
-    } catch (const CvodeInterrupted&) {
+    } catch (const IntegrationInterrupted&) {
       result.stop_reason = SimulationStopReason::cancelled;
       result.stop_message = "cancelled" + at_time(cvode.time());
       break;

@@ -35,12 +35,12 @@ struct Cvode::Callbacks {
   // returns. So do the caller's interrupt, a step below rounding and an evaluation count beyond the call's budget.
   template <class F>
   int guarded(double t, F&& f) {
-    if (interrupted && interrupted()) return fail(std::make_exception_ptr(CvodeInterrupted()));
+    if (interrupted && interrupted()) return fail(std::make_exception_ptr(IntegrationInterrupted()));
     if (!stalled.empty())
-      return fail(std::make_exception_ptr(CvodeError("the step size fell below rounding (" + stalled +
+      return fail(std::make_exception_ptr(IntegrationError("the step size fell below rounding (" + stalled +
                                                      "): the dynamics explode or are not finite")));
     if (++evaluations > evaluation_budget && !step_completed_since_reset())
-      return fail(std::make_exception_ptr(CvodeError(
+      return fail(std::make_exception_ptr(IntegrationError(
           "no progress: " + std::to_string(evaluation_budget) + " callback evaluations in one step near t = " +
           std::to_string(t) + " s (non-finite or exploding values in the dynamics?)")));
     try {
@@ -121,7 +121,7 @@ Cvode::Cvode(SUNContext context, int size, Rhs rhs, const CvodeOptions& options,
   c.dky = std::make_unique<NVector>(context, size);
   c.dfdy.resize(size, size);
   memory_ = CVodeCreate(options.method == CvodeMethod::adams ? CV_ADAMS : CV_BDF, context);
-  if (!memory_) throw CvodeError("CVodeCreate failed");
+  if (!memory_) throw IntegrationError("CVodeCreate failed");
   check(CVodeSetErrHandlerFn(memory_, &Callbacks::error_fn, &c), "CVodeSetErrHandlerFn");
   check(CVodeInit(memory_, &Callbacks::rhs_fn, 0.0, c.y->get()), "CVodeInit");
   check(CVodeSetUserData(memory_, &c), "CVodeSetUserData");
@@ -131,7 +131,7 @@ Cvode::Cvode(SUNContext context, int size, Rhs rhs, const CvodeOptions& options,
     set_tolerances(options.rtol, Eigen::VectorXd::Constant(size, options.atol));
   }
   c.matrix = SUNDenseMatrix(size, size, context);
-  if (!c.matrix) throw CvodeError("SUNDenseMatrix failed");
+  if (!c.matrix) throw IntegrationError("SUNDenseMatrix failed");
   c.linear_solver = make_dense_lu_solver(context, size);
   check(CVodeSetLinearSolver(memory_, c.linear_solver, c.matrix), "CVodeSetLinearSolver");
   if (c.jacobian) check(CVodeSetJacFn(memory_, &Callbacks::jacobian_fn), "CVodeSetJacFn");
@@ -155,7 +155,7 @@ void Cvode::check(int flag, const char* call) const {
     std::rethrow_exception(error);
   }
   if (flag < 0)
-    throw CvodeError(std::string(call) + " failed (" + CVodeGetReturnFlagName(flag) + ")" +
+    throw IntegrationError(std::string(call) + " failed (" + CVodeGetReturnFlagName(flag) + ")" +
                      (last_message_.empty() ? "" : ": " + last_message_));
 }
 
@@ -177,7 +177,7 @@ void Cvode::set_tolerances(double rtol, ConstVectorRef atol) {
 void Cvode::enable_sensitivities(SensitivityRhs rhs, const Eigen::Ref<const Eigen::MatrixXd>& S0,
                                  const CvodeSensitivityOptions& options) {
   Callbacks& c = *callbacks_;
-  if (c.sensitivities) throw CvodeError("Cvode::enable_sensitivities called twice");
+  if (c.sensitivities) throw IntegrationError("Cvode::enable_sensitivities called twice");
   const int count = static_cast<int>(S0.cols());
   c.sensitivity_rhs = std::move(rhs);
   c.sensitivities = std::make_unique<NVectorArray>(context_, count, size_);
@@ -233,7 +233,7 @@ Cvode::Stop Cvode::step_towards(double t_out) { return run(t_out, CV_ONE_STEP); 
 void Cvode::set_interrupt(std::function<bool()> interrupted) { callbacks_->interrupted = std::move(interrupted); }
 
 void Cvode::sensitivities(Eigen::Ref<Eigen::MatrixXd> S) const {
-  if (!sensitivities_on_) throw CvodeError("Cvode::sensitivities: sensitivities are off");
+  if (!sensitivities_on_) throw IntegrationError("Cvode::sensitivities: sensitivities are off");
   realtype t = t_;
   check(CVodeGetSens(memory_, &t, callbacks_->sensitivities->get()), "CVodeGetSens");
   callbacks_->sensitivities->copy_to(S);

@@ -10,19 +10,9 @@
 
 #include <sundials/sundials_context.h>
 
+#include "engine/common/errors.hpp"
+
 namespace nnm {
-
-// A CVODES failure (too much work, error test or convergence failures, a failing callback), with CVODES' message.
-class CvodeError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// The interrupt predicate (Cvode::set_interrupt) held inside a CVODES call: the caller asked to stop.
-class CvodeInterrupted : public CvodeError {
- public:
-  CvodeInterrupted() : CvodeError("interrupted") {}
-};
 
 enum class CvodeMethod { adams, bdf };
 
@@ -78,7 +68,7 @@ class Cvode {
   // Forbids stepping past t_stop (CVODES tstop) until the next reset or call; without it CVODES may step beyond an
   // output time and interpolate back.
   void set_stop_time(double t_stop);
-  // Polled at every callback: once it answers true the running call ends with CvodeInterrupted (CVODES sees an
+  // Polled at every callback: once it answers true the running call ends with IntegrationInterrupted (CVODES sees an
   // unrecoverable callback failure), and so does every later call until it answers false. Empty: never.
   void set_interrupt(std::function<bool()> interrupted);
   enum class Stop { reached, root };

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 #include "engine/model/equilibrium_margins.hpp"
 #include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"
@@ -78,7 +79,7 @@ void csv_header(std::ostream& out, const json& joints, std::initializer_list<con
 ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
   jf::require_keys_within(body, "",
                           {"model", "preset", "sigma_deg", "q_eq_deg", "theta_deg", "generators", "max_energy", "max_points",
-                           "at_branch_point"});
+                           "max_step", "at_branch_point"});
   ModesRequest request;
   request.setup = setup_request_from_json(body, robot);
   if (body.contains("generators")) request.generators = generators_from_json(body["generators"], robot.dof());
@@ -91,6 +92,12 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
     request.max_points = jf::integer(body["max_points"], "max_points");
     if (request.max_points < 1 || request.max_points > kMaxModesPoints)
       throw InputError("max_points", "must be 1.." + std::to_string(kMaxModesPoints));
+  }
+  if (body.contains("max_step")) {
+    request.continuation.max_step_rad = jf::positive_number(body["max_step"], "max_step");
+    if (request.continuation.max_step_rad < kMinModesStepRad || request.continuation.max_step_rad > kMaxModesStepRad)
+      throw InputError("max_step", "must be " + number_text(kMinModesStepRad) + " .. " + number_text(kMaxModesStepRad) +
+                                       " rad");
   }
   if (body.contains("at_branch_point"))
     request.continuation.at_branch_point = branch_point_action_from_json(body["at_branch_point"]);
@@ -115,7 +122,8 @@ json canonical_modes_json(const ModesRequest& r, const std::string& model_id) {
             {"max_relative_step", c.max_relative_step}, {"min_step_rad", c.min_step_rad},
             {"max_arc_deviation", c.max_arc_deviation},
             {"max_turn_deg", c.max_turn_deg}, {"max_period_jump", c.max_period_jump},
-            {"at_branch_point", branch_point_action_name(c.at_branch_point)}, {"rtol", c.rtol}}}};
+            {"at_branch_point", branch_point_action_name(c.at_branch_point)}, {"rtol", c.rtol},
+            {"integrator", "dop853"}}}};  // results of the CVODES shooter (before issue 10's) keep their own keys
   canonical.update(setup_json(r.setup, AngleUnit::rad));
   return canonical;
 }

@@ -12,6 +12,9 @@ namespace nnm::api {
 // Largest orbit energy and point budget a request may ask for.
 inline constexpr double kMaxModesEnergyJ = 1000.0;
 inline constexpr int kMaxModesPoints = 500;
+// The continuation's step cap a request may set (ContinuationOptions::max_step_rad): below, a budget of points covers
+// nothing; above the default the branch-jump guards are untested.
+inline constexpr double kMinModesStepRad = 1e-4, kMaxModesStepRad = 0.3;
 
 // The request for robot ("model" may be present: the caller resolved it): preset | sigma_deg + q_eq_deg |
 // sigma_deg + theta_deg, generators ("all" or 1-based mode numbers, listed once each), max_energy [J], max_points,

@@ -30,6 +30,8 @@ const CommandSpec kModes{
      {"generators", "all|k,..", "which modes, 1-based by ascending frequency (default: all)"},
      {"max-energy", "J", "energy limit of every generator [J] (default: 10)"},
      {"max-points", "N", "point budget of every generator (default: 50)"},
+     {"max-step", "RAD",
+      "largest continuation step in (q, omega tau) [rad], 1e-4 .. 0.3 (default: 0.3); smaller: denser generators"},
      {"at-branch-point", "continue|stop|switch",
       "at a branch point: flag it and continue (default), end the generator, or follow the bifurcating branch"},
      {"out", "FILE", "result JSON (what GET /api/results/{id} answers)"},
@@ -50,6 +52,7 @@ nlohmann::json request_body(const Options& options) {
     body["generators"] = options.value("generators") == "all" ? nlohmann::json("all") : list("generators");
   if (options.has("max-energy")) body["max_energy"] = options.number("max-energy");
   if (options.has("max-points")) body["max_points"] = options.number("max-points");
+  if (options.has("max-step")) body["max_step"] = options.number("max-step");
   if (options.has("at-branch-point")) body["at_branch_point"] = options.value("at-branch-point");
   return body;
 }
@@ -59,7 +62,7 @@ std::string option_of(const std::string& field) {
   std::string name = field.substr(0, field.find('['));
   std::replace(name.begin(), name.end(), '_', '-');
   if (name == "max-energy" || name == "max-points" || name == "generators" || name == "preset" || name == "sigma-deg" ||
-      name == "q-eq-deg" || name == "theta-deg" || name == "at-branch-point")
+      name == "q-eq-deg" || name == "theta-deg" || name == "max-step" || name == "at-branch-point")
     return "--" + name;
   return field;
 }

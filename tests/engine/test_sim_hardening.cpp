@@ -51,7 +51,7 @@ TEST(Hardening, AnInterruptEndsTheRunningCvodeCallAtTheNextCallback) {
   cvode.set_interrupt([&] { return evaluations >= interrupt_after; });
   cvode.reset(0.0, Eigen::VectorXd::Ones(1));
   // y' = -y to t = 1e4 takes thousands of evaluations in this one call: it ends at the 50th.
-  EXPECT_THROW(cvode.advance_to(1e4), CvodeInterrupted);
+  EXPECT_THROW(cvode.advance_to(1e4), IntegrationInterrupted);
   EXPECT_EQ(evaluations, interrupt_after);
   EXPECT_LT(cvode.time(), 1e4);
 }
@@ -72,7 +72,7 @@ TEST(Hardening, EveryCallEndsWithinItsEvaluationBudget) {
   std::string failure;
   try {
     cvode.step_towards(1.0);
-  } catch (const CvodeError& e) {
+  } catch (const IntegrationError& e) {
     failure = e.what();
   }
   EXPECT_NE(failure.find("no progress: 3 callback evaluations"), std::string::npos) << failure;
@@ -108,7 +108,7 @@ TEST(Hardening, ACancelledModesShotStopsInsideItsIntegration) {
   const Eigen::VectorXd q0 = eq.q_rad + Eigen::VectorXd::Constant(eq.q_rad.size(), 0.01);
   EXPECT_NO_THROW(shooter.shoot(q0, 0.05, 4, ShotSensitivities::full));
   cancel = true;
-  EXPECT_THROW(shooter.shoot(q0, 0.05, 4, ShotSensitivities::full), CvodeInterrupted);
+  EXPECT_THROW(shooter.shoot(q0, 0.05, 4, ShotSensitivities::full), IntegrationInterrupted);
 }
 
 TEST(Hardening, MeaninglessScenarioNumbersAreRefusedNamingTheField) {

@@ -44,6 +44,9 @@ TEST(ModesJson, MapsTheDocumentedRequests) {
   EXPECT_EQ(theta.generators, (std::vector<int>{1, 3}));
   EXPECT_NEAR(theta.setup.sigma_rad(2), 6.0 * std::numbers::pi / 180.0, 1e-15);
   EXPECT_EQ(values.continuation.at_branch_point, BranchPointAction::continue_through);  // the default
+  EXPECT_EQ(values.continuation.max_step_rad, ContinuationOptions{}.max_step_rad);
+  EXPECT_EQ(modes_request_from_json({{"preset", "candidate 1"}, {"max_step", 0.05}}, david_arm()).continuation.max_step_rad,
+            0.05);
   for (BranchPointAction action :
        {BranchPointAction::continue_through, BranchPointAction::stop, BranchPointAction::switch_branch}) {
     const json body = {{"preset", "candidate 1"}, {"at_branch_point", branch_point_action_name(action)}};
@@ -68,6 +71,10 @@ TEST(ModesJson, RejectsBadFieldsNamingThem) {
   EXPECT_EQ(field_of_error(with("generators", json::array({1, 5}))), "generators[1]");
   EXPECT_EQ(field_of_error(with("generators", json::array({2, 2}))), "generators[1]");
   EXPECT_EQ(field_of_error(with("generators", "some")), "generators");
+  EXPECT_EQ(field_of_error(with("max_step", 0.0)), "max_step");
+  EXPECT_EQ(field_of_error(with("max_step", 1e-5)), "max_step");
+  EXPECT_EQ(field_of_error(with("max_step", 0.5)), "max_step");
+  EXPECT_EQ(field_of_error(with("max_step", "small")), "max_step");
   EXPECT_EQ(field_of_error(with("at_branch_point", "jump")), "at_branch_point");
   EXPECT_EQ(field_of_error(with("at_branch_point", true)), "at_branch_point");
   EXPECT_EQ(field_of_error(with("sigma_deg", 5)), "sigma_deg");  // a preset brings its sigma
@@ -91,6 +98,9 @@ TEST(ModesJson, CanonicalFormIsTheSameForTheSameComputation) {
   const json switched = canonical_modes_json(
       modes_request_from_json({{"preset", "candidate 1"}, {"at_branch_point", "switch"}}, david_arm()), "david_arm");
   EXPECT_NE(a.dump(), switched.dump());
+  const json denser = canonical_modes_json(
+      modes_request_from_json({{"preset", "candidate 1"}, {"max_step", 0.1}}, david_arm()), "david_arm");
+  EXPECT_NE(a.dump(), denser.dump());
   EXPECT_NE(a.dump(), canonical_modes_json(modes_request_from_json(by_preset, david_arm()), "other_model").dump());
 }
 
