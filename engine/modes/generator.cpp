@@ -21,6 +21,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 // A converged brake orbit in the continuation unknowns zeta = (q0 - q_eq, omega_k tau).
+// Where a correction ends: with one more shot that gives the monodromy (every point kept), or at the first converged
+// shot (the trials of an event landing, which need only the orbit).
+enum class CorrectionEnd { with_monodromy, at_convergence };
+
 struct Corrected {
   Eigen::VectorXd zeta;
   BrakeOrbitShot shot;
@@ -89,7 +93,8 @@ class GeneratorTracer {
                                             : Eigen::VectorXd(zeta + step * t);
   }
   std::optional<Corrected> correct(const Eigen::VectorXd& zeta_predicted, const Eigen::VectorXd& tangent,
-                                   const Eigen::MatrixXd& jacobian_guess);
+                                   const Eigen::MatrixXd& jacobian_guess,
+                                   CorrectionEnd end = CorrectionEnd::with_monodromy);
   Eigen::VectorXd tangent(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& previous) const;
   double branch_test(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& t) const;
   Candidate make_candidate(const Corrected& c);
@@ -137,7 +142,7 @@ class GeneratorTracer {
 };
 
 std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_predicted, const Eigen::VectorXd& t,
-                                                  const Eigen::MatrixXd& jacobian_guess) {
+                                                  const Eigen::MatrixXd& jacobian_guess, CorrectionEnd end) {
   // Newton on [r(zeta); t^T (zeta - zeta_predicted)] = 0. With a guess (the last point's Jacobian) the iterations are
   // chord steps on plain shots; position sensitivities (cheap: outside the error test) give dr/dq0 without a guess or
   // when chord steps are slow. Once converged, or expected to be, one full shot gives the monodromy and the exact
@@ -171,7 +176,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     c.jacobian.col(n) = c.shot.a_end_rad_s2 / omega_;  // dr/dtau is exact on every shot
     const double residual = c.shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
     if (residual < options_.residual_tol_rad_s) {
-      if (kind == ShotSensitivities::full) return c;
+      if (kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence) return c;
       next = ShotSensitivities::full;  // same zeta again, now with the monodromy
       continue;
     }
@@ -181,8 +186,10 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     // the full shot at once when the next residual will be well below the tolerance. A full shot not converged (its
     // error test takes other steps, so its residual differs by the integration error) is followed by full Newton.
     const double expected_rate = iteration == 0 ? 0.1 : rate;
-    next = kind == ShotSensitivities::full || expected_rate * residual < 0.1 * options_.residual_tol_rad_s
-               ? ShotSensitivities::full
+    const bool monodromy_next =
+        end == CorrectionEnd::with_monodromy &&
+        (kind == ShotSensitivities::full || expected_rate * residual < 0.1 * options_.residual_tol_rad_s);
+    next = monodromy_next ? ShotSensitivities::full
            : rate > 0.5 ? ShotSensitivities::position
                         : ShotSensitivities::none;
     previous_residual = residual;
@@ -234,8 +241,10 @@ Candidate GeneratorTracer::make_candidate(const Corrected& c) {
   const double V0 = system_.potential(p.q_plus_rad);
   p.energy_J = V0 - setup_.potential_eq_J;
   p.residual_rad_s = shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
-  p.floquet = brake_orbit_floquet_multipliers(shot.flow_jacobian);
-  p.stable = floquet_stable(p.floquet);
+  if (shot.flow_jacobian.cols() == 2 * n) {  // an event landing's trials have none
+    p.floquet = brake_orbit_floquet_multipliers(shot.flow_jacobian);
+    p.stable = floquet_stable(p.floquet);
+  }
   p.switched_branch = switched_;
   ev.energy = (p.energy_J - setup_.max_energy_J) / setup_.max_energy_J;
   if (!result_.points.empty()) ev.closure = closure_value(result_.points.back(), p);
@@ -340,28 +349,40 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
     return event == Event::energy ? g <= 0.0 && g > -tolerance : g > 0.0 && g < tolerance;
   };
   if (landed(value_of(event, beyond.events))) return beyond;
-  const double aim = event == Event::energy ? -0.5 * tolerance : 0.5 * tolerance;
-  double lo = 0.0, f_lo = value_of(event, branch_.events) - aim, hi = h, f_hi = value_of(event, beyond.events) - aim;
-  int last_side = 0;  // +1: the last shot replaced hi, -1: lo; twice on one side halves the other end's value
+  // The secant works on sqrt(E / E_max) - 1 for the energy: the amplitude, nearly linear in the step, where E is not.
+  const auto linear = [event](double g) { return event == Event::energy ? std::sqrt(std::max(1.0 + g, 0.0)) - 1.0 : g; };
+  const double aim = linear(event == Event::energy ? -0.5 * tolerance : 0.5 * tolerance);
+  double lo = 0.0, f_lo = linear(value_of(event, branch_.events)) - aim, hi = h;
+  double f_hi = linear(value_of(event, beyond.events)) - aim;
+  bool hi_known = true;  // false after a failed correction at hi: bisect until a shot there succeeds
+  int last_side = 0;     // +1: the last shot replaced hi, -1: lo; twice on one side halves the other end's value
+  Eigen::MatrixXd guess = branch_.jacobian;  // then the last trial's: nearer than the current point's
   for (int iteration = 0; iteration < 10; ++iteration) {
-    double step = lo + (hi - lo) * f_lo / (f_lo - f_hi);
+    double step = hi_known ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : 0.5 * (lo + hi);
     if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);
+    // The trials need the orbit only: the monodromy's shot (on a slow orbit it resolves the fastest mode) waits for
+    // the one that lands.
     const std::optional<Corrected> c = correct(predict(branch_.zeta, branch_.tangent, step), branch_.tangent,
-                                               branch_.jacobian);
+                                               guess, CorrectionEnd::at_convergence);
     if (!c) {
       if (cancelled()) return std::nullopt;
-      hi = step;  // treat a failed correction like a crossing: search closer to the current point
+      hi = step, hi_known = false;  // treat a failed correction like a crossing: search closer to the current point
       continue;
     }
-    Candidate candidate = make_candidate(*c);
-    const double g = value_of(event, candidate.events);
-    if (landed(g)) return candidate;
-    if (g > aim) {
-      hi = step, f_hi = g - aim;
+    guess = c->jacobian;
+    const double g = value_of(event, make_candidate(*c).events);
+    if (landed(g)) {
+      // The same station again, now with the monodromy (one plain shot, then the full one).
+      const std::optional<Corrected> full = correct(c->zeta, branch_.tangent, c->jacobian);
+      if (!full) return std::nullopt;
+      return make_candidate(*full);
+    }
+    if (linear(g) > aim) {
+      hi = step, f_hi = linear(g) - aim, hi_known = true;
       if (last_side == 1) f_lo *= 0.5;
       last_side = 1;
     } else {
-      lo = step, f_lo = g - aim;
+      lo = step, f_lo = linear(g) - aim;
       if (last_side == -1) f_hi *= 0.5;
       last_side = -1;
     }
