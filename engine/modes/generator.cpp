@@ -148,6 +148,8 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
   // when chord steps are slow. Once converged, or expected to be, one full shot gives the monodromy and the exact
   // Jacobian at that zeta; it must be converged itself, so the point returned always carries both.
   const int n = n_;
+  // The point's samples come from its last shot: the full one, or at convergence any shot. The others end at tau
+  // only (the dense output does not change the steps, so this changes no number).
   const int intervals = 2 * (setup_.orbit_samples - 1);
   Corrected c;
   c.zeta = zeta_predicted;
@@ -161,7 +163,8 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     if (!(tau > 0.0) || !c.zeta.allFinite()) return std::nullopt;
     const ShotSensitivities kind = next;
     try {
-      c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, intervals, kind);
+      const bool kept = kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence;
+      c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, kept ? intervals : 1, kind);
     } catch (const IntegrationError&) {
       return std::nullopt;  // the caller halves the step
     }

@@ -9,6 +9,10 @@ foreach(bench_source ${NNM_BENCHES})
   target_compile_definitions(${bench_name} PRIVATE NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NNM_SHARED_FIXTURES="${NNM_SHARED_FIXTURES}")
 endforeach()
 
+# bench_modes_builds runs this build's nnm against an older one (NNM_OLD_BINARY).
+target_compile_definitions(bench_modes_builds PRIVATE NNM_BINARY="$<TARGET_FILE:nnm>")
+add_dependencies(bench_modes_builds nnm)
+
 # bench_auto07p's own closed-form double pendulum, and its peer AUTO-07p (Debian auto-07p, optional): the equation file
 # linked with AUTO's Fortran objects by gfortran, one executable per backbone (STPNT's start cannot come from the
 # constants file, which AUTO applies after STPNT). Not under the sanitizers: AUTO's Fortran is not instrumented.

@@ -5,10 +5,7 @@
 // independent re-integration (Runge-Kutta-Fehlberg 7(8) on the closed form, checked against the engine's CRBA and RNEA
 // at random states) at a few energies. Without AUTO-07p (or gfortran) it times nnm alone and says so in its label.
 #include <benchmark/benchmark.h>
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/resource.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
@@ -29,9 +26,8 @@
 #include "auto07p/double_pendulum_dynamics.h"
 #include "engine/dynamics/dynamics.hpp"
 #include "engine/modes/modes.hpp"
+#include "support/child_process.hpp"
 #include "support/fixtures.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -161,35 +157,9 @@ std::vector<std::string> auto_executables() {
 // busy machine (measured 1 to 3 s instead of 0.16 s with load 11 on 2 cores).
 std::vector<std::string> auto_environment() {
   std::vector<std::string> environment = {"OMP_NUM_THREADS=1"};
-  for (char** entry = environ; *entry != nullptr; ++entry)
-    if (std::string(*entry).rfind("OMP_NUM_THREADS=", 0) != 0) environment.emplace_back(*entry);
+  for (const std::string& entry : nnm::bench::current_environment())
+    if (entry.rfind("OMP_NUM_THREADS=", 0) != 0) environment.push_back(entry);
   return environment;
-}
-
-double cpu_seconds(const rusage& usage) {
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-// Runs one AUTO executable in dir (which holds its fort.2), its table into dir/auto.log; returns its CPU time [s]
-// and throws if it fails.
-double run_auto(const std::string& executable, const fs::path& dir, const std::vector<std::string>& environment) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "auto.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> argv = {const_cast<char*>(executable.c_str()), nullptr};
-  std::vector<char*> envp;
-  for (const std::string& entry : environment) envp.push_back(const_cast<char*>(entry.c_str()));
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawn_error = posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  int status = 0;
-  rusage usage{};
-  if (spawn_error != 0 || wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(executable + " failed in " + dir.string());
-  return cpu_seconds(usage);
 }
 
 // One labelled orbit of AUTO's solution file (fort.8).
@@ -276,7 +246,7 @@ struct Timing {
   static Timing now() {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
-    return {std::chrono::duration<double>(Clock::now().time_since_epoch()).count(), cpu_seconds(usage)};
+    return {std::chrono::duration<double>(Clock::now().time_since_epoch()).count(), nnm::bench::cpu_seconds(usage)};
   }
   Timing operator-(const Timing& start) const { return {wall_s - start.wall_s, cpu_s - start.cpu_s}; }
   // The fastest of the iterations, wall and CPU each on its own.
@@ -291,7 +261,7 @@ Timing run_autos(const AutoRuns& runs) {
   const Timing start = Timing::now();
   double cpu_s = 0.0;
   for (std::size_t k = 0; k < runs.dirs.size(); ++k)
-    cpu_s += run_auto(runs.executables[k], runs.dirs[k], runs.environment);
+    cpu_s += nnm::bench::run_child(runs.executables[k], {}, runs.dirs[k], "auto.log", runs.environment).cpu_s;
   return {(Timing::now() - start).wall_s, cpu_s};
 }
 
