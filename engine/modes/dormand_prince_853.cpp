@@ -235,7 +235,6 @@ void DormandPrince853::integrate(const Eigen::MatrixXd& Y0, double t_end_s, cons
     h *= rejected ? std::min(scale, 1.0) : scale;
     rejected = false;
   }
-  if (!Y_.allFinite()) throw IntegrationError("the state is not finite at t = " + std::to_string(t));
 }
 
 }  // namespace nnm

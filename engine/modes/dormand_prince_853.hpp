@@ -27,8 +27,8 @@ class DormandPrince853 {
   DormandPrince853(int rows, int columns, MatrixRhs rhs, StateRhs state_rhs, const std::atomic<bool>* cancel = nullptr);
 
   // From Y0 at t = 0 to t_end > 0; the state column at output_times (increasing, in (0, t_end]) goes to the columns of
-  // state_outputs (rows x output_times.size()). Throws IntegrationError if the step size falls below rounding, after
-  // max_steps, or on a non-finite state.
+  // state_outputs (rows x output_times.size()). Throws IntegrationError if the step size falls below rounding (a
+  // non-finite error estimate rejects every step) or after max_steps.
   void integrate(const Eigen::MatrixXd& Y0, double t_end_s, const DormandPrinceTolerances& tolerances,
                  const Eigen::VectorXd& output_times_s, Eigen::MatrixXd& state_outputs);
 

@@ -20,11 +20,11 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-// A converged brake orbit in the continuation unknowns zeta = (q0 - q_eq, omega_k tau).
 // Where a correction ends: with one more shot that gives the monodromy (every point kept), or at the first converged
 // shot (the trials of an event landing, which need only the orbit).
 enum class CorrectionEnd { with_monodromy, at_convergence };
 
+// A converged brake orbit in the continuation unknowns zeta = (q0 - q_eq, omega_k tau).
 struct Corrected {
   Eigen::VectorXd zeta;
   BrakeOrbitShot shot;
