@@ -6,6 +6,7 @@
 // eta~ = eta - q_d, by u = tau_c + B q_d'' - K_theta eta~ - D_theta eta~' + B xi'' (+ D_m theta'), xi = theta - eta.
 // xi'' holds theta'' (nonlinear springs): substituting theta'' from (2) leaves a diagonal linear equation for u.
 #include <Eigen/Core>
+#include <vector>
 
 #include "engine/control/control_context.hpp"
 #include "engine/dynamics/autodiff.hpp"
@@ -45,7 +46,8 @@ class EspLaw {
   EspModel model_;
   EspGains gains_;
   DataTpl<TimeJet2> jet_data_;
-  Eigen::VectorX<TimeJet2> q_jet_, v_jet_, vd_jet_, ad_jet_, half_sum_jet_, half_difference_jet_, zero_jet_;
+  Eigen::VectorX<TimeJet2> q_jet_, v_jet_, vd_jet_, ad_jet_, tau_c_jets_;
+  std::vector<SpatialVector<TimeJet2>> w_W_;   // the bodies' velocities from q_d' in the bilinear pass
   Eigen::MatrixXd tau_c_jet_;
   ControlContext<double> values_;
 };
