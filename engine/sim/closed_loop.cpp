@@ -85,15 +85,15 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
   c.theta = x.segment(layout_.theta(), n);
   c.thetad = x.segment(layout_.thetad(), n);
   const Model& model = arm_.model();
-  if (plant_.plate) {
-    plate_contact<S>(model, ws.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate, c.q, c.qd, contact_active(),
-                     ws.contact);
-  }
   std::visit(
       [&](auto& controller) {
-        // One position stage for the energy and ABA (the contact's kinematics above are the same q's).
-        ws.position_stage_done = link_acceleration || controller.needs_energy() || controller.needs_link_jerk();
+        // One position stage for the contact, the energy and ABA.
+        ws.position_stage_done = link_acceleration || controller.needs_energy() || controller.needs_link_jerk() ||
+                                 plant_.plate.has_value();
         if (ws.position_stage_done) position_stage<S>(model, ws.arm_data.dynamics, c.q);
+        if (plant_.plate)
+          plate_contact_after_kinematics<S>(model, ws.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate, c.qd,
+                                            contact_active(), ws.contact);
         if (controller.needs_energy())
           c.energy_J = link_energy_at_position_stage<S>(arm_, ws.arm_data, c.q, c.qd, c.theta) -
                        plant_.potential_at_equilibrium_J;
@@ -162,8 +162,8 @@ const Eigen::VectorXd& ClosedLoop::link_jerk(const LoopWorkspace<double>& ws) {
     jerk_(i) = stiffness(i) * (c.thetad(i) - c.qd(i)) - friction * c.qdd(i) - jet_d1(rnea_jet(i));
   }
   if (plant_.plate && contact_active()) {
-    plate_contact<TimeJet2>(model, jerk_data_, arm_.robot.tcp_frame, *plant_.plate, jerk_q_, jerk_v_, true,
-                            jerk_contact_);
+    plate_contact_after_kinematics<TimeJet2>(model, jerk_data_, arm_.robot.tcp_frame, *plant_.plate, jerk_v_, true,
+                                             jerk_contact_);
     for (int i = 0; i < n; ++i) jerk_(i) += jet_d1(jerk_contact_.tau_ext_Nm(i));
   }
   jerk_mass_ldlt_.compute(crba<double>(model, jerk_mass_data_, c.q));

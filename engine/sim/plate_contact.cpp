@@ -24,12 +24,17 @@ S positive_power(const S& x, double exponent) {
 }  // namespace
 
 template <class S>
-void plate_contact(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
-                   const ConstVectorRef<S>& q, const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out) {
-  const Eigen::Matrix<S, 6, Eigen::Dynamic>& J = frame_jacobian<S>(model, data, q, tcp_frame);
+void plate_contact_after_kinematics(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
+                                    const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out) {
   const PlatePlane plane = plate_plane(plate);
-  out.distance_m = plane.normal_W.cast<S>().dot(data.X_WF.translation - plane.point_W.cast<S>());
-  const Eigen::RowVectorX<S> normal_jacobian = plane.normal_W.cast<S>().transpose() * J.template topRows<3>();
+  const Eigen::Vector3<S> normal_W = plane.normal_W.cast<S>();
+  const Eigen::Vector3<S> p_WTcp_W = frame_placement_after_kinematics<S>(model, data, tcp_frame).translation;
+  out.distance_m = normal_W.dot(p_WTcp_W - plane.point_W.cast<S>());
+  // n^T J_v: each supporting joint's S_W moves the world origin; shifted to the TCP, n^T (v_O + omega x p).
+  const Eigen::Vector3<S> p_cross_n = p_WTcp_W.cross(normal_W);
+  Eigen::RowVectorX<S> normal_jacobian = Eigen::RowVectorX<S>::Zero(qd.size());
+  for (int j = model.frames[tcp_frame].body; j >= 0; j = model.bodies[j].parent)
+    normal_jacobian(j) = normal_W.dot(data.S_W[j].template head<3>()) + p_cross_n.dot(data.S_W[j].template tail<3>());
   out.velocity_m_s = normal_jacobian.dot(qd);
   const S delta = -out.distance_m, delta_d1 = -out.velocity_m_s;
   switch (plate.law) {
@@ -48,14 +53,21 @@ void plate_contact(const Model& model, DataTpl<S>& data, int tcp_frame, const Im
   out.tau_ext_Nm = normal_jacobian.transpose() * out.force_N;
 }
 
-template void plate_contact<double>(const Model&, DataTpl<double>&, int, const ImpactParams&,
-                                    const ConstVectorRef<double>&, const ConstVectorRef<double>&, bool,
-                                    PlateContact<double>&);
-template void plate_contact<TimeJet2>(const Model&, DataTpl<TimeJet2>&, int, const ImpactParams&,
-                                      const ConstVectorRef<TimeJet2>&, const ConstVectorRef<TimeJet2>&, bool,
-                                      PlateContact<TimeJet2>&);
-template void plate_contact<AdScalar>(const Model&, DataTpl<AdScalar>&, int, const ImpactParams&,
-                                      const ConstVectorRef<AdScalar>&, const ConstVectorRef<AdScalar>&, bool,
-                                      PlateContact<AdScalar>&);
+template <class S>
+void plate_contact(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
+                   const ConstVectorRef<S>& q, const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out) {
+  forward_kinematics<S>(model, data, q);
+  plate_contact_after_kinematics<S>(model, data, tcp_frame, plate, qd, active, out);
+}
+
+#define NNM_INSTANTIATE_PLATE_CONTACT(S)                                                                        \
+  template void plate_contact<S>(const Model&, DataTpl<S>&, int, const ImpactParams&, const ConstVectorRef<S>&,   \
+                                 const ConstVectorRef<S>&, bool, PlateContact<S>&);                              \
+  template void plate_contact_after_kinematics<S>(const Model&, DataTpl<S>&, int, const ImpactParams&,            \
+                                                  const ConstVectorRef<S>&, bool, PlateContact<S>&);
+NNM_INSTANTIATE_PLATE_CONTACT(double)
+NNM_INSTANTIATE_PLATE_CONTACT(TimeJet2)
+NNM_INSTANTIATE_PLATE_CONTACT(AdScalar)
+#undef NNM_INSTANTIATE_PLATE_CONTACT
 
 }  // namespace nnm

@@ -28,4 +28,9 @@ template <class S>
 void plate_contact(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
                    const ConstVectorRef<S>& q, const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out);
 
+// The same after forward_kinematics (or position_stage) at q in data.
+template <class S>
+void plate_contact_after_kinematics(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
+                                    const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out);
+
 }  // namespace nnm
