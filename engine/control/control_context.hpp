@@ -5,6 +5,8 @@
 
 namespace nnm {
 
+class LinkJets;
+
 template <class S>
 struct ControlContext {
   double t_s = 0.0;                      // the controller's clock: 0 when it takes over (after a start-up)
@@ -13,6 +15,7 @@ struct ControlContext {
   Eigen::VectorX<S> psi_Nm;              // psi(theta - q)
   Eigen::VectorX<S> qdd;                 // link acceleration q'' (set before motor_input is called)
   Eigen::VectorXd qddd;                  // link jerk q''' (values; set for controllers that need it)
+  LinkJets* link_jets = nullptr;         // with the link jerk: the links' position stage in jets at (q, q', q'')
 
   explicit ControlContext(int n = 0)
       : q(n), qd(n), theta(n), thetad(n), psi_Nm(n), qdd(n), qddd(Eigen::VectorXd::Zero(n)) {}

@@ -1,63 +1,20 @@
 #include "engine/control/esp_law.hpp"
 
+#include <stdexcept>
+
+#include "engine/control/link_jets.hpp"
 #include "engine/control/spring_inverse.hpp"
 #include "engine/control/time_jet.hpp"
-#include "engine/dynamics/kinematics.hpp"
 
 namespace nnm {
-namespace {
-
-using JetVector = Eigen::VectorX<TimeJet2>;
-using SpatialJet = SpatialVector<TimeJet2>;
-
-// (a + b) / 2, the mean of two polarized products.
-SpatialJet mean(const SpatialJet& a, const SpatialJet& b) {
-  SpatialJet m;
-  for (int k = 0; k < 6; ++k) m(k) = {0.5 * (a(k).x + b(k).x), 0.5 * (a(k).x_d1 + b(k).x_d1), 0.5 * (a(k).x_d2 + b(k).x_d2)};
-  return m;
-}
-
-// M(q) a + B(v, w) + g(q) after forward_kinematics at q, B the symmetric bilinear form of the velocity terms
-// (B(v, v) = C(q, v) v): RNEA with its velocity products polarized, 1/2 (V x S w + W x S v) and 1/2 (V x* I W +
-// W x* I V), V and W the bodies' velocities from v and w (in data.v_W and w_W). One pass for what polarization of
-// rnea took three (and three inertia rotations).
-const JetVector& bilinear_rnea(const Model& model, DataTpl<TimeJet2>& data, std::vector<SpatialJet>& w_W,
-                               const JetVector& v, const JetVector& w, const JetVector& a) {
-  using Jet = TimeJet2;
-  SpatialJet a_base = SpatialJet::Zero();
-  a_base.head<3>() = -model.gravity_W.cast<Jet>();  // gravity as an upward base acceleration (Featherstone 5.3)
-  for (int i = 0; i < model.dof(); ++i) {
-    const int parent = model.bodies[i].parent;
-    const SpatialJet S_v = data.S_W[i] * v(i), S_w = data.S_W[i] * w(i);
-    data.v_W[i] = parent < 0 ? S_v : SpatialJet(data.v_W[parent] + S_v);
-    w_W[i] = parent < 0 ? S_w : SpatialJet(w_W[parent] + S_w);
-    data.a_W[i] = (parent < 0 ? a_base : data.a_W[parent]) + data.S_W[i] * a(i) +
-                  mean(cross_motion<Jet>(data.v_W[i], S_w), cross_motion<Jet>(w_W[i], S_v));
-    const SpatialInertia<Jet> inertia_W =
-        SpatialInertia<Jet>::from_body(model.bodies[i].inertia).expressed_in(data.X_WB[i]);
-    data.f_W[i] = inertia_W.momentum(data.a_W[i]) + mean(cross_force<Jet>(data.v_W[i], inertia_W.momentum(w_W[i])),
-                                                         cross_force<Jet>(w_W[i], inertia_W.momentum(data.v_W[i])));
-  }
-  for (int i = model.dof() - 1; i >= 0; --i) {
-    data.tau(i) = data.S_W[i].dot(data.f_W[i]);
-    const int parent = model.bodies[i].parent;
-    if (parent >= 0) data.f_W[parent] += data.f_W[i];
-  }
-  return data.tau;
-}
-
-}  // namespace
 
 EspLaw::EspLaw(EspModel model, const EspGains& gains)
     : model_(std::move(model)),
       gains_(gains),
-      jet_data_(model_.arm->model()),
-      q_jet_(model_.arm->dof()),
       v_jet_(model_.arm->dof()),
       vd_jet_(model_.arm->dof()),
       ad_jet_(model_.arm->dof()),
       tau_c_jets_(model_.arm->dof()),
-      w_W_(model_.arm->dof()),
       tau_c_jet_(model_.arm->dof(), 3),
       values_(model_.arm->dof()) {
   if (!gains.compensate_friction) {
@@ -68,18 +25,16 @@ EspLaw::EspLaw(EspModel model, const EspGains& gains)
 
 Eigen::VectorXd EspLaw::input(const ControlContext<double>& c, const Eigen::Ref<const Eigen::MatrixXd>& desired) {
   const int n = model_.arm->dof();
-  const Model& rigid = model_.arm->model();
   for (int i = 0; i < n; ++i) {
-    q_jet_(i) = time_jet(c.q(i), c.qd(i), c.qdd(i));
     v_jet_(i) = time_jet(c.qd(i), c.qdd(i), c.qddd(i));
     vd_jet_(i) = time_jet(desired(i, 1), desired(i, 2), desired(i, 3));
     ad_jet_(i) = time_jet(desired(i, 2), desired(i, 3), desired(i, 4));
   }
   // tau_c = M(q) q_d'' + C(q, q') q_d' + g(q) - D (q' - q_d') + D_l q', along the motion, with C(q, v) w the
   // symmetric bilinear Christoffel form B(v, w) (the value the three-pass polarization of rnea gave).
-  forward_kinematics<TimeJet2>(rigid, jet_data_, q_jet_);
-  JetVector& tau_c = tau_c_jets_;
-  tau_c = bilinear_rnea(rigid, jet_data_, w_W_, v_jet_, vd_jet_, ad_jet_);
+  if (!c.link_jets) throw std::logic_error("EspLaw::input: the context lacks the links' position stage in jets");
+  Eigen::VectorX<TimeJet2>& tau_c = tau_c_jets_;
+  tau_c = c.link_jets->bilinear_rnea(v_jet_, vd_jet_, ad_jet_);
   for (int i = 0; i < n; ++i) {
     tau_c(i) -= gains_.link_damping_Nms_rad * (v_jet_(i) - vd_jet_(i));
     tau_c(i) += model_.link_friction_Nms_rad(i) * v_jet_(i);
@@ -125,6 +80,7 @@ AdVector EspLaw::input(const ControlContext<AdScalar>& c, const Eigen::Ref<const
     values_.qdd(i) = c.qdd(i).value();
   }
   values_.qddd = c.qddd;
+  values_.link_jets = c.link_jets;
   const Eigen::VectorXd u = input(values_, desired);
   AdVector u_ad(n);
   for (int i = 0; i < n; ++i) {

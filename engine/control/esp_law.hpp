@@ -6,7 +6,6 @@
 // eta~ = eta - q_d, by u = tau_c + B q_d'' - K_theta eta~ - D_theta eta~' + B xi'' (+ D_m theta'), xi = theta - eta.
 // xi'' holds theta'' (nonlinear springs): substituting theta'' from (2) leaves a diagonal linear equation for u.
 #include <Eigen/Core>
-#include <vector>
 
 #include "engine/control/control_context.hpp"
 #include "engine/dynamics/autodiff.hpp"
@@ -28,7 +27,7 @@ class EspLaw {
  public:
   EspLaw(EspModel model, const EspGains& gains);
 
-  // u at c (c.qdd and c.qddd set) for the desired derivatives q_d .. q_d'''' (columns 0..4 of desired, n x 5).
+  // u at c (c.qdd, c.qddd and c.link_jets set) for the desired derivatives q_d .. q_d'''' (columns 0..4 of desired, n x 5).
   Eigen::VectorXd input(const ControlContext<double>& c, const Eigen::Ref<const Eigen::MatrixXd>& desired);
 
   // The same value for the Jacobian pass. Its derivatives keep the motor-side feedback -K_theta theta -
@@ -45,9 +44,7 @@ class EspLaw {
  private:
   EspModel model_;
   EspGains gains_;
-  DataTpl<TimeJet2> jet_data_;
-  Eigen::VectorX<TimeJet2> q_jet_, v_jet_, vd_jet_, ad_jet_, tau_c_jets_;
-  std::vector<SpatialVector<TimeJet2>> w_W_;   // the bodies' velocities from q_d' in the bilinear pass
+  Eigen::VectorX<TimeJet2> v_jet_, vd_jet_, ad_jet_, tau_c_jets_;
   Eigen::MatrixXd tau_c_jet_;
   ControlContext<double> values_;
 };

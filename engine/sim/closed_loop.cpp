@@ -7,7 +7,6 @@
 #include "engine/dynamics/crba.hpp"
 #include "engine/dynamics/energy.hpp"
 #include "engine/dynamics/kinematics.hpp"
-#include "engine/dynamics/rnea.hpp"
 
 namespace nnm {
 namespace {
@@ -39,7 +38,7 @@ ClosedLoop::ClosedLoop(const ElasticArm& arm, PlantParameters plant, std::vector
       ws_(arm),
       ws_ad_(arm),
       x_values_(layout_.size()),
-      jerk_data_(arm.model()),
+      link_jets_(arm.model()),
       jerk_mass_data_(arm.model()),
       jerk_q_(arm.dof()),
       jerk_v_(arm.dof()),
@@ -113,6 +112,7 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
           c.psi_Nm = elastic_torques<S>(arm_, ws.arm_data, c.q, c.theta);
         }
         if (controller.needs_link_jerk()) {
+          c.link_jets = &link_jets_;
           if constexpr (std::is_same_v<S, double>) c.qddd = link_jerk(ws);
           else c.qddd = ws_.context.qddd;  // jacobian() evaluated the values first
         }
@@ -146,24 +146,26 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
 const Eigen::VectorXd& ClosedLoop::link_jerk(const LoopWorkspace<double>& ws) {
   // Along the motion rnea(q, q', q'') = tau(q, q', theta); differentiating once, M q''' = tau' - R with
   // R = d/dt rnea(q, q', a) at fixed a = q'', which RNEA in time jets gives as the first derivative of
-  // rnea(q + q' t, q' + q'' t, q''). tau' = psi'(phi) (theta' - q') - D_l q'' + tau_ext'.
+  // rnea(q + q' t, q' + q'' t, q''). tau' = psi'(phi) (theta' - q') - D_l q'' + tau_ext'. The stage's jets of q carry
+  // q'' too (the first derivatives do not see it) for the controller's passes at the same stage.
   const int n = layout_.n;
   const ControlContext<double>& c = ws.context;
   const Model& model = arm_.model();
   for (int i = 0; i < n; ++i) {
-    jerk_q_(i) = time_jet(c.q(i), c.qd(i), 0.0);
+    jerk_q_(i) = time_jet(c.q(i), c.qd(i), c.qdd(i));
     jerk_v_(i) = time_jet(c.qd(i), c.qdd(i), 0.0);
     jerk_a_(i) = time_jet(c.qdd(i), 0.0, 0.0);
   }
-  const Eigen::VectorX<TimeJet2>& rnea_jet = rnea<TimeJet2>(model, jerk_data_, jerk_q_, jerk_v_, jerk_a_);
+  link_jets_.set_position(jerk_q_);
+  const Eigen::VectorX<TimeJet2>& rnea_jet = link_jets_.rnea(jerk_v_, jerk_a_);
   const Eigen::VectorXd stiffness = elastic_stiffnesses(arm_, c.theta - c.q);
   for (int i = 0; i < n; ++i) {
     const double friction = ws.damping_override ? ws.link_damping_Nms_rad : plant_.link_friction_Nms_rad(i);
     jerk_(i) = stiffness(i) * (c.thetad(i) - c.qd(i)) - friction * c.qdd(i) - jet_d1(rnea_jet(i));
   }
   if (plant_.plate && contact_active()) {
-    plate_contact_after_kinematics<TimeJet2>(model, jerk_data_, arm_.robot.tcp_frame, *plant_.plate, jerk_v_, true,
-                                             jerk_contact_);
+    plate_contact_after_kinematics<TimeJet2>(model, link_jets_.data(), arm_.robot.tcp_frame, *plant_.plate, jerk_v_,
+                                             true, jerk_contact_);
     for (int i = 0; i < n; ++i) jerk_(i) += jet_d1(jerk_contact_.tau_ext_Nm(i));
   }
   jerk_mass_ldlt_.compute(crba<double>(model, jerk_mass_data_, c.q));

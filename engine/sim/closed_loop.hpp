@@ -13,6 +13,7 @@
 #include "engine/control/esp_damping_regulation.hpp"
 #include "engine/control/esp_tracking.hpp"
 #include "engine/control/free_release.hpp"
+#include "engine/control/link_jets.hpp"
 #include "engine/control/link_damping_regulation.hpp"
 #include "engine/control/non_modal.hpp"
 #include "engine/control/pd_hold.hpp"
@@ -155,7 +156,7 @@ class ClosedLoop {
   LoopWorkspace<AdScalar> ws_ad_;
   Eigen::VectorXd x_values_;
   AdVector x_ad_;
-  DataTpl<TimeJet2> jerk_data_;
+  LinkJets link_jets_;                  // the link jerk's stage, shared with the controller's passes
   Data jerk_mass_data_;
   Eigen::LDLT<Eigen::MatrixXd> jerk_mass_ldlt_;
   PlateContact<TimeJet2> jerk_contact_;

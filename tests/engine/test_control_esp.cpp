@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/control/esp_law.hpp"
+#include "engine/control/link_jets.hpp"
 #include "engine/dynamics/coriolis.hpp"
 #include "engine/dynamics/crba.hpp"
 #include "engine/dynamics/rnea.hpp"
@@ -45,7 +46,15 @@ Eigen::MatrixXd desired_row() {
   return d;
 }
 
-ControlContext<double> pendulum_context(const PendulumState& s, double psi, double qdd, double qddd) {
+// The links' stage in jets at c's (q, q', q''), which the closed loop sets before a law that needs the link jerk runs.
+void set_link_jets(ControlContext<double>& c, LinkJets& jets) {
+  Eigen::VectorX<TimeJet2> q(c.q.size());
+  for (Eigen::Index i = 0; i < q.size(); ++i) q(i) = TimeJet2(c.q(i), c.qd(i), c.qdd(i));
+  jets.set_position(q);
+  c.link_jets = &jets;
+}
+
+ControlContext<double> pendulum_context(const PendulumState& s, double psi, double qdd, double qddd, LinkJets& jets) {
   ControlContext<double> c(1);
   c.q << s.q;
   c.qd << s.qd;
@@ -54,6 +63,7 @@ ControlContext<double> pendulum_context(const PendulumState& s, double psi, doub
   c.psi_Nm << psi;
   c.qdd << qdd;
   c.qddd << qddd;
+  set_link_jets(c, jets);
   return c;
 }
 
@@ -69,7 +79,8 @@ TEST(EspLaw, LinearSpringPendulumMatchesTheClosedForm) {
   // The plant: I q'' = k (theta - q) - D_l q' - m g d sin q, and its time derivative for q'''.
   const double qdd = (k * (s.theta - s.q) - D_l * s.qd - kGravityTorque * std::sin(s.q)) / kInertia;
   const double qddd = (k * (s.thetad - s.qd) - D_l * qdd - kGravityTorque * std::cos(s.q) * s.qd) / kInertia;
-  const Eigen::VectorXd u = law.input(pendulum_context(s, k * (s.theta - s.q), qdd, qddd), r);
+  LinkJets jets(arm.model());
+  const Eigen::VectorXd u = law.input(pendulum_context(s, k * (s.theta - s.q), qdd, qddd, jets), r);
 
   const double D = kGains.link_damping_Nms_rad;
   const double tau_c = kGravityTorque * std::sin(s.q) + kInertia * r(0, 2) - D * (s.qd - r(0, 1)) + D_l * s.qd;
@@ -116,7 +127,8 @@ TEST(EspLaw, FsjPendulumMotorCoordinateFollowsTheTargetDynamics) {
   const double phi = s.theta - s.q, phi_d1 = s.thetad - s.qd;
   const double qdd = (fsj.psi(phi) - D_l * s.qd - kGravityTorque * std::sin(s.q)) / kInertia;
   const double qddd = (fsj.stiffness(phi) * phi_d1 - D_l * qdd - kGravityTorque * std::cos(s.q) * s.qd) / kInertia;
-  const double u = law.input(pendulum_context(s, fsj.psi(phi), qdd, qddd), r)(0);
+  LinkJets jets(arm.model());
+  const double u = law.input(pendulum_context(s, fsj.psi(phi), qdd, qddd, jets), r)(0);
   const Eigen::MatrixXd tau_c = law.compensation_jet();
 
   // Forward: the motor moves by (2) under u; eta = q + psi^-1(psi(phi) - tau_c) and its derivatives by the chain rule.
@@ -153,6 +165,7 @@ TEST(EspLaw, DavidArmCompensationTorqueAndItsTimeDerivatives) {
   d2 << -1.5, 1.0, 0.5, 2.5;
   d3 << 4.0, -2.0, 1.0, -3.0;
   d4 << 10.0, 8.0, -6.0, 12.0;
+  LinkJets jets(arm.model());
   const auto tau_c_at = [&](double t, Eigen::MatrixXd* jet) {
     ControlContext<double> c(n);
     c.q = q0 + q1 * t + q2 * t * t / 2 + q3 * t * t * t / 6;
@@ -162,6 +175,7 @@ TEST(EspLaw, DavidArmCompensationTorqueAndItsTimeDerivatives) {
     c.theta = c.q;
     c.thetad = c.qd;
     c.psi_Nm.setZero();
+    set_link_jets(c, jets);
     Eigen::MatrixXd r(n, 5);
     r.col(0) = d0 + d1 * t + d2 * t * t / 2 + d3 * t * t * t / 6 + d4 * t * t * t * t / 24;
     r.col(1) = d1 + d2 * t + d3 * t * t / 2 + d4 * t * t * t / 6;
