@@ -63,6 +63,33 @@ TEST(DistanceToMode, PhaseFreeDistanceToACircle) {
   EXPECT_TRUE(std::isnan(distance_to_mode_rms(Eigen::MatrixXd(4, 0), orbit)));
 }
 
+TEST(DistanceToMode, NearestVertexSearchEqualsTheFullScan) {
+  // A figure-eight-like curve that passes near itself (q1 = 0 twice per period, q2 crossing), with samples scattered
+  // by 0.05 rad: each sample's nearest vertex by the windowed search must be the full scan's (the result the same to
+  // the last bit, as the arithmetic per vertex is the same), also for samples far from the curve.
+  const int m = 1500, samples = 4000;
+  Eigen::MatrixXd orbit(4, m), q(4, samples);
+  for (int j = 0; j < m; ++j) {
+    const double s = 2 * kPi * j / m;
+    orbit.col(j) << 0.3 * std::sin(s), 0.2 * std::sin(2 * s), 0.05 * std::cos(s), 0.01 * std::cos(3 * s);
+  }
+  for (int k = 0; k < samples; ++k) {
+    const double s = 2 * kPi * 5.37 * k / samples;
+    q.col(k) << 0.3 * std::sin(s) + 0.05 * std::cos(7.1 * s), 0.2 * std::sin(2 * s) + 0.05 * std::sin(3.3 * k),
+        0.05 * std::cos(s), (k % 97 == 0) ? 2.0 : 0.0;
+  }
+  double full_scan_sq = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    Eigen::Index nearest = 0;
+    (orbit.colwise() - q.col(k)).colwise().squaredNorm().minCoeff(&nearest);
+    const Eigen::Index before = (nearest + m - 1) % m, after = (nearest + 1) % m;
+    const double d_before = distance_to_polyline(q.col(k), orbit(Eigen::all, {before, nearest}), false);
+    const double d_after = distance_to_polyline(q.col(k), orbit(Eigen::all, {nearest, after}), false);
+    full_scan_sq += std::pow(std::min(d_before, d_after), 2);
+  }
+  EXPECT_NEAR(distance_to_mode_rms(q, orbit), std::sqrt(full_scan_sq / samples), 1e-15);
+}
+
 TEST(PalmConsistency, UnbiasedVariance) {
   // x = 1, 2, 3, 4: mean 2.5, sum of squares 5, Var = 5 / 3; y = 0, 0, 0, 2: Var = (3 * 0.25 + 2.25) / 3 = 1.
   Eigen::Matrix3Xd p(3, 4);
