@@ -3,15 +3,24 @@
 // same with a plate 1 cm above the palm's natural low point; and ESP tracking of that mode from rest at the equilibrium
 // (meshes/david_arm/scenarios/esp_tracking.json at 1 kHz). The real-time factor (simulated seconds per integration
 // second) is the counter "RTF"; "rhs" and "jac" count the right-hand side and Jacobian evaluations of one run.
+// "RTF_cpu" divides by the thread's CPU time of the whole run_scenario instead (the metrics included): on the shared,
+// loaded machine wall time stretches with the other processes, CPU time much less.
 // Goals (issue 10): RTF >= 1000, >= 400 with impacts, >= 300 for ESP tracking.
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <memory>
 
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
 
 namespace {
+
+double thread_cpu_s() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
 
 enum class Scenario { energy_pumping, energy_pumping_impacts, esp_tracking };
 
@@ -58,14 +67,16 @@ Case& candidate2(Scenario scenario) {
 
 void BM_Simulation10s(benchmark::State& state) {
   Case& c = candidate2(static_cast<Scenario>(state.range(0)));
-  double simulated_s = 0.0, integration_s = 0.0;
+  double simulated_s = 0.0, integration_s = 0.0, cpu_s = 0.0;
   nnm::SolverStatistics solver;
   long contacts = 0;
   for (auto _ : state) {
     state.PauseTiming();
     nnm::PreparedScenario scenario = nnm::prepare_scenario(c.robot, c.request, c.modes);
     state.ResumeTiming();
+    const double cpu_before_s = thread_cpu_s();
     const nnm::SimulationResult result = nnm::run_scenario(scenario, c.request, {});
+    cpu_s += thread_cpu_s() - cpu_before_s;
     benchmark::DoNotOptimize(result.metrics.final_energy_J);
     simulated_s += result.end_time_s;
     integration_s += result.integration_time_s;
@@ -74,6 +85,7 @@ void BM_Simulation10s(benchmark::State& state) {
     for (const nnm::SimulationEvent& e : result.events) contacts += e.kind == nnm::SimulationEventKind::contact_begin;
   }
   state.counters["RTF"] = simulated_s / integration_s;
+  state.counters["RTF_cpu"] = simulated_s / cpu_s;
   state.counters["steps"] = static_cast<double>(solver.steps);
   state.counters["rhs"] = static_cast<double>(solver.rhs_evaluations);
   state.counters["jac"] = static_cast<double>(solver.jacobian_evaluations);
