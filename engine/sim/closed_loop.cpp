@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "engine/control/time_jet.hpp"
-#include "engine/dynamics/crba.hpp"
+#include "engine/dynamics/aba.hpp"
 #include "engine/dynamics/energy.hpp"
 #include "engine/dynamics/kinematics.hpp"
 
@@ -39,7 +39,7 @@ ClosedLoop::ClosedLoop(const ElasticArm& arm, PlantParameters plant, std::vector
       ws_ad_(arm),
       x_values_(layout_.size()),
       link_jets_(arm.model()),
-      jerk_mass_data_(arm.model()),
+      jerk_tau_Nm_(arm.dof()),
       jerk_q_(arm.dof()),
       jerk_v_(arm.dof()),
       jerk_a_(arm.dof()),
@@ -143,7 +143,7 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
   ws.power_W = power;
 }
 
-const Eigen::VectorXd& ClosedLoop::link_jerk(const LoopWorkspace<double>& ws) {
+const Eigen::VectorXd& ClosedLoop::link_jerk(LoopWorkspace<double>& ws) {
   // Along the motion rnea(q, q', q'') = tau(q, q', theta); differentiating once, M q''' = tau' - R with
   // R = d/dt rnea(q, q', a) at fixed a = q'', which RNEA in time jets gives as the first derivative of
   // rnea(q + q' t, q' + q'' t, q''). tau' = psi'(phi) (theta' - q') - D_l q'' + tau_ext'. The stage's jets of q carry
@@ -168,8 +168,9 @@ const Eigen::VectorXd& ClosedLoop::link_jerk(const LoopWorkspace<double>& ws) {
                                              true, jerk_contact_);
     for (int i = 0; i < n; ++i) jerk_(i) += jet_d1(jerk_contact_.tau_ext_Nm(i));
   }
-  jerk_mass_ldlt_.compute(crba<double>(model, jerk_mass_data_, c.q));
-  jerk_ = jerk_mass_ldlt_.solve(jerk_);
+  // M^-1 by ABA at the evaluation's stage, linear in tau: aba(q', tau + r) - aba(q', tau) = M^-1 r, aba(q', tau) = q''.
+  jerk_tau_Nm_ = ws.arm_data.tau + jerk_;
+  jerk_ = aba_at_position_stage<double>(model, ws.arm_data.dynamics, c.qd, jerk_tau_Nm_) - c.qdd;
   return jerk_;
 }
 

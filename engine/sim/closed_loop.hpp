@@ -1,7 +1,6 @@
 #pragma once
 // The arm with motors, friction, plate and a schedule of controllers as one ODE x' = f(t, x) for CVODE: its exact
 // Jacobian by forward-mode AD, the signals of a frame, and the root functions of every discontinuity and event.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -140,7 +139,7 @@ class ClosedLoop {
   void evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>& ws, bool link_acceleration = true);
   // q''' = d/dt q''(q, q', theta) at the values of ws (time jets through RNEA; a controller's link damping d
   // counts as constant over the instant: no law that needs q''' sets it).
-  const Eigen::VectorXd& link_jerk(const LoopWorkspace<double>& ws);
+  const Eigen::VectorXd& link_jerk(LoopWorkspace<double>& ws);
 
   const ElasticArm& arm_;
   PlantParameters plant_;
@@ -157,8 +156,7 @@ class ClosedLoop {
   Eigen::VectorXd x_values_;
   AdVector x_ad_;
   LinkJets link_jets_;                  // the link jerk's stage, shared with the controller's passes
-  Data jerk_mass_data_;
-  Eigen::LDLT<Eigen::MatrixXd> jerk_mass_ldlt_;
+  Eigen::VectorXd jerk_tau_Nm_;         // tau + r of the jerk's ABA pass
   PlateContact<TimeJet2> jerk_contact_;
   Eigen::VectorX<TimeJet2> jerk_q_, jerk_v_, jerk_a_;
   Eigen::VectorXd jerk_;
