@@ -1,23 +1,20 @@
 #include "engine/control/esp_law.hpp"
 
+#include <stdexcept>
+
+#include "engine/control/link_jets.hpp"
 #include "engine/control/spring_inverse.hpp"
 #include "engine/control/time_jet.hpp"
-#include "engine/dynamics/kinematics.hpp"
-#include "engine/dynamics/rnea.hpp"
 
 namespace nnm {
 
 EspLaw::EspLaw(EspModel model, const EspGains& gains)
     : model_(std::move(model)),
       gains_(gains),
-      jet_data_(model_.arm->model()),
-      q_jet_(model_.arm->dof()),
       v_jet_(model_.arm->dof()),
       vd_jet_(model_.arm->dof()),
       ad_jet_(model_.arm->dof()),
-      half_sum_jet_(model_.arm->dof()),
-      half_difference_jet_(model_.arm->dof()),
-      zero_jet_(Eigen::VectorX<TimeJet2>::Constant(model_.arm->dof(), time_jet(0.0, 0.0, 0.0))),
+      tau_c_jets_(model_.arm->dof()),
       tau_c_jet_(model_.arm->dof(), 3),
       values_(model_.arm->dof()) {
   if (!gains.compensate_friction) {
@@ -28,25 +25,16 @@ EspLaw::EspLaw(EspModel model, const EspGains& gains)
 
 Eigen::VectorXd EspLaw::input(const ControlContext<double>& c, const Eigen::Ref<const Eigen::MatrixXd>& desired) {
   const int n = model_.arm->dof();
-  const Model& rigid = model_.arm->model();
   for (int i = 0; i < n; ++i) {
-    q_jet_(i) = time_jet(c.q(i), c.qd(i), c.qdd(i));
     v_jet_(i) = time_jet(c.qd(i), c.qdd(i), c.qddd(i));
     vd_jet_(i) = time_jet(desired(i, 1), desired(i, 2), desired(i, 3));
     ad_jet_(i) = time_jet(desired(i, 2), desired(i, 3), desired(i, 4));
   }
-  // tau_c = M(q) q_d'' + C(q, q') q_d' + g(q) - D (q' - q_d') + D_l q', along the motion. C(q, v) w is the symmetric
-  // bilinear Christoffel form B(v, w) and rnea(q, v, a) = M a + B(v, v) + g, so by polarization
-  // M a + B(q', q_d') = rnea(q, (q' + q_d')/2, q_d'') - rnea(q, (q' - q_d')/2, 0): three RNEA passes in jets.
-  for (int i = 0; i < n; ++i) {
-    half_sum_jet_(i) = 0.5 * (v_jet_(i) + vd_jet_(i));
-    half_difference_jet_(i) = 0.5 * (v_jet_(i) - vd_jet_(i));
-  }
-  // The three passes share one forward kinematics in jets.
-  forward_kinematics<TimeJet2>(rigid, jet_data_, q_jet_);
-  Eigen::VectorX<TimeJet2> tau_c = rnea_after_kinematics<TimeJet2>(rigid, jet_data_, half_sum_jet_, ad_jet_);
-  tau_c -= rnea_after_kinematics<TimeJet2>(rigid, jet_data_, half_difference_jet_, zero_jet_);
-  tau_c += rnea_after_kinematics<TimeJet2>(rigid, jet_data_, zero_jet_, zero_jet_);
+  // tau_c = M(q) q_d'' + C(q, q') q_d' + g(q) - D (q' - q_d') + D_l q', along the motion, with C(q, v) w the
+  // symmetric bilinear Christoffel form B(v, w) (the value the three-pass polarization of rnea gave).
+  if (!c.link_jets) throw std::logic_error("EspLaw::input: the context lacks the links' position stage in jets");
+  Eigen::VectorX<TimeJet2>& tau_c = tau_c_jets_;
+  tau_c = c.link_jets->bilinear_rnea(v_jet_, vd_jet_, ad_jet_);
   for (int i = 0; i < n; ++i) {
     tau_c(i) -= gains_.link_damping_Nms_rad * (v_jet_(i) - vd_jet_(i));
     tau_c(i) += model_.link_friction_Nms_rad(i) * v_jet_(i);
@@ -92,6 +80,7 @@ AdVector EspLaw::input(const ControlContext<AdScalar>& c, const Eigen::Ref<const
     values_.qdd(i) = c.qdd(i).value();
   }
   values_.qddd = c.qddd;
+  values_.link_jets = c.link_jets;
   const Eigen::VectorXd u = input(values_, desired);
   AdVector u_ad(n);
   for (int i = 0; i < n; ++i) {
