@@ -1,6 +1,7 @@
 #include "engine/control/link_jets.hpp"
 
 #include "engine/dynamics/kinematics.hpp"
+#include "engine/dynamics/rnea.hpp"
 
 namespace nnm {
 namespace {
@@ -54,12 +55,7 @@ const LinkJets::JetVector& LinkJets::pass(const JetVector& v, const JetVector& w
       data_.f_W[i] = inertia.momentum(data_.a_W[i]) + cross_force<Jet>(data_.v_W[i], inertia.momentum(data_.v_W[i]));
     }
   }
-  for (int i = model_.dof() - 1; i >= 0; --i) {
-    data_.tau(i) = data_.S_W[i].dot(data_.f_W[i]);
-    const int parent = model_.bodies[i].parent;
-    if (parent >= 0) data_.f_W[parent] += data_.f_W[i];
-  }
-  return data_.tau;
+  return rnea_backward_pass<Jet>(model_, data_);
 }
 
 }  // namespace nnm

@@ -20,12 +20,7 @@ const Eigen::VectorX<S>& rnea_after_kinematics(const Model& model, DataTpl<S>& d
         SpatialInertia<S>::from_body(model.bodies[i].inertia).expressed_in(data.X_WB[i]);
     data.f_W[i] = inertia_W.momentum(data.a_W[i]) + cross_force<S>(data.v_W[i], inertia_W.momentum(data.v_W[i]));
   }
-  for (int i = model.dof() - 1; i >= 0; --i) {
-    data.tau(i) = data.S_W[i].dot(data.f_W[i]);
-    const int parent = model.bodies[i].parent;
-    if (parent >= 0) data.f_W[parent] += data.f_W[i];
-  }
-  return data.tau;
+  return rnea_backward_pass<S>(model, data);
 }
 
 template <class S>
