@@ -96,7 +96,7 @@ constexpr double kSafety = 0.9, kMinScale = 1.0 / 3.0, kMaxScale = 6.0;
 DormandPrince853::DormandPrince853(int rows, int columns, MatrixRhs rhs, StateRhs state_rhs,
                                    const std::atomic<bool>* cancel)
     : rows_(rows), columns_(columns), rhs_(std::move(rhs)), state_rhs_(std::move(state_rhs)), cancel_(cancel) {
-  for (Eigen::MatrixXd* m : {&Y_, &Y_new_, &Y_stage_, &F_, &F_new_, &increment_, &error3_, &error5_})
+  for (Eigen::MatrixXd* m : {&Y_, &Y_new_, &Y_stage_, &F_new_, &increment_, &error3_, &error5_})
     m->resize(rows, columns);
   for (Eigen::MatrixXd& k : k_) k.resize(rows, columns);
   for (Eigen::VectorXd& d : dense_stage_) d.resize(rows);
@@ -106,21 +106,20 @@ DormandPrince853::DormandPrince853(int rows, int columns, MatrixRhs rhs, StateRh
 }
 
 void DormandPrince853::try_step(double h) {
-  // Stage 1 is F_; k_[i] holds stage i + 1 for i >= 1.
+  // k_[0] = F(Y_) is known; k_[i] holds stage i + 1.
   for (int i = 1; i < kStages; ++i) {
     Y_stage_ = Y_;
-    Y_stage_.noalias() += (h * kA[i][0]) * F_;
-    for (int j = 1; j < i; ++j)
+    for (int j = 0; j < i; ++j)
       if (kA[i][j] != 0.0) Y_stage_.noalias() += (h * kA[i][j]) * k_[j];
     rhs_(Y_stage_, k_[i]);
   }
-  increment_ = kB[0] * F_;
-  error5_ = kE5[0] * F_;
+  increment_ = kB[0] * k_[0];
+  error5_ = kE5[0] * k_[0];
   for (int j = 5; j < kStages; ++j) {
     increment_.noalias() += kB[j] * k_[j];
     error5_.noalias() += kE5[j] * k_[j];
   }
-  error3_ = increment_ - kBhh1 * F_ - kBhh9 * k_[8] - kBhh12 * k_[11];
+  error3_ = increment_ - kBhh1 * k_[0] - kBhh9 * k_[8] - kBhh12 * k_[11];
   Y_new_ = Y_ + h * increment_;
 }
 
@@ -149,7 +148,7 @@ double DormandPrince853::error_norm(double h, const DormandPrinceTolerances& tol
 
 double DormandPrince853::initial_step(double t_end_s, const DormandPrinceTolerances& tolerances) {
   // Hairer's guess: a step whose Euler error and whose second-derivative term are both about 1 % of the tolerance.
-  const Eigen::VectorXd y0 = Y_.col(0), f0 = F_.col(0);
+  const Eigen::VectorXd y0 = Y_.col(0), f0 = k_[0].col(0);
   const Eigen::ArrayXd scale = tolerances.atol.array() + tolerances.rtol * y0.array().abs();
   const double norm_y = (y0.array() / scale).matrix().norm(), norm_f = (f0.array() / scale).matrix().norm();
   double h = (norm_y <= 1e-5 || norm_f <= 1e-5) ? 1e-6 * t_end_s : 0.01 * norm_y / norm_f;
@@ -165,7 +164,6 @@ double DormandPrince853::initial_step(double t_end_s, const DormandPrinceToleran
 void DormandPrince853::prepare_dense_output(double h) {
   // Three more stages on the state column, then the coefficients of Hairer's interpolant (dop853.f, CONTD8).
   const auto stage = [this](int j) -> Eigen::Ref<const Eigen::VectorXd> {
-    if (j == 0) return F_.col(0);
     if (j == 12) return F_new_.col(0);
     if (j >= 13) return dense_stage_[j - 13];
     return k_[j].col(0);
@@ -180,7 +178,7 @@ void DormandPrince853::prepare_dense_output(double h) {
   const Eigen::VectorXd difference = Y_new_.col(0) - Y_.col(0);
   dense_[0] = Y_.col(0);
   dense_[1] = difference;
-  dense_[2] = h * F_.col(0) - difference;
+  dense_[2] = h * k_[0].col(0) - difference;
   dense_[3] = difference - h * F_new_.col(0) - dense_[2];
   for (int d = 0; d < 4; ++d) {
     dense_[4 + d].setZero();
@@ -199,7 +197,7 @@ void DormandPrince853::dense_state(double theta, Eigen::Ref<Eigen::VectorXd> y) 
 void DormandPrince853::integrate(const Eigen::MatrixXd& Y0, double t_end_s, const DormandPrinceTolerances& tolerances,
                                  const Eigen::VectorXd& output_times_s, Eigen::MatrixXd& state_outputs) {
   Y_ = Y0;
-  rhs_(Y_, F_);
+  rhs_(Y_, k_[0]);
   steps_ = 0;
   state_outputs.resize(rows_, output_times_s.size());
   double t = 0.0, h = initial_step(t_end_s, tolerances);
@@ -229,7 +227,7 @@ void DormandPrince853::integrate(const Eigen::MatrixXd& Y0, double t_end_s, cons
     }
     const double scale = error == 0.0 ? kMaxScale : std::clamp(kSafety * std::pow(error, -1.0 / 8.0), kMinScale, kMaxScale);
     std::swap(Y_, Y_new_);
-    std::swap(F_, F_new_);
+    std::swap(k_[0], F_new_);
     t = t_new;
     ++steps_;
     h *= rejected ? std::min(scale, 1.0) : scale;

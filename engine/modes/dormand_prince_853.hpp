@@ -50,8 +50,8 @@ class DormandPrince853 {
   MatrixRhs rhs_;
   StateRhs state_rhs_;
   const std::atomic<bool>* cancel_;
-  Eigen::MatrixXd Y_, Y_new_, Y_stage_, F_, F_new_;  // F_: F(Y_) (the first stage), F_new_: F(Y_new_) (the next one)
-  std::array<Eigen::MatrixXd, kStages> k_;          // k_[i]: stage i + 1 (k_[0] aliases nothing: F_ holds stage 1)
+  Eigen::MatrixXd Y_, Y_new_, Y_stage_, F_new_;  // F_new_: F(Y_new_), the next step's first stage
+  std::array<Eigen::MatrixXd, kStages> k_;       // k_[i]: stage i + 1; k_[0] = F(Y_)
   Eigen::MatrixXd increment_, error3_, error5_;    // sum b_i k_i, and the two error estimators' sums
   std::array<Eigen::VectorXd, 3> dense_stage_;      // stages 14 .. 16, state column only
   std::array<Eigen::VectorXd, 8> dense_;            // the interpolant's coefficients

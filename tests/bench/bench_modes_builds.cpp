@@ -46,13 +46,15 @@ struct Run {
   json result;
 };
 
-void run_into(Run& run, const std::string& binary, std::vector<std::string> args, const fs::path& dir) {
+// One run into run.result; its wall time is returned, the fastest kept in run.fastest.
+double run_into(Run& run, const std::string& binary, std::vector<std::string> args, const fs::path& dir) {
   args.insert(args.begin(), "modes");
   args.insert(args.end(), {"--out", (dir / "result.json").string()});
   const nnm::bench::ChildTiming t = nnm::bench::run_child(binary, args, dir, "nnm.log", nnm::bench::current_environment());
   run.fastest.wall_s = std::min(run.fastest.wall_s, t.wall_s);
   run.fastest.cpu_s = std::min(run.fastest.cpu_s, t.cpu_s);
   run.result = json::parse(std::ifstream(dir / "result.json"));
+  return t.wall_s;
 }
 
 int points(const json& result) {
@@ -115,8 +117,7 @@ void BM_ModesAgainstOldBuild(benchmark::State& state, const Case& c, bool same_d
   Run old_run, new_run;
   for (auto _ : state) {
     run_into(old_run, old_binary, c.args, dir);
-    run_into(new_run, NNM_BINARY, new_args, dir);
-    state.SetIterationTime(new_run.fastest.wall_s);
+    state.SetIterationTime(run_into(new_run, NNM_BINARY, new_args, dir));
   }
   fs::remove_all(dir);
   state.counters["old_wall_s"] = old_run.fastest.wall_s;
