@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <numbers>
+#include <stdexcept>
 
 namespace nnm {
 
 namespace {
+
+// A coarse shot's rtol against the fine one's (1e-9 at the default 1e-12: 2.4 times fewer steps at order 8).
+constexpr double kCoarseRtolFactor = 1e3;
 
 int flow_jacobian_columns(ShotSensitivities sensitivities, int n) {
   switch (sensitivities) {
@@ -76,17 +80,20 @@ DormandPrince853& BrakeOrbitShooter::integrator(ShotSensitivities sensitivities)
 }
 
 const BrakeOrbitShot& BrakeOrbitShooter::shoot(const Eigen::VectorXd& q0_rad, double tau_s, int sample_intervals,
-                                               ShotSensitivities sensitivities) {
+                                               ShotSensitivities sensitivities, ShotAccuracy accuracy) {
   const int n = n_;
   const int N = std::max(1, sample_intervals);
   const int columns = flow_jacobian_columns(sensitivities, n);
+  if (sensitivities == ShotSensitivities::full && accuracy == ShotAccuracy::coarse)
+    throw std::invalid_argument("BrakeOrbitShooter::shoot: the monodromy is never coarse");
   // Absolute tolerances scaled to the amplitude A and to A omega for velocities (omega ~ pi / tau).
   DormandPrinceTolerances tolerances;
-  tolerances.rtol = rtol_;
+  const double rtol = accuracy == ShotAccuracy::fine ? rtol_ : kCoarseRtolFactor * rtol_;
+  tolerances.rtol = rtol;
   const double amplitude = std::max((q0_rad - q_ref_).lpNorm<Eigen::Infinity>(), 1e-9);
   tolerances.atol.resize(2 * n);
-  tolerances.atol.head(n).setConstant(rtol_ * amplitude);
-  tolerances.atol.tail(n).setConstant(rtol_ * amplitude * std::numbers::pi / tau_s);
+  tolerances.atol.head(n).setConstant(rtol * amplitude);
+  tolerances.atol.tail(n).setConstant(rtol * amplitude * std::numbers::pi / tau_s);
   // The monodromy's columns take part in the error test at a looser tolerance: without it their error reaches 1e-7 on
   // strongly nonlinear orbits, with it at 1e3 rtol (1e-9) the monodromy is good to ~1e-8 (the 1e-6 stability threshold
   // needs that). Entries are O(1) (q directions) and O(1 / omega) (v directions): absolute = relative.

@@ -22,6 +22,11 @@ enum class ShotSensitivities {
   full,
 };
 
+// How tightly a shot integrates: at the shooter's rtol, or at 1e3 rtol for a Newton iterate whose residual is far above
+// the tolerance (inexact Newton: its integration error stays far below that residual; no point ends on such a shot, and
+// a full shot is never coarse).
+enum class ShotAccuracy { fine, coarse };
+
 struct BrakeOrbitShot {
   Eigen::VectorXd q_end_rad, v_end_rad_s, a_end_rad_s2;  // at t = tau; the residual is v_end
   Eigen::MatrixXd flow_jacobian;          // 2n x n (position), 2n x 2n (full) or 0 x 0 (none)
@@ -42,7 +47,7 @@ class BrakeOrbitShooter {
   // From rest at q0 for tau [s], with N = sample_intervals >= 1 uniform samples, and the flow Jacobian's columns asked
   // for (full ones cost several plain integrations on a stiff arm). Throws IntegrationError on failure or cancellation.
   const BrakeOrbitShot& shoot(const Eigen::VectorXd& q0_rad, double tau_s, int sample_intervals,
-                              ShotSensitivities sensitivities);
+                              ShotSensitivities sensitivities, ShotAccuracy accuracy = ShotAccuracy::fine);
 
  private:
   void state_rhs(const Eigen::VectorXd& y, Eigen::VectorXd& ydot);

@@ -19,6 +19,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+// Newton's shots are coarse while the residual they should show is above this many times its tolerance: the coarse
+// shots' integration error (rtol 1e-9) is then far below it (candidate 1: 12 % fewer instructions, periods within 4e-10).
+constexpr double kCoarseShotsAbove = 1e3;
 
 // Where a correction ends: with one more shot that gives the monodromy (every point kept), or at the first converged
 // shot (the trials of an event landing, which need only the orbit).
@@ -155,6 +158,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
   c.zeta = zeta_predicted;
   c.jacobian = jacobian_guess.size() > 0 ? jacobian_guess : Eigen::MatrixXd::Zero(n, n + 1);
   ShotSensitivities next = jacobian_guess.size() > 0 ? ShotSensitivities::none : ShotSensitivities::position;
+  ShotAccuracy accuracy = ShotAccuracy::coarse;  // a prediction's residual is far above the tolerance
   double previous_residual = kInf;
   Eigen::VectorXd step, previous_r;  // the last Newton step and the residual before it
   for (int iteration = 0; iteration < options_.max_newton_iterations + 2; ++iteration) {
@@ -164,7 +168,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     const ShotSensitivities kind = next;
     try {
       const bool kept = kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence;
-      c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, kept ? intervals : 1, kind);
+      c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, kept ? intervals : 1, kind, accuracy);
     } catch (const IntegrationError&) {
       return std::nullopt;  // the caller halves the step
     }
@@ -179,8 +183,11 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     c.jacobian.col(n) = c.shot.a_end_rad_s2 / omega_;  // dr/dtau is exact on every shot
     const double residual = c.shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
     if (residual < options_.residual_tol_rad_s) {
-      if (kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence) return c;
-      next = ShotSensitivities::full;  // same zeta again, now with the monodromy
+      const bool final = accuracy == ShotAccuracy::fine;
+      if (final && (kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence)) return c;
+      // Same zeta again, now with the monodromy (and at the fine tolerance).
+      next = end == CorrectionEnd::with_monodromy ? ShotSensitivities::full : ShotSensitivities::none;
+      accuracy = ShotAccuracy::fine;
       continue;
     }
     const double rate = residual / previous_residual;  // 0 on the first shot
@@ -195,6 +202,9 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     next = monodromy_next ? ShotSensitivities::full
            : rate > 0.5 ? ShotSensitivities::position
                         : ShotSensitivities::none;
+    accuracy = next != ShotSensitivities::full && expected_rate * residual > kCoarseShotsAbove * options_.residual_tol_rad_s
+                   ? ShotAccuracy::coarse
+                   : ShotAccuracy::fine;
     previous_residual = residual;
     Eigen::MatrixXd augmented(n + 1, n + 1);
     augmented.topRows(n) = c.jacobian;

@@ -165,7 +165,7 @@ json modes_result_to_json(const ModesResult& result, const Robot& robot) {
   for (const LinearMode& m : result.linear_modes)
     modes.push_back({{"index", m.index}, {"omega", m.omega_rad_s}, {"frequency_hz", m.frequency_hz},
                      {"shape", vector_json(m.shape)}, {"dominant_joint", m.dominant_joint}});
-  out["linear_modes"] = modes;
+  out["linear_modes"] = std::move(modes);
   json generators = json::array();
   for (const GeneratorResult& g : result.generators) {
     json points = json::array(), orbits = json::array(), references = json::array();
@@ -174,14 +174,15 @@ json modes_result_to_json(const ModesResult& result, const Robot& robot) {
       orbits.push_back(orbit_json(p.orbit));
       references.push_back(fourier_json(p));
     }
+    // Moved, not copied: the orbits are most of a result's bytes.
     generators.push_back({{"index", g.index},
                           {"stop_reason", stop_reason_name(g.stop_reason)},
                           {"stop_detail", g.stop_detail},
-                          {"points", points},
-                          {"orbits", orbits},
-                          {"fourier", {{"references", references}}}});
+                          {"points", std::move(points)},
+                          {"orbits", std::move(orbits)},
+                          {"fourier", {{"references", std::move(references)}}}});
   }
-  out["generators"] = generators;
+  out["generators"] = std::move(generators);
   out["timing"] = {{"seconds", result.seconds}, {"points", result.points}};
   out["cancelled"] = result.cancelled;
   return out;

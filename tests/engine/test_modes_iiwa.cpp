@@ -89,5 +89,29 @@ TEST(IiwaModes, NewtonSensitivitiesDoNotMakeTheSlowOrbitResolveTheWrist) {
   EXPECT_LT((newton_block - full_block).cwiseAbs().maxCoeff(), 1e-5 * full_block.cwiseAbs().maxCoeff());
 }
 
+// Newton's coarse shots (rtol 1e3 times the fine one's): the corrector uses them only while the residual should be above
+// 1e3 times its 5e-10 rad/s tolerance, so their end velocity (the residual) must be within a fifth of that, 1e-7 rad/s,
+// of the fine shot's (an inexact Newton step then still gains a factor of about five), at fewer steps (order 8:
+// (1e3)^(1/8) = 2.4 times fewer on a smooth orbit; at least 1.5 asked). The monodromy is never coarse.
+TEST(IiwaModes, CoarseShotsAreCloseEnoughForNewtonAndCheaper) {
+  const Robot robot = load_robot(test::source_dir() / "tests" / "fixtures" / "iiwa14_elastic.json");
+  const Preset& preset = robot.preset("bent");
+  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, preset.sigma_rad));
+  const Equilibrium eq = equilibrium_from_link(*arm, preset.q_eq_rad);
+  LockedMotorArm system(arm, eq.theta_rad);
+  const LinearMode mode = linear_modes(system, eq.q_rad)[3];
+  const Eigen::VectorXd q0 = eq.q_rad + 0.1 * mode.shape / mode.shape.norm();
+  const double tau_s = std::numbers::pi / mode.omega_rad_s;
+  BrakeOrbitShooter shooter(system, eq.q_rad, 1e-12);
+  const BrakeOrbitShot fine = shooter.shoot(q0, tau_s, 1, ShotSensitivities::none);
+  const BrakeOrbitShot coarse = shooter.shoot(q0, tau_s, 1, ShotSensitivities::none, ShotAccuracy::coarse);
+  std::printf("[ iiwa ] mode 4's half period: fine %ld steps, coarse %ld, end velocities %.1e rad/s apart\n", fine.steps,
+              coarse.steps, (coarse.v_end_rad_s - fine.v_end_rad_s).lpNorm<Eigen::Infinity>());
+  EXPECT_LT((coarse.v_end_rad_s - fine.v_end_rad_s).lpNorm<Eigen::Infinity>(), 1e-7);
+  EXPECT_GT((coarse.v_end_rad_s - fine.v_end_rad_s).lpNorm<Eigen::Infinity>(), 0.0);  // it did integrate differently
+  EXPECT_LT(1.5 * static_cast<double>(coarse.steps), static_cast<double>(fine.steps));
+  EXPECT_THROW(shooter.shoot(q0, tau_s, 1, ShotSensitivities::full, ShotAccuracy::coarse), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace nnm
