@@ -22,10 +22,15 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 // Newton's shots are coarse while the residual they should show is above this many times its tolerance: the coarse
 // shots' integration error (rtol 1e-9) is then far below it (candidate 1: 12 % fewer instructions, periods within 4e-10).
 constexpr double kCoarseShotsAbove = 1e3;
+// An energy landing ends in (E_max (1 - kEnergyWindow), E_max]; limits, bounds and the closure within 1e-4 past them.
+constexpr double kEnergyWindow = 1e-3;
 
-// Where a correction ends: with one more shot that gives the monodromy (every point kept), or at the first converged
-// shot (the trials of an event landing, which need only the orbit).
-enum class CorrectionEnd { with_monodromy, at_convergence };
+// Where a correction ends: with one more shot that gives the monodromy (every point kept); at the first coarse shot
+// within kCoarseShotsAbove times the tolerance (the trials of an event landing, which need only the orbit's events: a
+// residual of 5e-7 rad/s moves them by ~1e-8, far inside the landing windows); or at the first converged fine shot (the
+// trials of a closure landing: there the branch of doubled orbits, q+ = q- on all of them, crosses the generator, and
+// coarse shots' errors, amplified by the nearly singular corrector, carried a trial of the soft set-up onto it).
+enum class CorrectionEnd { with_monodromy, near_convergence, at_convergence };
 
 // A converged brake orbit in the continuation unknowns zeta = (q0 - q_eq, omega_k tau).
 struct Corrected {
@@ -97,7 +102,8 @@ class GeneratorTracer {
   }
   std::optional<Corrected> correct(const Eigen::VectorXd& zeta_predicted, const Eigen::VectorXd& tangent,
                                    const Eigen::MatrixXd& jacobian_guess,
-                                   CorrectionEnd end = CorrectionEnd::with_monodromy);
+                                   CorrectionEnd end = CorrectionEnd::with_monodromy,
+                                   ShotAccuracy first_shot = ShotAccuracy::coarse);
   Eigen::VectorXd tangent(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& previous) const;
   double branch_test(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& t) const;
   Candidate make_candidate(const Corrected& c);
@@ -145,7 +151,8 @@ class GeneratorTracer {
 };
 
 std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_predicted, const Eigen::VectorXd& t,
-                                                  const Eigen::MatrixXd& jacobian_guess, CorrectionEnd end) {
+                                                  const Eigen::MatrixXd& jacobian_guess, CorrectionEnd end,
+                                                  ShotAccuracy first_shot) {
   // Newton on [r(zeta); t^T (zeta - zeta_predicted)] = 0. With a guess (the last point's Jacobian) the iterations are
   // chord steps on plain shots; position sensitivities (cheap: outside the error test) give dr/dq0 without a guess or
   // when chord steps are slow. Once converged, or expected to be, one full shot gives the monodromy and the exact
@@ -158,7 +165,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
   c.zeta = zeta_predicted;
   c.jacobian = jacobian_guess.size() > 0 ? jacobian_guess : Eigen::MatrixXd::Zero(n, n + 1);
   ShotSensitivities next = jacobian_guess.size() > 0 ? ShotSensitivities::none : ShotSensitivities::position;
-  ShotAccuracy accuracy = ShotAccuracy::coarse;  // a prediction's residual is far above the tolerance
+  ShotAccuracy accuracy = first_shot;  // coarse for a prediction, whose residual is far above the tolerance
   double previous_residual = kInf;
   Eigen::VectorXd step, previous_r;  // the last Newton step and the residual before it
   for (int iteration = 0; iteration < options_.max_newton_iterations + 2; ++iteration) {
@@ -167,7 +174,7 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     if (!(tau > 0.0) || !c.zeta.allFinite()) return std::nullopt;
     const ShotSensitivities kind = next;
     try {
-      const bool kept = kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence;
+      const bool kept = kind == ShotSensitivities::full || end != CorrectionEnd::with_monodromy;
       c.shot = shooter_.shoot(setup_.q_eq_rad + c.zeta.head(n), tau, kept ? intervals : 1, kind, accuracy);
     } catch (const IntegrationError&) {
       return std::nullopt;  // the caller halves the step
@@ -182,10 +189,11 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     }
     c.jacobian.col(n) = c.shot.a_end_rad_s2 / omega_;  // dr/dtau is exact on every shot
     const double residual = c.shot.v_end_rad_s.lpNorm<Eigen::Infinity>();
+    if (end == CorrectionEnd::near_convergence && residual < kCoarseShotsAbove * options_.residual_tol_rad_s) return c;
     if (residual < options_.residual_tol_rad_s) {
-      const bool final = accuracy == ShotAccuracy::fine;
-      if (final && (kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence)) return c;
-      // Same zeta again, now with the monodromy (and at the fine tolerance).
+      const bool ends = kind == ShotSensitivities::full || end == CorrectionEnd::at_convergence;
+      if (ends && accuracy == ShotAccuracy::fine) return c;
+      // Same zeta again, at the fine tolerance (and with the monodromy when asked for).
       next = end == CorrectionEnd::with_monodromy ? ShotSensitivities::full : ShotSensitivities::none;
       accuracy = ShotAccuracy::fine;
       continue;
@@ -202,9 +210,9 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     next = monodromy_next ? ShotSensitivities::full
            : rate > 0.5 ? ShotSensitivities::position
                         : ShotSensitivities::none;
-    accuracy = next != ShotSensitivities::full && expected_rate * residual > kCoarseShotsAbove * options_.residual_tol_rad_s
-                   ? ShotAccuracy::coarse
-                   : ShotAccuracy::fine;
+    const bool far = expected_rate * residual > kCoarseShotsAbove * options_.residual_tol_rad_s;
+    accuracy = next != ShotSensitivities::full && (far || end == CorrectionEnd::near_convergence) ? ShotAccuracy::coarse
+                                                                                                 : ShotAccuracy::fine;
     previous_residual = residual;
     Eigen::MatrixXd augmented(n + 1, n + 1);
     augmented.topRows(n) = c.jacobian;
@@ -357,7 +365,7 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
   // limit keeps the last point at or below it (g in (-tol, 0]), limits, bounds and the closure keep the first point
   // beyond them (g in (0, tol)). It aims at the middle of that window, so the first shot inside it ends the search
   // instead of a one-sided approach to g = 0 (the presets' eight landings took 30 shots, now 17).
-  const double tolerance = event == Event::energy ? 1e-3 : 1e-4;
+  const double tolerance = event == Event::energy ? kEnergyWindow : 1e-4;
   const auto landed = [&](double g) {
     return event == Event::energy ? g <= 0.0 && g > -tolerance : g > 0.0 && g < tolerance;
   };
@@ -370,13 +378,14 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
   bool hi_known = true;  // false after a failed correction at hi: bisect until a shot there succeeds
   int last_side = 0;     // +1: the last shot replaced hi, -1: lo; twice on one side halves the other end's value
   Eigen::MatrixXd guess = branch_.jacobian;  // then the last trial's: nearer than the current point's
+  const CorrectionEnd trial_end = event == Event::closure ? CorrectionEnd::at_convergence : CorrectionEnd::near_convergence;
   for (int iteration = 0; iteration < 10; ++iteration) {
     double step = hi_known ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : 0.5 * (lo + hi);
     if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);
-    // The trials need the orbit only: the monodromy's shot (on a slow orbit it resolves the fastest mode) waits for
-    // the one that lands.
+    // The trials need the orbit only (to a coarse residual but for the closure): the monodromy's shot (on a slow orbit
+    // it resolves the fastest mode) and the fine tolerance wait for the one that lands.
     const std::optional<Corrected> c = correct(predict(branch_.zeta, branch_.tangent, step), branch_.tangent,
-                                               guess, CorrectionEnd::at_convergence);
+                                               guess, trial_end);
     if (!c) {
       if (cancelled()) return std::nullopt;
       hi = step, hi_known = false;  // treat a failed correction like a crossing: search closer to the current point
@@ -385,8 +394,10 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
     guess = c->jacobian;
     const double g = value_of(event, make_candidate(*c).events);
     if (landed(g)) {
-      // The same station again, now with the monodromy (one plain shot, then the full one).
-      const std::optional<Corrected> full = correct(c->zeta, branch_.tangent, c->jacobian);
+      // The same station to the fine tolerance, now with the monodromy: within 1e3 times the tolerance already, so
+      // fine from the first shot.
+      const std::optional<Corrected> full =
+          correct(c->zeta, branch_.tangent, c->jacobian, CorrectionEnd::with_monodromy, ShotAccuracy::fine);
       if (!full) return std::nullopt;
       return make_candidate(*full);
     }
@@ -595,6 +606,8 @@ double GeneratorTracer::step(double h) {
   Candidate candidate = make_candidate(*c);
   if (const std::optional<Event> crossed = first_event_crossed(candidate.events))
     return finish_at_event(*crossed, h, std::move(candidate)) ? h : options_.min_step_factor * h;
+  if (candidate.events.energy > -kEnergyWindow)  // in the energy limit's window: the last point
+    return finish_at_event(Event::energy, h, std::move(candidate)) ? h : options_.min_step_factor * h;
   const double determinant_test = branch_test(c->jacobian, t_new);
   const double floquet_test = floquet_branch_test(candidate.point.floquet);
   const AfterPoint after = flag_branch_point(candidate.point, determinant_test, floquet_test);
