@@ -58,22 +58,29 @@ TEST(IiwaModes, SevenGeneratorsComputeToTheSpecsTolerances) {
   std::printf("[ iiwa ] %d points in %.2f s\n", result.points, result.seconds);
 }
 
+// The fixture's "bent" set-up with its motors locked at the equilibrium, and its linear modes.
+struct LockedIiwa {
+  Robot robot = load_robot(test::source_dir() / "tests" / "fixtures" / "iiwa14_elastic.json");
+  std::shared_ptr<const ElasticArm> arm =
+      std::make_shared<const ElasticArm>(make_elastic_arm(robot, robot.preset("bent").sigma_rad));
+  Equilibrium eq = equilibrium_from_link(*arm, robot.preset("bent").q_eq_rad);
+  LockedMotorArm system{arm, eq.theta_rad};
+  std::vector<LinearMode> modes = linear_modes(system, eq.q_rad);
+};
+
 // Issue 10's stiff, light wrist: along the slowest mode's orbit (2.4 Hz) the sensitivities from the identity excite the
 // wrist (51 Hz). Newton's position sensitivities stay outside the error test, so they cost no steps beyond a plain shot
 // and still give dr/dq0 to the integration's accuracy; only the full shot (the monodromy) resolves the wrist (printed:
 // at this amplitude the orbit's own steps are close to it, at the generator's low energies a third of it).
 TEST(IiwaModes, NewtonSensitivitiesDoNotMakeTheSlowOrbitResolveTheWrist) {
-  const Robot robot = load_robot(test::source_dir() / "tests" / "fixtures" / "iiwa14_elastic.json");
-  const Preset& preset = robot.preset("bent");
-  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, preset.sigma_rad));
-  const Equilibrium eq = equilibrium_from_link(*arm, preset.q_eq_rad);
-  LockedMotorArm system(arm, eq.theta_rad);
-  const std::vector<LinearMode> modes = linear_modes(system, eq.q_rad);
+  LockedIiwa iiwa;
+  const Equilibrium& eq = iiwa.eq;
+  const std::vector<LinearMode>& modes = iiwa.modes;
   ASSERT_GT(modes.back().omega_rad_s, 20.0 * modes.front().omega_rad_s);
   const LinearMode& slow = modes.front();
   const Eigen::VectorXd q0 = eq.q_rad + 0.05 * slow.shape / slow.shape.norm();
   const double tau_s = std::numbers::pi / slow.omega_rad_s;
-  BrakeOrbitShooter shooter(system, eq.q_rad, 1e-12);
+  BrakeOrbitShooter shooter(iiwa.system, eq.q_rad, 1e-12);
   const long plain_steps = shooter.shoot(q0, tau_s, 64, ShotSensitivities::none).steps;
   const BrakeOrbitShot position = shooter.shoot(q0, tau_s, 64, ShotSensitivities::position);
   const BrakeOrbitShot full = shooter.shoot(q0, tau_s, 64, ShotSensitivities::full);
@@ -94,15 +101,12 @@ TEST(IiwaModes, NewtonSensitivitiesDoNotMakeTheSlowOrbitResolveTheWrist) {
 // of the fine shot's (an inexact Newton step then still gains a factor of about five), at fewer steps (order 8:
 // (1e3)^(1/8) = 2.4 times fewer on a smooth orbit; at least 1.5 asked). The monodromy is never coarse.
 TEST(IiwaModes, CoarseShotsAreCloseEnoughForNewtonAndCheaper) {
-  const Robot robot = load_robot(test::source_dir() / "tests" / "fixtures" / "iiwa14_elastic.json");
-  const Preset& preset = robot.preset("bent");
-  auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, preset.sigma_rad));
-  const Equilibrium eq = equilibrium_from_link(*arm, preset.q_eq_rad);
-  LockedMotorArm system(arm, eq.theta_rad);
-  const LinearMode mode = linear_modes(system, eq.q_rad)[3];
+  LockedIiwa iiwa;
+  const Equilibrium& eq = iiwa.eq;
+  const LinearMode& mode = iiwa.modes[3];
   const Eigen::VectorXd q0 = eq.q_rad + 0.1 * mode.shape / mode.shape.norm();
   const double tau_s = std::numbers::pi / mode.omega_rad_s;
-  BrakeOrbitShooter shooter(system, eq.q_rad, 1e-12);
+  BrakeOrbitShooter shooter(iiwa.system, eq.q_rad, 1e-12);
   const BrakeOrbitShot fine = shooter.shoot(q0, tau_s, 1, ShotSensitivities::none);
   const BrakeOrbitShot coarse = shooter.shoot(q0, tau_s, 1, ShotSensitivities::none, ShotAccuracy::coarse);
   std::printf("[ iiwa ] mode 4's half period: fine %ld steps, coarse %ld, end velocities %.1e rad/s apart\n", fine.steps,
