@@ -31,8 +31,29 @@ int setup(SUNLinearSolver solver, SUNMatrix A) {
   return (dense.lu.matrixLU().diagonal().array() == 0.0).any() ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
 }
 
+// P A = L U: x = P b, then L y = x and U x = y by columns, in place (Eigen's blocked triangular solves cost ten times
+// as much for the 18 x 18 systems of a 4-DOF arm). Each column's update runs down contiguous memory (ivdep: x is not
+// in the factor).
 int solve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
-  as_eigen(x) = content(solver).lu.solve(as_eigen(b));
+  const Eigen::PartialPivLU<Eigen::MatrixXd>& lu = content(solver).lu;
+  const Eigen::MatrixXd& LU = lu.matrixLU();
+  const Eigen::Index n = LU.rows();
+  Eigen::Map<Eigen::VectorXd> y = as_eigen(x);
+  y = lu.permutationP() * as_eigen(b);  // Eigen permutes in place when x is b
+  double* yd = y.data();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* column = LU.col(j).data();
+    const double y_j = yd[j];
+#pragma GCC ivdep
+    for (Eigen::Index i = j + 1; i < n; ++i) yd[i] -= column[i] * y_j;
+  }
+  for (Eigen::Index j = n - 1; j >= 0; --j) {
+    const double* column = LU.col(j).data();
+    yd[j] /= column[j];
+    const double y_j = yd[j];
+#pragma GCC ivdep
+    for (Eigen::Index i = 0; i < j; ++i) yd[i] -= column[i] * y_j;
+  }
   return SUNLS_SUCCESS;
 }
 

@@ -1,7 +1,9 @@
 // The hot serial N_Vector operations, compiled with the project's optimisation: Debian's libsundials 6.4.1 is built
 // without it (-O0), which made its vector kernels a fifth of a simulation's time. Each kernel does the arithmetic of
 // SUNDIALS' own serial kernel in the same order (same rounding), including the fallbacks of the fused operations, so
-// results do not change.
+// results do not change. SUNDIALS passes z identical to x or y (in place) but never overlapping them otherwise, so the
+// element-wise loops carry no dependence (ivdep) and vectorise (engine/CMakeLists.txt compiles this file with the
+// dynamic cost model: at -O2 GCC vectorises no loop that needs a remainder, and states have 4n + 2 entries).
 #include <algorithm>
 #include <cmath>
 
@@ -22,16 +24,20 @@ void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
   const double* yd = span(y).data;
   auto [zd, n] = span(z);
   if (a == b) {
+#pragma GCC ivdep
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
   } else if (a == -b) {
+#pragma GCC ivdep
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
   } else {
+#pragma GCC ivdep
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
   }
 }
 
 void constant(realtype c, N_Vector z) {
   auto [zd, n] = span(z);
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = c;
 }
 
@@ -39,6 +45,7 @@ void product(N_Vector x, N_Vector y, N_Vector z) {
   const double* xd = span(x).data;
   const double* yd = span(y).data;
   auto [zd, n] = span(z);
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] * yd[i];
 }
 
@@ -46,30 +53,35 @@ void quotient(N_Vector x, N_Vector y, N_Vector z) {
   const double* xd = span(x).data;
   const double* yd = span(y).data;
   auto [zd, n] = span(z);
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] / yd[i];
 }
 
 void scale(realtype c, N_Vector x, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
 }
 
 void absolute(N_Vector x, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = std::abs(xd[i]);
 }
 
 void inverse(N_Vector x, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
 }
 
 void add_constant(N_Vector x, realtype b, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b;
 }
 
@@ -99,9 +111,11 @@ realtype max_norm(N_Vector x) {
 int linear_combination(int count, realtype* c, N_Vector* X, N_Vector z) {
   auto [zd, n] = span(z);
   const double* x0 = span(X[0]).data;
+#pragma GCC ivdep
   for (sunindextype i = 0; i < n; ++i) zd[i] = c[0] * x0[i];
   for (int k = 1; k < count; ++k) {
     const double* xk = span(X[k]).data;
+#pragma GCC ivdep
     for (sunindextype i = 0; i < n; ++i) zd[i] += c[k] * xk[i];
   }
   return 0;
@@ -113,6 +127,7 @@ int scale_add_multi(int count, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z
   for (int k = 0; k < count; ++k) {
     const double* yd = span(Y[k]).data;
     double* zd = span(Z[k]).data;
+#pragma GCC ivdep
     for (sunindextype i = 0; i < n; ++i) zd[i] = a[k] * xd[i] + yd[i];
   }
   return 0;
