@@ -20,7 +20,8 @@ class EnergyPumping : public ControllerDefaults {
                 Eigen::VectorXd theta_0_rad, StaticTorque static_torque, MotorPd pd)
       : eps_(eps), velocity_scale_rad2_s_(velocity_scale_rad2_s), target_energy_J_(target_energy_J),
         dq_rad_(std::move(dq_rad)), theta_0_rad_(std::move(theta_0_rad)), static_torque_(std::move(static_torque)),
-        pd_(std::move(pd)) {}
+        pd_(std::move(pd)), tau_static_at_theta_0_Nm_(static_torque_.at<double>(theta_0_rad_)),
+        tau_static_per_scale_Nm_(static_torque_.dtau_dtheta_Nm_rad * dq_rad_) {}
 
   bool needs_energy() const { return true; }
 
@@ -35,9 +36,19 @@ class EnergyPumping : public ControllerDefaults {
     const double rest_J = learning_ ? learning_->rest_potential_shift_J() : 0.0;
     const S scale = -eps_ * tanh(2.0 * (c.energy_J - rest_J - target_energy_J_)) *
                     tanh(modal_velocity / velocity_scale_rad2_s_);
-    Eigen::VectorX<S> theta_d = theta_0_rad_.cast<S>() + dq_rad_.cast<S>() * scale;
-    if (learning_) theta_d += learning_->offset_rad().cast<S>();
-    return pd_.input<S>(c, theta_d, static_torque_.at<S>(theta_d));
+    // The motor PD at theta_d = theta_0 + Dq scale (+ the learned offset) with the static torque, which is linear in
+    // theta_d, joint by joint: the input is the only vector made.
+    Eigen::VectorX<S> u(dq_rad_.size());
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      S theta_d = theta_0_rad_(i) + dq_rad_(i) * scale;
+      S tau_static = tau_static_at_theta_0_Nm_(i) + tau_static_per_scale_Nm_(i) * scale;
+      if (learning_) {
+        theta_d += learning_->offset_rad()(i);
+        tau_static += static_torque_.dtau_dtheta_Nm_rad.row(i).dot(learning_->offset_rad());
+      }
+      u(i) = tau_static + (pd_.kp_Nm_rad(i) * (theta_d - c.theta(i)) - pd_.kd_Nms_rad(i) * c.thetad(i));
+    }
+    return u;
   }
 
  private:
@@ -48,6 +59,8 @@ class EnergyPumping : public ControllerDefaults {
   Eigen::VectorXd theta_0_rad_;
   StaticTorque static_torque_;
   MotorPd pd_;
+  Eigen::VectorXd tau_static_at_theta_0_Nm_;   // static_torque_ at theta_0
+  Eigen::VectorXd tau_static_per_scale_Nm_;    // its change per unit scale: dtau_dtheta Dq
   std::shared_ptr<const StrikeLearning> learning_;
 };
 

@@ -13,11 +13,11 @@ S kinetic_energy(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& 
 template <class S>
 S gravity_potential_energy(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& q);
 
-// The same two after position_stage at q (data.X_WB, S_W, I_W), sharing its kinematics; kinetic_energy_at_position_stage
-// leaves the body velocities in data.v_W.
+// The same two after forward_kinematics at q (data.X_WB, S_W; not the position stage's I_W, which only ABA and CRBA
+// need); kinetic_energy_after_kinematics leaves the body velocities in data.v_W.
 template <class S>
-S kinetic_energy_at_position_stage(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v);
+S kinetic_energy_after_kinematics(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v);
 template <class S>
-S gravity_potential_energy_at_position_stage(const Model& model, const DataTpl<S>& data);
+S gravity_potential_energy_after_kinematics(const Model& model, const DataTpl<S>& data);
 
 }  // namespace nnm

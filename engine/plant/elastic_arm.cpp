@@ -64,14 +64,15 @@ S link_potential_energy(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const
 template <class S>
 S link_energy(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
               const ConstVectorRef<S>& theta) {
-  return kinetic_energy<S>(arm.model(), data.dynamics, q, v) + link_potential_energy<S>(arm, data, q, theta);
+  forward_kinematics<S>(arm.model(), data.dynamics, q);
+  return link_energy_after_kinematics<S>(arm, data, q, v, theta);
 }
 
 template <class S>
-S link_energy_at_position_stage(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
-                                const ConstVectorRef<S>& v, const ConstVectorRef<S>& theta) {
-  S energy = kinetic_energy_at_position_stage<S>(arm.model(), data.dynamics, v) +
-             gravity_potential_energy_at_position_stage<S>(arm.model(), data.dynamics);
+S link_energy_after_kinematics(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
+                               const ConstVectorRef<S>& v, const ConstVectorRef<S>& theta) {
+  S energy = kinetic_energy_after_kinematics<S>(arm.model(), data.dynamics, v) +
+             gravity_potential_energy_after_kinematics<S>(arm.model(), data.dynamics);
   for (int i = 0; i < arm.dof(); ++i) energy += elastic_energy<S>(arm.elements[i], S(theta(i) - q(i)));
   return energy;
 }
@@ -96,8 +97,8 @@ Eigen::VectorXd elastic_stiffnesses(const ElasticArm& arm, const Eigen::Ref<cons
   template const Eigen::VectorX<S>& link_acceleration_at_position_stage<S>(                                           \
       const ElasticArm&, ElasticArmDataTpl<S>&, const ConstVectorRef<S>&, const ConstVectorRef<S>&,                  \
       const ConstVectorRef<S>&, const Eigen::Ref<const Eigen::VectorXd>&, const ConstVectorRef<S>&);                  \
-  template S link_energy_at_position_stage<S>(const ElasticArm&, ElasticArmDataTpl<S>&, const ConstVectorRef<S>&,     \
-                                              const ConstVectorRef<S>&, const ConstVectorRef<S>&);
+  template S link_energy_after_kinematics<S>(const ElasticArm&, ElasticArmDataTpl<S>&, const ConstVectorRef<S>&,      \
+                                             const ConstVectorRef<S>&, const ConstVectorRef<S>&);
 
 NNM_INSTANTIATE_ELASTIC_ARM(double)
 NNM_INSTANTIATE_ELASTIC_ARM(AdScalar)

@@ -66,10 +66,10 @@ template <class S>
 S link_energy(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
               const ConstVectorRef<S>& theta);
 
-// link_energy after position_stage<S>(arm.model(), data.dynamics, q).
+// link_energy after forward_kinematics<S>(arm.model(), data.dynamics, q) (or the position stage).
 template <class S>
-S link_energy_at_position_stage(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
-                                const ConstVectorRef<S>& v, const ConstVectorRef<S>& theta);
+S link_energy_after_kinematics(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
+                               const ConstVectorRef<S>& v, const ConstVectorRef<S>& theta);
 
 // psi_i'(phi_i) [N m/rad] per joint at the deflections phi.
 Eigen::VectorXd elastic_stiffnesses(const ElasticArm& arm, const Eigen::Ref<const Eigen::VectorXd>& phi_rad);

@@ -86,15 +86,16 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
   const Model& model = arm_.model();
   std::visit(
       [&](auto& controller) {
-        // One position stage for the contact, the energy and ABA.
-        ws.position_stage_done = link_acceleration || controller.needs_energy() || controller.needs_link_jerk() ||
-                                 plant_.plate.has_value();
-        if (ws.position_stage_done) position_stage<S>(model, ws.arm_data.dynamics, c.q);
+        // One kinematics for the contact, the energy and ABA; the body inertias I_W only for ABA.
+        const bool aba = link_acceleration || controller.needs_link_jerk();
+        ws.kinematics_done = aba || controller.needs_energy() || plant_.plate.has_value();
+        if (aba) position_stage<S>(model, ws.arm_data.dynamics, c.q);
+        else if (ws.kinematics_done) forward_kinematics<S>(model, ws.arm_data.dynamics, c.q);
         if (plant_.plate)
           plate_contact_after_kinematics<S>(model, ws.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate, c.qd,
                                             contact_active(), ws.contact);
         if (controller.needs_energy())
-          c.energy_J = link_energy_at_position_stage<S>(arm_, ws.arm_data, c.q, c.qd, c.theta) -
+          c.energy_J = link_energy_after_kinematics<S>(arm_, ws.arm_data, c.q, c.qd, c.theta) -
                        plant_.potential_at_equilibrium_J;
         const std::optional<S> damping = controller.template link_damping<S>(c);
         ws.damping_override = damping.has_value();
@@ -104,7 +105,7 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
           ws.tau_ext_Nm -= *damping * c.qd;
         }
         const Eigen::VectorXd& friction = damping ? no_friction_ : plant_.link_friction_Nms_rad;
-        if (link_acceleration || controller.needs_link_jerk()) {
+        if (aba) {
           c.qdd = link_acceleration_at_position_stage<S>(arm_, ws.arm_data, c.q, c.qd, c.theta, friction,
                                                          ws.tau_ext_Nm);
           c.psi_Nm = ws.arm_data.psi;
@@ -220,16 +221,15 @@ double ClosedLoop::contact_force_N(const Eigen::Ref<const Eigen::VectorXd>& x) {
   if (!plant_.plate || !contact_active()) return 0.0;
   x_values_ = x;
   const int n = layout_.n;
-  plate_contact<double>(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
+  plate_contact(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
                         x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), true, ws_.contact);
   return ws_.contact.force_N;
 }
 
-SimulationFrame ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+void ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x, SimulationFrame& f) {
   x_values_ = x;
   evaluate<double>(t, x_values_, ws_, false);
   const ControlContext<double>& c = ws_.context;
-  SimulationFrame f;
   f.t_s = t;
   f.q_rad = c.q;
   f.qd_rad_s = c.qd;
@@ -239,9 +239,9 @@ SimulationFrame ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::Vector
   const bool has_energy =
       std::visit([](const auto& controller) { return controller.needs_energy(); }, phases_[phase_].controller);
   Data& kinematics = ws_.arm_data.dynamics;
-  if (!ws_.position_stage_done) position_stage<double>(arm_.model(), kinematics, c.q);
+  if (!ws_.kinematics_done) forward_kinematics<double>(arm_.model(), kinematics, c.q);
   f.energy_J = has_energy ? ws_.context.energy_J
-                          : link_energy_at_position_stage<double>(arm_, ws_.arm_data, c.q, c.qd, c.theta) -
+                          : link_energy_after_kinematics<double>(arm_, ws_.arm_data, c.q, c.qd, c.theta) -
                                 plant_.potential_at_equilibrium_J;
   f.energy_target_J = energy_target_J_;
   f.supplied_energy_J = x(layout_.supplied());
@@ -252,7 +252,6 @@ SimulationFrame ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::Vector
                                                : (plant_.link_friction_Nms_rad.size() ? plant_.link_friction_Nms_rad(0) : 0.0);
   f.p_WTcp_W = frame_placement_after_kinematics<double>(arm_.model(), kinematics, arm_.robot.tcp_frame).translation;
   f.contact_force_N = plant_.plate ? ws_.contact.force_N : 0.0;
-  return f;
 }
 
 void ClosedLoop::init_plate_flags(const Eigen::Ref<const Eigen::VectorXd>& x) {
@@ -260,7 +259,7 @@ void ClosedLoop::init_plate_flags(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_values_ = x;
   const int n = layout_.n;
   PlateContact<double>& contact = ws_.contact;
-  plate_contact<double>(arm_.model(), ws_.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
+  plate_contact(arm_.model(), ws_.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
                         x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false, contact);
   below_plate_ = contact.distance_m < 0.0;
   plate_pushing_ = contact.push_sign > 0.0;
@@ -282,7 +281,7 @@ void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& 
       case RootKind::plate_push:
         if (!contact_done) {
           x_values_ = x;
-          plate_contact<double>(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
+          plate_contact(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
                                 x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false,
                                 ws_.contact);
           contact_done = true;

@@ -85,7 +85,7 @@ struct LoopWorkspace {
   Eigen::VectorX<S> u_Nm, thetadd;       // the input applied
   S link_damping_Nms_rad = S(0);         // d of controllers 1 and 2
   bool damping_override = false;
-  bool position_stage_done = false;      // arm_data.dynamics holds the position stage at q
+  bool kinematics_done = false;          // arm_data.dynamics holds the kinematics at q (I_W only after ABA)
   S power_W = S(0);
   S contact_power_W = S(0);              // the plate's share of power_W
 };
@@ -101,8 +101,13 @@ class ClosedLoop {
 
   void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot);
   void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dfdx);
-  // Every signal of a frame at (t, x).
-  SimulationFrame frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x);
+  // Every signal of a frame at (t, x), written into f (whose vectors keep their storage when already sized).
+  void frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x, SimulationFrame& f);
+  SimulationFrame frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+    SimulationFrame f;
+    frame(t, x, f);
+    return f;
+  }
   // E of (3) at x.
   double energy(const Eigen::Ref<const Eigen::VectorXd>& x);
   // The plate's force along its normal at x under the current contact state (0 out of contact or without a plate).

@@ -32,7 +32,9 @@ void plate_contact_after_kinematics(const Model& model, DataTpl<S>& data, int tc
   out.distance_m = normal_W.dot(p_WTcp_W - plane.point_W.cast<S>());
   // n^T J_v: each supporting joint's S_W moves the world origin; shifted to the TCP, n^T (v_O + omega x p).
   const Eigen::Vector3<S> p_cross_n = p_WTcp_W.cross(normal_W);
-  Eigen::RowVectorX<S> normal_jacobian = Eigen::RowVectorX<S>::Zero(qd.size());
+  // (n^T J_v)^T is built in tau_ext_Nm, which becomes J_v^T n F at the end (no vector of its own).
+  Eigen::VectorX<S>& normal_jacobian = out.tau_ext_Nm;
+  normal_jacobian.setZero(qd.size());
   for (int j = model.frames[tcp_frame].body; j >= 0; j = model.bodies[j].parent)
     normal_jacobian(j) = normal_W.dot(data.S_W[j].template head<3>()) + p_cross_n.dot(data.S_W[j].template tail<3>());
   out.velocity_m_s = normal_jacobian.dot(qd);
@@ -50,19 +52,17 @@ void plate_contact_after_kinematics(const Model& model, DataTpl<S>& data, int tc
     }
   }
   out.force_N = active ? out.push_N : S(0);
-  out.tau_ext_Nm = normal_jacobian.transpose() * out.force_N;
+  normal_jacobian *= out.force_N;
 }
 
-template <class S>
-void plate_contact(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
-                   const ConstVectorRef<S>& q, const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out) {
-  forward_kinematics<S>(model, data, q);
-  plate_contact_after_kinematics<S>(model, data, tcp_frame, plate, qd, active, out);
+void plate_contact(const Model& model, Data& data, int tcp_frame, const ImpactParams& plate,
+                   const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd, bool active,
+                   PlateContact<double>& out) {
+  forward_kinematics<double>(model, data, q);
+  plate_contact_after_kinematics<double>(model, data, tcp_frame, plate, qd, active, out);
 }
 
 #define NNM_INSTANTIATE_PLATE_CONTACT(S)                                                                        \
-  template void plate_contact<S>(const Model&, DataTpl<S>&, int, const ImpactParams&, const ConstVectorRef<S>&,   \
-                                 const ConstVectorRef<S>&, bool, PlateContact<S>&);                              \
   template void plate_contact_after_kinematics<S>(const Model&, DataTpl<S>&, int, const ImpactParams&,            \
                                                   const ConstVectorRef<S>&, bool, PlateContact<S>&);
 NNM_INSTANTIATE_PLATE_CONTACT(double)

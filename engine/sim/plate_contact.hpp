@@ -24,11 +24,11 @@ struct PlateContact {
 
 // Distance, normal velocity and push at (q, q') for a plate whose plane's normal has unit length; force and torque
 // only when active.
-template <class S>
-void plate_contact(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
-                   const ConstVectorRef<S>& q, const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out);
+void plate_contact(const Model& model, Data& data, int tcp_frame, const ImpactParams& plate,
+                   const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd, bool active,
+                   PlateContact<double>& out);
 
-// The same after forward_kinematics (or position_stage) at q in data.
+// The same after forward_kinematics (or position_stage) at q in data, in any scalar (double, AdScalar, TimeJet2).
 template <class S>
 void plate_contact_after_kinematics(const Model& model, DataTpl<S>& data, int tcp_frame, const ImpactParams& plate,
                                     const ConstVectorRef<S>& qd, bool active, PlateContact<S>& out);

@@ -245,15 +245,14 @@ class FrameOutput {
       const double t_out = std::min(t_sample, t_stream);
       if (t_out > t + slack) return;
       cvode.interpolate(std::min(t_out, t), 0, x_out_);
-      SimulationFrame f = loop.frame(t_out, x_out_);
+      const bool sample = t_out == t_sample;
+      SimulationFrame& f = sample ? frames.emplace_back() : stream_frame_;  // frames has room for every sample
+      loop.frame(t_out, x_out_, f);
       if (t_out == t_stream) {
         callbacks_.on_frame(f);
         ++next_stream_;
       }
-      if (t_out == t_sample) {
-        frames.push_back(std::move(f));
-        ++next_sample_;
-      }
+      if (sample) ++next_sample_;
     }
   }
 
@@ -264,6 +263,7 @@ class FrameOutput {
   long sample_count_, stream_count_;
   long next_sample_ = 1, next_stream_ = 1;
   Eigen::VectorXd x_out_;
+  SimulationFrame stream_frame_;  // a stream time between samples
 };
 
 // Solver statistics, timing and the metrics of a finished run.
