@@ -18,6 +18,15 @@ void rotation_product(const Eigen::Matrix3<S>& R_AB, const Eigen::Matrix3<S>& R_
     for (int c = 0; c < 3; ++c) R_AC(r, c) = R_AB(r, 0) * R_BC(0, c) + R_AB(r, 1) * R_BC(1, c) + R_AB(r, 2) * R_BC(2, c);
 }
 
+// R_AB p_B on scalars, unrolled as rotation_product.
+template <class S, class P>
+Eigen::Vector3<S> rotated(const Eigen::Matrix3<S>& R_AB, const Eigen::Matrix<P, 3, 1>& p_B) {
+  Eigen::Vector3<S> p_A;
+#pragma GCC unroll 3
+  for (int r = 0; r < 3; ++r) p_A(r) = R_AB(r, 0) * p_B(0) + R_AB(r, 1) * p_B(1) + R_AB(r, 2) * p_B(2);
+  return p_A;
+}
+
 // SpatialInertia::expressed_in(X_WB).matrix() written out entry by entry on scalars, the loops unrolled (Eigen's 3x3
 // expressions here were not inlined at -O2: 500 instructions a body, a third of the ABA's).
 template <class S>
@@ -83,15 +92,21 @@ const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, Dat
   for (int i = 0; i < model.dof(); ++i) {
     const Body& body = model.bodies[i];
     const JointConstants& joint = data.joints[i];
-    Eigen::Matrix3<S> R_PB = joint.R_PJ.cast<S>();
+    Eigen::Matrix3<S> R_PB;
     Eigen::Vector3<S> p_PB = joint.p_PJ.cast<S>();
     if (body.kind == JointKind::revolute) {
       using std::cos;
       using std::sin;
       const S sin_q = sin(q(i));
       const S one_minus_cos_q = S(1) - cos(q(i));  // named S: AutoDiff expression types do not mix with matrices
-      R_PB += sin_q * joint.R_PJ_axis_cross.cast<S>() + one_minus_cos_q * joint.R_PJ_axis_cross2.cast<S>();
+#pragma GCC unroll 3
+      for (int r = 0; r < 3; ++r)
+#pragma GCC unroll 3
+        for (int c = 0; c < 3; ++c)
+          R_PB(r, c) = joint.R_PJ(r, c) +
+                       (sin_q * joint.R_PJ_axis_cross(r, c) + one_minus_cos_q * joint.R_PJ_axis_cross2(r, c));
     } else {
+      R_PB = joint.R_PJ.cast<S>();
       p_PB += joint.axis_P.cast<S>() * q(i);
     }
     RigidTransform<S>& X_WB = data.X_WB[i];
@@ -104,9 +119,8 @@ const std::vector<RigidTransform<S>>& forward_kinematics(const Model& model, Dat
     } else {
       const RigidTransform<S>& X_WP = data.X_WB[body.parent];
       rotation_product<S>(X_WP.rotation, R_PB, X_WB.rotation);
-      X_WB.translation = X_WP.translation;
-      X_WB.translation.noalias() += X_WP.rotation * p_PB;
-      axis_W.noalias() = X_WP.rotation * joint.axis_P.cast<S>();
+      X_WB.translation = X_WP.translation + rotated<S>(X_WP.rotation, p_PB);
+      axis_W = rotated<S>(X_WP.rotation, joint.axis_P);
     }
     align_ad_directions(X_WB);
     SpatialVector<S>& S_W = data.S_W[i];
