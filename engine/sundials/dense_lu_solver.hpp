@@ -1,5 +1,5 @@
 #pragma once
-// CVODE(S)'s dense direct linear solver by Eigen's partial-pivoting LU: SUNDIALS' own (SUNLinSol_Dense) is compiled
+// CVODE(S)'s dense direct linear solver, a partial-pivoting LU: SUNDIALS' own (SUNLinSol_Dense) is compiled
 // without optimisation in Debian's libsundials 6.4.1, and its back-substitution was a tenth of a simulation's time.
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
