@@ -222,7 +222,7 @@ double ClosedLoop::contact_force_N(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_values_ = x;
   const int n = layout_.n;
   plate_contact(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
-                        x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), true, ws_.contact);
+                x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), true, ws_.contact);
   return ws_.contact.force_N;
 }
 
@@ -260,7 +260,7 @@ void ClosedLoop::init_plate_flags(const Eigen::Ref<const Eigen::VectorXd>& x) {
   const int n = layout_.n;
   PlateContact<double>& contact = ws_.contact;
   plate_contact(arm_.model(), ws_.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
-                        x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false, contact);
+                x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false, contact);
   below_plate_ = contact.distance_m < 0.0;
   plate_pushing_ = contact.push_sign > 0.0;
 }
@@ -282,8 +282,8 @@ void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& 
         if (!contact_done) {
           x_values_ = x;
           plate_contact(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
-                                x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false,
-                                ws_.contact);
+                        x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false,
+                        ws_.contact);
           contact_done = true;
         }
         g(k) = root.kind == RootKind::plate_surface ? ws_.contact.distance_m : ws_.contact.push_sign;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/control/energy_pumping.hpp"
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
 #include "support/fixtures.hpp"
@@ -60,6 +61,32 @@ TEST_P(EnergyPumpingOnMode1, HoldsTheModeWhereTheFreeArmDecays) {
 // A low and a high energy: the default eps and v_s (the target orbit's peak modal velocity) scale with the energy.
 INSTANTIATE_TEST_SUITE_P(Candidate2, EnergyPumpingOnMode1, ::testing::Values(0.5, 2.0),
                          [](const auto& info) { return info.index == 0 ? "half_joule" : "two_joules"; });
+
+// The law's input, built joint by joint from the static torque at theta_0 and its change per unit scale, against the
+// composition it replaces: theta_d = theta_0 + Dq scale, then MotorPd::input with StaticTorque::at(theta_d).
+TEST(EnergyPumpingInput, IsTheMotorPdAtThePumpedSetPointWithItsStaticTorque) {
+  const int n = 3;
+  StaticTorque static_torque;
+  static_torque.theta_ref_rad = Eigen::Vector3d(0.1, -0.4, 0.7);
+  static_torque.tau_ref_Nm = Eigen::Vector3d(2.0, -5.0, 0.3);
+  static_torque.dtau_dtheta_Nm_rad = Eigen::Matrix3d{{40.0, -3.0, 1.0}, {-3.0, 25.0, 2.0}, {1.0, 2.0, 9.0}};
+  const MotorPd pd{Eigen::Vector3d(300.0, 200.0, 80.0), Eigen::Vector3d(5.0, 4.0, 1.5)};
+  const Eigen::Vector3d dq_rad(0.3, -0.2, 0.5), theta_0_rad(0.12, -0.35, 0.66);
+  const double eps = 0.05, velocity_scale_rad2_s = 0.4, target_energy_J = 2.0;
+  const EnergyPumping law(eps, velocity_scale_rad2_s, target_energy_J, dq_rad, theta_0_rad, static_torque, pd);
+  ControlContext<double> c(n);
+  c.q = Eigen::Vector3d(0.2, -0.3, 0.6);
+  c.qd = Eigen::Vector3d(0.8, -0.1, 0.4);
+  c.theta = Eigen::Vector3d(0.15, -0.33, 0.61);
+  c.thetad = Eigen::Vector3d(0.5, 0.2, -0.3);
+  c.energy_J = 1.3;
+  const double scale = -eps * std::tanh(2.0 * (c.energy_J - target_energy_J)) *
+                       std::tanh(dq_rad.dot(c.qd) / velocity_scale_rad2_s);
+  const Eigen::VectorXd theta_d = theta_0_rad + dq_rad * scale;
+  const Eigen::VectorXd expected = pd.input<double>(c, theta_d, static_torque.at<double>(theta_d));
+  // The same sums in another order: a few roundings of the largest term (about 10 N m).
+  EXPECT_LT((law.motor_input<double>(c) - expected).lpNorm<Eigen::Infinity>(), 1e-13);
+}
 
 }  // namespace
 }  // namespace nnm
