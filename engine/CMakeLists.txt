@@ -38,8 +38,8 @@ nnm_engine_layer(common)
 nnm_engine_layer(elastic LINKS nnm_common)
 nnm_engine_layer(sundials LINKS nnm_common ${NNM_SUNDIALS_CVODES} ${NNM_SUNDIALS_NVECSERIAL}
                  ${NNM_SUNDIALS_SUNMATRIXDENSE})
-# GCC vectorises the N_Vector kernels' and the LU solve's short loops (4n + 2 entries) despite their remainder.
-set_source_files_properties(sundials/nvector_ops.cpp sundials/dense_lu_solver.cpp
+# GCC vectorises the N_Vector, matrix and LU kernels' short loops (4n + 2 entries) despite their remainder.
+set_source_files_properties(sundials/nvector_ops.cpp sundials/dense_lu_solver.cpp sundials/dense_matrix.cpp
                             PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>)
 nnm_engine_layer(metrics LINKS nnm_common)
 nnm_engine_layer(model LINKS nnm_elastic nlohmann_json::nlohmann_json PkgConfig::URDFDOM)

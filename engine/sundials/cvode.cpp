@@ -7,6 +7,7 @@
 
 #include "engine/common/warnings.hpp"
 #include "engine/sundials/dense_lu_solver.hpp"
+#include "engine/sundials/dense_matrix.hpp"
 #include "engine/sundials/nvector.hpp"
 
 namespace nnm {
@@ -130,8 +131,7 @@ Cvode::Cvode(SUNContext context, int size, Rhs rhs, const CvodeOptions& options,
   } else {
     set_tolerances(options.rtol, Eigen::VectorXd::Constant(size, options.atol));
   }
-  c.matrix = SUNDenseMatrix(size, size, context);
-  if (!c.matrix) throw IntegrationError("SUNDenseMatrix failed");
+  c.matrix = make_dense_matrix(context, size);
   c.linear_solver = make_dense_lu_solver(context, size);
   check(CVodeSetLinearSolver(memory_, c.linear_solver, c.matrix), "CVodeSetLinearSolver");
   if (c.jacobian) check(CVodeSetJacFn(memory_, &Callbacks::jacobian_fn), "CVodeSetJacFn");
