@@ -211,9 +211,10 @@ CvodeOptions integrator_options(const IntegratorSettings& settings) {
   options.atol = settings.absolute_tolerance;
   options.max_step = settings.max_step_s;
   options.max_steps = 1000000;
-  // The Jacobian drifts slowly over a period of hundreds of steps: refreshing it every 200 steps (not 51) costs no
-  // extra Newton iterations on the David-like arm and a quarter of the AD passes.
-  options.jacobian_reuse_steps = 200;
+  // The Jacobian drifts slowly over a period of hundreds of steps, and CVODE refreshes a stale one anyway when Newton
+  // fails to converge: refreshing it every 1000 steps (not 51) costs 0.1 % more Newton iterations on the David-like
+  // arm's EP run than every 200 and a quarter of the AD passes (5 instead of 21 in 10 s).
+  options.jacobian_reuse_steps = 1000;
   return options;
 }
 
