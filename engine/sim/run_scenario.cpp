@@ -211,9 +211,10 @@ CvodeOptions integrator_options(const IntegratorSettings& settings) {
   options.atol = settings.absolute_tolerance;
   options.max_step = settings.max_step_s;
   options.max_steps = 1000000;
-  // The Jacobian drifts slowly over a period of hundreds of steps: refreshing it every 200 steps (not 51) costs no
-  // extra Newton iterations on the David-like arm and a quarter of the AD passes.
-  options.jacobian_reuse_steps = 200;
+  // The Jacobian drifts slowly over a period of hundreds of steps, and CVODE refreshes a stale one anyway when Newton
+  // fails to converge: refreshing it every 1000 steps (not 51) costs 0.1 % more Newton iterations on the David-like
+  // arm's EP run than every 200 and a quarter of the AD passes (5 instead of 21 in 10 s).
+  options.jacobian_reuse_steps = 1000;
   return options;
 }
 
@@ -245,15 +246,14 @@ class FrameOutput {
       const double t_out = std::min(t_sample, t_stream);
       if (t_out > t + slack) return;
       cvode.interpolate(std::min(t_out, t), 0, x_out_);
-      SimulationFrame f = loop.frame(t_out, x_out_);
+      const bool sample = t_out == t_sample;
+      SimulationFrame& f = sample ? frames.emplace_back() : stream_frame_;  // frames has room for every sample
+      loop.frame(t_out, x_out_, f);
       if (t_out == t_stream) {
         callbacks_.on_frame(f);
         ++next_stream_;
       }
-      if (t_out == t_sample) {
-        frames.push_back(std::move(f));
-        ++next_sample_;
-      }
+      if (sample) ++next_sample_;
     }
   }
 
@@ -264,6 +264,7 @@ class FrameOutput {
   long sample_count_, stream_count_;
   long next_sample_ = 1, next_stream_ = 1;
   Eigen::VectorXd x_out_;
+  SimulationFrame stream_frame_;  // a stream time between samples
 };
 
 // Solver statistics, timing and the metrics of a finished run.
