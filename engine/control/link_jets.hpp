@@ -25,12 +25,13 @@ class LinkJets {
   DataTpl<TimeJet2>& data() { return data_; }
 
  private:
-  const JetVector& pass(const JetVector& v, const JetVector& w, const JetVector& a, bool polarized);
+  template <bool polarized>
+  const JetVector& pass(const JetVector& v, const JetVector& w, const JetVector& a);
 
   const Model& model_;
-  DataTpl<TimeJet2> data_;
-  std::vector<SpatialInertia<TimeJet2>> inertia_W_;
+  DataTpl<TimeJet2> data_;                       // position_stage in jets: X_WB, S_W and the world inertias I_W
   std::vector<SpatialVector<TimeJet2>> w_W_;     // the bodies' velocities from w in a polarized pass
+  SpatialVector<TimeJet2> a_base_W_;             // gravity as an upward base acceleration
 };
 
 }  // namespace nnm

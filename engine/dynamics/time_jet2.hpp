@@ -28,6 +28,9 @@ struct TimeJet2 {
   friend TimeJet2 operator*(const TimeJet2& a, const TimeJet2& b) {
     return {a.x * b.x, a.x_d1 * b.x + a.x * b.x_d1, a.x_d2 * b.x + 2.0 * a.x_d1 * b.x_d1 + a.x * b.x_d2};
   }
+  // A constant factor: the same numbers as its jet (s, 0, 0) gives, without the products by zero.
+  friend TimeJet2 operator*(double s, const TimeJet2& b) { return {s * b.x, s * b.x_d1, s * b.x_d2}; }
+  friend TimeJet2 operator*(const TimeJet2& a, double s) { return {a.x * s, a.x_d1 * s, a.x_d2 * s}; }
   // q = a / b from a = q b, differentiated twice.
   friend TimeJet2 operator/(const TimeJet2& a, const TimeJet2& b) {
     const double q = a.x / b.x, q_d1 = (a.x_d1 - q * b.x_d1) / b.x;

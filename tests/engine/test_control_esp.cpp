@@ -1,7 +1,7 @@
 // The ESP law (physics.md 3.6) against independent derivations: the closed form for a linear-spring pendulum, the
 // ESP target dynamics of the motor coordinate for an FSJ pendulum (evaluated forward with a hand-written FSJ), and
 // tau_c on the David-like arm against M, C, g of engine/dynamics with its time derivatives against five-point
-// differences along a polynomial motion.
+// differences along a polynomial motion; the link jets' written-out passes against the generic RNEA in jets.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -205,6 +205,51 @@ TEST(EspLaw, DavidArmCompensationTorqueAndItsTimeDerivatives) {
   const Eigen::VectorXd second = (-fm2 + 16 * fm1 - 30 * f0 + 16 * fp1 - fp2) / (12 * h * h);
   EXPECT_LT((jet.col(1) - first).norm(), 1e-7 * jet.col(1).norm());
   EXPECT_LT((jet.col(2) - second).norm(), 1e-5 * jet.col(2).norm());
+}
+
+// Jets of c (n x 3: x, x', x'') as a vector of TimeJet2.
+Eigen::VectorX<TimeJet2> jets_of(const Eigen::MatrixXd& c) {
+  Eigen::VectorX<TimeJet2> jets(c.rows());
+  for (Eigen::Index i = 0; i < c.rows(); ++i) jets(i) = TimeJet2(c(i, 0), c(i, 1), c(i, 2));
+  return jets;
+}
+
+// The largest difference of a and b over all entries and orders, relative to the largest entry of scale.
+double relative_difference(const Eigen::VectorX<TimeJet2>& a, const Eigen::VectorX<TimeJet2>& b,
+                           const Eigen::VectorX<TimeJet2>& scale) {
+  double difference = 0.0, size = 0.0;
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    difference = std::max({difference, std::abs(a(i).x - b(i).x), std::abs(a(i).x_d1 - b(i).x_d1),
+                           std::abs(a(i).x_d2 - b(i).x_d2)});
+    size = std::max({size, std::abs(scale(i).x), std::abs(scale(i).x_d1), std::abs(scale(i).x_d2)});
+  }
+  return difference / size;
+}
+
+TEST(LinkJets, WrittenOutPassesMatchTheGenericRneaInJets) {
+  const Robot robot = load_robot(test::david_dir() / "david_arm.json");
+  const ElasticArm arm = make_elastic_arm(robot, robot.sigma_default_rad);
+  const Model& model = arm.model();
+  const int n = model.dof();
+  Eigen::MatrixXd q(n, 3), v(n, 3), w(n, 3), a(n, 3);
+  q << -0.5, 0.8, -2.0, 0.2, -0.4, 1.5, -0.15, 0.3, 0.7, 1.7, -1.2, 3.0;
+  v << 0.8, -2.0, 5.0, -0.4, 1.5, -3.0, 0.3, 0.7, 2.0, -1.2, 3.0, -4.0;
+  w << 0.6, -1.5, 4.0, -0.5, 1.0, -2.0, 0.2, 0.5, 1.0, -1.0, 2.5, -3.0;
+  a << -1.5, 4.0, 10.0, 1.0, -2.0, 8.0, 0.5, 1.0, -6.0, 2.5, -3.0, 12.0;
+  const Eigen::VectorX<TimeJet2> q_jet = jets_of(q), v_jet = jets_of(v), w_jet = jets_of(w), a_jet = jets_of(a);
+  const Eigen::VectorX<TimeJet2> zero = Eigen::VectorX<TimeJet2>::Zero(n);
+  LinkJets jets(model);
+  jets.set_position(q_jet);
+  DataTpl<TimeJet2> data(model);
+  // Both evaluate the same sums of ~100 products of O(10) terms in double in different orders: differences are
+  // rounding, ~1e-15 of the largest entry; 1e-13 leaves a factor ~100 (a wrong term would show at O(1)).
+  const Eigen::VectorX<TimeJet2> expected_rnea = rnea<TimeJet2>(model, data, q_jet, v_jet, a_jet);
+  EXPECT_LT(relative_difference(jets.rnea(v_jet, a_jet), expected_rnea, expected_rnea), 1e-13);
+  // Polarization: B(v, w) = (C(q, v + w)(v + w) - C(q, v - w)(v - w)) / 4, so M a + B(v, w) + g from three passes.
+  const Eigen::VectorX<TimeJet2> plus = rnea<TimeJet2>(model, data, q_jet, v_jet + w_jet, zero);
+  const Eigen::VectorX<TimeJet2> minus = rnea<TimeJet2>(model, data, q_jet, v_jet - w_jet, zero);
+  const Eigen::VectorX<TimeJet2> bilinear = rnea<TimeJet2>(model, data, q_jet, zero, a_jet) + (plus - minus) * TimeJet2(0.25);
+  EXPECT_LT(relative_difference(jets.bilinear_rnea(v_jet, w_jet, a_jet), bilinear, plus), 1e-13);
 }
 
 }  // namespace
