@@ -20,4 +20,27 @@ inline Eigen::VectorX<TimeJet2> time_jets(const Eigen::Ref<const Eigen::MatrixXd
   return jets;
 }
 
+// First order along time (x, x'), for a pass that needs one derivative (the link jerk's). Its x and x' are those of
+// TimeJet2 arithmetic bit for bit (the same products in the same order); a product with a TimeJet2 drops its x''.
+struct TimeJet1 {
+  double x = 0.0, x_d1 = 0.0;
+
+  TimeJet1() = default;
+  explicit TimeJet1(double value, double d1 = 0.0) : x(value), x_d1(d1) {}
+  explicit TimeJet1(const TimeJet2& jet) : x(jet.x), x_d1(jet.x_d1) {}
+
+  friend TimeJet1 operator+(const TimeJet1& a, const TimeJet1& b) { return TimeJet1(a.x + b.x, a.x_d1 + b.x_d1); }
+  friend TimeJet1 operator-(const TimeJet1& a, const TimeJet1& b) { return TimeJet1(a.x - b.x, a.x_d1 - b.x_d1); }
+  friend TimeJet1 operator*(const TimeJet1& a, const TimeJet1& b) {
+    return TimeJet1(a.x * b.x, a.x_d1 * b.x + a.x * b.x_d1);
+  }
+  friend TimeJet1 operator*(const TimeJet2& a, const TimeJet1& b) {
+    return TimeJet1(a.x * b.x, a.x_d1 * b.x + a.x * b.x_d1);
+  }
+  friend TimeJet1 operator*(const TimeJet1& a, const TimeJet2& b) {
+    return TimeJet1(a.x * b.x, a.x_d1 * b.x + a.x * b.x_d1);
+  }
+  friend TimeJet1 operator*(double s, const TimeJet1& b) { return TimeJet1(s * b.x, s * b.x_d1); }
+};
+
 }  // namespace nnm

@@ -4,6 +4,20 @@
 #include "engine/dynamics/kinematics.hpp"
 
 namespace nnm {
+namespace {
+
+// RNEA's backward pass over the body forces data.f_W (each added to its parent's): tau_i = S_i . f_i, in data.tau.
+template <class S>
+const Eigen::VectorX<S>& rnea_backward_pass(const Model& model, DataTpl<S>& data) {
+  for (int i = model.dof() - 1; i >= 0; --i) {
+    data.tau(i) = data.S_W[i].dot(data.f_W[i]);
+    const int parent = model.bodies[i].parent;
+    if (parent >= 0) data.f_W[parent] += data.f_W[i];
+  }
+  return data.tau;
+}
+
+}  // namespace
 
 template <class S>
 const Eigen::VectorX<S>& rnea_after_kinematics(const Model& model, DataTpl<S>& data, const ConstVectorRef<S>& v,
