@@ -214,15 +214,16 @@ Eigen::VectorX<TimeJet2> jets_of(const Eigen::MatrixXd& c) {
   return jets;
 }
 
-// The largest difference of a and b over all entries and orders, relative to the largest entry of scale.
+// The largest difference of a and b over all entries and orders 0 .. orders - 1, relative to the largest entry of scale.
 double relative_difference(const Eigen::VectorX<TimeJet2>& a, const Eigen::VectorX<TimeJet2>& b,
-                           const Eigen::VectorX<TimeJet2>& scale) {
+                           const Eigen::VectorX<TimeJet2>& scale, int orders = 3) {
+  const auto order = [](const TimeJet2& jet, int k) { return k == 0 ? jet.x : k == 1 ? jet.x_d1 : jet.x_d2; };
   double difference = 0.0, size = 0.0;
-  for (Eigen::Index i = 0; i < a.size(); ++i) {
-    difference = std::max({difference, std::abs(a(i).x - b(i).x), std::abs(a(i).x_d1 - b(i).x_d1),
-                           std::abs(a(i).x_d2 - b(i).x_d2)});
-    size = std::max({size, std::abs(scale(i).x), std::abs(scale(i).x_d1), std::abs(scale(i).x_d2)});
-  }
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    for (int k = 0; k < orders; ++k) {
+      difference = std::max(difference, std::abs(order(a(i), k) - order(b(i), k)));
+      size = std::max(size, std::abs(order(scale(i), k)));
+    }
   return difference / size;
 }
 
@@ -244,7 +245,10 @@ TEST(LinkJets, WrittenOutPassesMatchTheGenericRneaInJets) {
   // Both evaluate the same sums of ~100 products of O(10) terms in double in different orders: differences are
   // rounding, ~1e-15 of the largest entry; 1e-13 leaves a factor ~100 (a wrong term would show at O(1)).
   const Eigen::VectorX<TimeJet2> expected_rnea = rnea<TimeJet2>(model, data, q_jet, v_jet, a_jet);
-  EXPECT_LT(relative_difference(jets.rnea(v_jet, a_jet), expected_rnea, expected_rnea), 1e-13);
+  // The link jerk's pass computes x and x' only (x'' NaN).
+  const Eigen::VectorX<TimeJet2> first_order = jets.rnea(v_jet, a_jet);
+  EXPECT_LT(relative_difference(first_order, expected_rnea, expected_rnea, 2), 1e-13);
+  EXPECT_TRUE(std::isnan(first_order(0).x_d2));
   // Polarization: B(v, w) = (C(q, v + w)(v + w) - C(q, v - w)(v - w)) / 4, so M a + B(v, w) + g from three passes.
   const Eigen::VectorX<TimeJet2> plus = rnea<TimeJet2>(model, data, q_jet, v_jet + w_jet, zero);
   const Eigen::VectorX<TimeJet2> minus = rnea<TimeJet2>(model, data, q_jet, v_jet - w_jet, zero);
