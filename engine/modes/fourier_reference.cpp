@@ -16,17 +16,22 @@ void FourierReference::evaluate(double t_s, int max_order, Eigen::Ref<Eigen::Mat
   // cos(k w t), sin(k w t) by the angle-addition recurrence: one sin/cos pair for all harmonics.
   const double c1 = std::cos(w * t_s), s1 = std::sin(w * t_s);
   double ck = c1, sk = s1;
+  // Entry by entry: column expressions on n = 4 rows cost more in Eigen's set-up than in arithmetic (the ESP law's
+  // reference was 15 % of a tracking simulation); the same products in the same order.
   for (int k = 1; k <= harmonics(); ++k) {
     const double wk = k * w;
-    double scale = 1.0;
+    // d^m/dt^m of a cos + b sin cycles through (a c + b s), (-a s + b c), -(a c + b s), -(-a s + b c), ...: the
+    // factor of order m is sign * (k w)^m.
+    double factor[5], scale = 1.0;
     for (int m = 0; m <= max_order; ++m) {
-      // d^m/dt^m of a cos + b sin cycles through (a c + b s), (-a s + b c), -(a c + b s), -(-a s + b c), ...
-      const double sign = (m % 4 < 2) ? 1.0 : -1.0;
-      if (m % 2 == 0)
-        out.col(m) += (sign * scale) * (cos_rad.col(k - 1) * ck + sin_rad.col(k - 1) * sk);
-      else
-        out.col(m) += (sign * scale) * (sin_rad.col(k - 1) * ck - cos_rad.col(k - 1) * sk);
+      factor[m] = ((m % 4 < 2) ? 1.0 : -1.0) * scale;
       scale *= wk;
+    }
+    for (int i = 0; i < dof(); ++i) {
+      const double a = cos_rad(i, k - 1), b = sin_rad(i, k - 1);
+      const double even = a * ck + b * sk, odd = b * ck - a * sk;
+      for (int m = 0; m <= max_order; m += 2) out(i, m) += factor[m] * even;
+      for (int m = 1; m <= max_order; m += 2) out(i, m) += factor[m] * odd;
     }
     const double next_c = ck * c1 - sk * s1;
     sk = sk * c1 + ck * s1;
