@@ -49,9 +49,12 @@ Spatial<J> mean(const Spatial<J>& x, const Spatial<J>& y) {
 // V x M (motions about one point).
 template <class J, class M>
 Spatial<J> motion_cross(const Spatial<J>& V, const M& m) {
-  return {V[4] * m[2] - V[5] * m[1] + V[1] * m[5] - V[2] * m[4], V[5] * m[0] - V[3] * m[2] + V[2] * m[3] - V[0] * m[5],
-          V[3] * m[1] - V[4] * m[0] + V[0] * m[4] - V[1] * m[3], V[4] * m[5] - V[5] * m[4],
-          V[5] * m[3] - V[3] * m[5],                             V[3] * m[4] - V[4] * m[3]};
+  return {V[4] * m[2] - V[5] * m[1] + V[1] * m[5] - V[2] * m[4],
+          V[5] * m[0] - V[3] * m[2] + V[2] * m[3] - V[0] * m[5],
+          V[3] * m[1] - V[4] * m[0] + V[0] * m[4] - V[1] * m[3],
+          V[4] * m[5] - V[5] * m[4],
+          V[5] * m[3] - V[3] * m[5],
+          V[3] * m[4] - V[4] * m[3]};
 }
 
 // V x* F (a force seen from a frame moving with V).
@@ -135,13 +138,16 @@ const LinkJets::JetVector& LinkJets::pass(BodyJets<J>& bodies, const JetVector& 
     const SpatialVector<Jet>& S = data_.S_W[i];
     const SpatialMatrix<Jet>& I = data_.I_W[i];
     const J v_i = input<J>(v(i)), w_i = input<J>(w(i)), a_i = input<J>(a(i));
-    Spatial<J>&V = bodies.V[i], &W = bodies.W[i], &A = bodies.A[i];
+    Spatial<J>& V = bodies.V[i];
+    Spatial<J>& W = bodies.W[i];
+    Spatial<J>& A = bodies.A[i];
     if (parent < 0) {
       V = scaled(S, v_i);
       if (polarized) W = scaled(S, w_i);
       A = plus_scaled(a_base, S, a_i);
     } else {
-      const Spatial<J>&V_p = bodies.V[parent], &W_p = bodies.W[parent];
+      const Spatial<J>& V_p = bodies.V[parent];
+      const Spatial<J>& W_p = bodies.W[parent];
       const Spatial<J> product =
           polarized ? motion_cross(mean(scaled(V_p, w_i), scaled(W_p, v_i)), S) : scaled(motion_cross(V_p, S), v_i);
       V = plus_scaled(V_p, S, v_i);
