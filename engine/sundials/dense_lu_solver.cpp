@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/sundials/loop_hints.hpp"
 #include "engine/sundials/nvector.hpp"
 
 namespace nnm {
@@ -47,12 +48,12 @@ int setup(SUNLinearSolver solver, SUNMatrix A) {
     if (p != k) lu.row(k).swap(lu.row(p));
     double* column_k = lu.col(k).data();
     const double pivot = column_k[k];
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (Eigen::Index i = k + 1; i < n; ++i) column_k[i] /= pivot;
     for (Eigen::Index j = k + 1; j < n; ++j) {
       double* column_j = lu.col(j).data();
       const double u_kj = column_j[k];
-#pragma GCC ivdep
+      NNM_INDEPENDENT_ITERATIONS
       for (Eigen::Index i = k + 1; i < n; ++i) column_j[i] -= column_k[i] * u_kj;
     }
   }
@@ -71,14 +72,14 @@ int solve(SUNLinearSolver solver, SUNMatrix A, N_Vector x, N_Vector b, realtype)
   for (Eigen::Index j = 0; j < n; ++j) {
     const double* column = lu.col(j).data();
     const double y_j = yd[j];
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (Eigen::Index i = j + 1; i < n; ++i) yd[i] -= column[i] * y_j;
   }
   for (Eigen::Index j = n - 1; j >= 0; --j) {
     const double* column = lu.col(j).data();
     yd[j] /= column[j];
     const double y_j = yd[j];
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (Eigen::Index i = 0; i < j; ++i) yd[i] -= column[i] * y_j;
   }
   return SUNLS_SUCCESS;

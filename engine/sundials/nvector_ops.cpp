@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/sundials/loop_hints.hpp"
 #include "engine/sundials/nvector.hpp"
 
 namespace nnm {
@@ -24,20 +25,20 @@ void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
   const double* yd = span(y).data;
   auto [zd, n] = span(z);
   if (a == b) {
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
   } else if (a == -b) {
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
   } else {
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
   }
 }
 
 void constant(realtype c, N_Vector z) {
   auto [zd, n] = span(z);
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = c;
 }
 
@@ -45,7 +46,7 @@ void product(N_Vector x, N_Vector y, N_Vector z) {
   const double* xd = span(x).data;
   const double* yd = span(y).data;
   auto [zd, n] = span(z);
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] * yd[i];
 }
 
@@ -53,35 +54,35 @@ void quotient(N_Vector x, N_Vector y, N_Vector z) {
   const double* xd = span(x).data;
   const double* yd = span(y).data;
   auto [zd, n] = span(z);
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] / yd[i];
 }
 
 void scale(realtype c, N_Vector x, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
 }
 
 void absolute(N_Vector x, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = std::abs(xd[i]);
 }
 
 void inverse(N_Vector x, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = 1.0 / xd[i];
 }
 
 void add_constant(N_Vector x, realtype b, N_Vector z) {
   const double* xd = span(x).data;
   auto [zd, n] = span(z);
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + b;
 }
 
@@ -111,11 +112,11 @@ realtype max_norm(N_Vector x) {
 int linear_combination(int count, realtype* c, N_Vector* X, N_Vector z) {
   auto [zd, n] = span(z);
   const double* x0 = span(X[0]).data;
-#pragma GCC ivdep
+  NNM_INDEPENDENT_ITERATIONS
   for (sunindextype i = 0; i < n; ++i) zd[i] = c[0] * x0[i];
   for (int k = 1; k < count; ++k) {
     const double* xk = span(X[k]).data;
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (sunindextype i = 0; i < n; ++i) zd[i] += c[k] * xk[i];
   }
   return 0;
@@ -127,7 +128,7 @@ int scale_add_multi(int count, realtype* a, N_Vector x, N_Vector* Y, N_Vector* Z
   for (int k = 0; k < count; ++k) {
     const double* yd = span(Y[k]).data;
     double* zd = span(Z[k]).data;
-#pragma GCC ivdep
+    NNM_INDEPENDENT_ITERATIONS
     for (sunindextype i = 0; i < n; ++i) zd[i] = a[k] * xd[i] + yd[i];
   }
   return 0;
