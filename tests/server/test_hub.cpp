@@ -16,6 +16,13 @@ using namespace std::chrono_literals;
 
 std::shared_ptr<const std::string> text(const std::string& s) { return std::make_shared<const std::string>(s); }
 
+// Stops the pool before the hub declared before it goes, as the server orders them: a task the pool has run may still
+// hold a client, whose destructor leaves the hub (TSan saw it leave a destroyed hub).
+struct StopThePoolFirst {
+  jobs::WorkerPool& pool;
+  ~StopThePoolFirst() { pool.shutdown(); }
+};
+
 // Records what it is sent; leaves the hub when destroyed, as a Session does.
 class FakeClient : public HubClient {
  public:
@@ -71,6 +78,7 @@ std::vector<std::string> texts_within(FakeClient& client, std::size_t count) {
 TEST(Hub, AClientWhoseLastOwnerIsThePublisherLeavesWithoutDeadlock) {
   jobs::WorkerPool blocking(1);
   Hub hub([](std::int64_t) { return jobs::JobReplay{}; }, blocking);
+  StopThePoolFirst stop_the_pool_first{blocking};
   hub.publish(event(jobs::StreamEvent::Kind::state, "running"));
   auto client = std::make_shared<FakeClient>(hub);
   hub.subscribe(client, 1, 1000.0);
@@ -95,6 +103,7 @@ TEST(Hub, AStoreThatFailsOrDoesNotKnowTheJobIsAnsweredWithAnError) {
         return {};
       },
       blocking);
+  StopThePoolFirst stop_the_pool_first{blocking};
   auto client = std::make_shared<FakeClient>(hub);
   EXPECT_NO_THROW(hub.subscribe(client, 2, 60.0));
   EXPECT_NO_THROW(hub.subscribe(client, 3, 60.0));
@@ -111,6 +120,7 @@ TEST(Hub, AStoreThatFailsOrDoesNotKnowTheJobIsAnsweredWithAnError) {
 TEST(Hub, AStoredJobIsReplayedThenStreamed) {
   jobs::WorkerPool blocking(1);
   Hub hub([](std::int64_t) { return jobs::JobReplay{true, false, {text("stored state")}}; }, blocking);
+  StopThePoolFirst stop_the_pool_first{blocking};
   auto client = std::make_shared<FakeClient>(hub);
   hub.subscribe(client, 1, 60.0);
   ASSERT_EQ(texts_within(*client, 1), std::vector<std::string>{"stored state"});
@@ -121,6 +131,7 @@ TEST(Hub, AStoredJobIsReplayedThenStreamed) {
 TEST(Hub, FramesAreNoCloserInSimulatedTimeThanOneOverTheRate) {
   jobs::WorkerPool blocking(1);
   Hub hub([](std::int64_t) { return jobs::JobReplay{}; }, blocking);
+  StopThePoolFirst stop_the_pool_first{blocking};
   hub.publish(event(jobs::StreamEvent::Kind::state, "running"));
   auto client = std::make_shared<FakeClient>(hub);
   const double rate_hz = 60.0;
