@@ -34,12 +34,8 @@ struct TimeJet1 {
   friend TimeJet1 operator*(const TimeJet1& a, const TimeJet1& b) {
     return TimeJet1(a.x * b.x, a.x_d1 * b.x + a.x * b.x_d1);
   }
-  friend TimeJet1 operator*(const TimeJet2& a, const TimeJet1& b) {
-    return TimeJet1(a.x * b.x, a.x_d1 * b.x + a.x * b.x_d1);
-  }
-  friend TimeJet1 operator*(const TimeJet1& a, const TimeJet2& b) {
-    return TimeJet1(a.x * b.x, a.x_d1 * b.x + a.x * b.x_d1);
-  }
+  friend TimeJet1 operator*(const TimeJet2& a, const TimeJet1& b) { return TimeJet1(a) * b; }
+  friend TimeJet1 operator*(const TimeJet1& a, const TimeJet2& b) { return a * TimeJet1(b); }
   friend TimeJet1 operator*(double s, const TimeJet1& b) { return TimeJet1(s * b.x, s * b.x_d1); }
 };
 

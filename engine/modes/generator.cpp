@@ -22,8 +22,6 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 // Newton's shots are coarse while the residual they should show is above this many times its tolerance: the coarse
 // shots' integration error (rtol 1e-9) is then far below it (candidate 1: 12 % fewer instructions, periods within 4e-10).
 constexpr double kCoarseShotsAbove = 1e3;
-// An energy landing ends in (E_max (1 - kEnergyWindow), E_max]; limits, bounds and the closure within 1e-4 past them.
-constexpr double kEnergyWindow = 1e-3;
 
 // Where a correction ends: with one more shot that gives the monodromy (every point kept); at the first coarse shot
 // within kCoarseShotsAbove times the tolerance (the trials of an event landing, which need only the orbit's events: a
@@ -365,7 +363,7 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
   // limit keeps the last point at or below it (g in (-tol, 0]), limits, bounds and the closure keep the first point
   // beyond them (g in (0, tol)). It aims at the middle of that window, so the first shot inside it ends the search
   // instead of a one-sided approach to g = 0 (the presets' eight landings took 30 shots, now 17).
-  const double tolerance = event == Event::energy ? kEnergyWindow : 1e-4;
+  const double tolerance = event == Event::energy ? 1e-3 : 1e-4;
   const auto landed = [&](double g) {
     return event == Event::energy ? g <= 0.0 && g > -tolerance : g > 0.0 && g < tolerance;
   };
@@ -606,8 +604,6 @@ double GeneratorTracer::step(double h) {
   Candidate candidate = make_candidate(*c);
   if (const std::optional<Event> crossed = first_event_crossed(candidate.events))
     return finish_at_event(*crossed, h, std::move(candidate)) ? h : options_.min_step_factor * h;
-  if (candidate.events.energy > -kEnergyWindow)  // in the energy limit's window: the last point
-    return finish_at_event(Event::energy, h, std::move(candidate)) ? h : options_.min_step_factor * h;
   const double determinant_test = branch_test(c->jacobian, t_new);
   const double floquet_test = floquet_branch_test(candidate.point.floquet);
   const AfterPoint after = flag_branch_point(candidate.point, determinant_test, floquet_test);

@@ -53,11 +53,22 @@ const Eigen::VectorX<S>& link_acceleration(const ElasticArm& arm, ElasticArmData
   return link_acceleration_at_position_stage<S>(arm, data, q, v, theta, link_friction_Nms_rad, tau_ext_Nm);
 }
 
+namespace {
+
+// Adds the springs' energy at the deflections theta - q to energy (one spring at a time, onto a value with the AD
+// directions of q).
+template <class S>
+void add_spring_energy(const ElasticArm& arm, const ConstVectorRef<S>& q, const ConstVectorRef<S>& theta, S& energy) {
+  for (int i = 0; i < arm.dof(); ++i) energy += elastic_energy<S>(arm.elements[i], S(theta(i) - q(i)));
+}
+
+}  // namespace
+
 template <class S>
 S link_potential_energy(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
                         const ConstVectorRef<S>& theta) {
   S V = gravity_potential_energy<S>(arm.model(), data.dynamics, q);
-  for (int i = 0; i < arm.dof(); ++i) V += elastic_energy<S>(arm.elements[i], S(theta(i) - q(i)));
+  add_spring_energy<S>(arm, q, theta, V);
   return V;
 }
 
@@ -73,7 +84,7 @@ S link_energy_after_kinematics(const ElasticArm& arm, ElasticArmDataTpl<S>& data
                                const ConstVectorRef<S>& v, const ConstVectorRef<S>& theta) {
   S energy = kinetic_energy_after_kinematics<S>(arm.model(), data.dynamics, v) +
              gravity_potential_energy_after_kinematics<S>(arm.model(), data.dynamics);
-  for (int i = 0; i < arm.dof(); ++i) energy += elastic_energy<S>(arm.elements[i], S(theta(i) - q(i)));
+  add_spring_energy<S>(arm, q, theta, energy);
   return energy;
 }
 
