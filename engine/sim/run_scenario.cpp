@@ -1,10 +1,12 @@
 #include "engine/sim/run_scenario.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "engine/common/errors.hpp"
@@ -65,15 +67,19 @@ bool refresh_saturation(ClosedLoop& loop, double t, const Eigen::VectorXd& x, co
 }
 
 // The contacts of a run: each one's window, the plate's work from the quadrature state w_c at its ends, and its peak
-// force at the integrator's steps, each step sampled at kSamplesPerStep points of the dense output (the force is smooth
-// within a contact, so the peak between samples h / 4 apart is off by about (h / 4)^2 F'' / 8).
+// force. The force is smooth within a contact: it is taken at every step's end, and where the parabola through the last
+// three of them peaks inside the step just taken, at that vertex from the dense output: the vertex is O(h^2 F''' / F'')
+// from the peak, so the force there is short of it by O(h^4), and every value is the force at an integrated state.
 class ContactLog {
  public:
   explicit ContactLog(const StateLayout& layout) : work_index_(layout.contact_work()), x_(layout.size()) {}
 
   void begin(ClosedLoop& loop, double t, const Eigen::VectorXd& x, std::vector<ContactRecord>& contacts) {
     work_at_begin_J_ = x(work_index_);
-    contacts.push_back({t, t, false, 0.0, loop.contact_force_N(x)});
+    const double force_N = loop.contact_force_N(x);
+    contacts.push_back({t, t, false, 0.0, force_N});
+    samples_ = 0;
+    remember(t, force_N);
   }
   void end(double t, const Eigen::VectorXd& x, std::vector<ContactRecord>& contacts, bool ended) {
     ContactRecord& c = contacts.back();
@@ -81,20 +87,48 @@ class ContactLog {
     c.ended = ended;
     c.dissipated_J = work_at_begin_J_ - x(work_index_);
   }
-  // After a step from t_before to cvode.time() inside a contact.
-  void step(ClosedLoop& loop, const Cvode& cvode, double t_before, std::vector<ContactRecord>& contacts) {
-    constexpr int kSamplesPerStep = 4;
+  // After a step to cvode.time() inside a contact.
+  void step(ClosedLoop& loop, const Cvode& cvode, std::vector<ContactRecord>& contacts) {
     ContactRecord& c = contacts.back();
-    for (int k = 1; k <= kSamplesPerStep; ++k) {
-      cvode.interpolate(t_before + (cvode.time() - t_before) * k / kSamplesPerStep, 0, x_);
-      c.peak_force_N = std::max(c.peak_force_N, loop.contact_force_N(x_));
-    }
+    const double t = cvode.time();
+    if (t <= t_s_[2]) return;  // a root at the step's start: nothing new
+    const double force_N = loop.contact_force_N(cvode.state());
+    c.peak_force_N = std::max(c.peak_force_N, force_N);
+    remember(t, force_N);
+    const std::optional<double> t_vertex = vertex_in_last_interval();
+    if (!t_vertex) return;
+    cvode.interpolate(*t_vertex, 0, x_);
+    c.peak_force_N = std::max(c.peak_force_N, loop.contact_force_N(x_));
   }
 
  private:
+  void remember(double t, double force_N) {
+    for (int k = 0; k < 2; ++k) {
+      t_s_[k] = t_s_[k + 1];
+      force_N_[k] = force_N_[k + 1];
+    }
+    t_s_[2] = t;
+    force_N_[2] = force_N;
+    samples_ = std::min(samples_ + 1, 3);
+  }
+  // The maximum of the parabola through the three remembered samples when it lies strictly inside the last interval.
+  std::optional<double> vertex_in_last_interval() const {
+    if (samples_ < 3) return std::nullopt;
+    const double slope_01 = (force_N_[1] - force_N_[0]) / (t_s_[1] - t_s_[0]);
+    const double slope_12 = (force_N_[2] - force_N_[1]) / (t_s_[2] - t_s_[1]);
+    const double curvature = (slope_12 - slope_01) / (t_s_[2] - t_s_[0]);  // half the second derivative
+    if (!(curvature < 0.0)) return std::nullopt;
+    // slope_12 is the parabola's slope at the interval's midpoint; it falls by 2 curvature per second.
+    const double t_vertex = 0.5 * (t_s_[1] + t_s_[2]) - slope_12 / (2.0 * curvature);
+    if (!(t_vertex > t_s_[1] && t_vertex < t_s_[2])) return std::nullopt;
+    return t_vertex;
+  }
+
   int work_index_;
   double work_at_begin_J_ = 0.0;
   Eigen::VectorXd x_;
+  std::array<double, 3> t_s_{}, force_N_{};  // the last samples, oldest first
+  int samples_ = 0;
 };
 
 // Reacts to the roots CVODE found at (t, x): events, discrete-state switches, palm marks, contacts. Returns true when
@@ -319,11 +353,10 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   cvode.set_stop_time(duration);
   while (!stop) {
     Cvode::Stop reached = Cvode::Stop::reached;
-    const double t_before = cvode.time();
     try {
       reached = cvode.step_towards(duration);
       output.emit_until(cvode.time(), cvode, loop, result.frames);
-      if (loop.contact_active()) contacts.step(loop, cvode, t_before, result.contacts);
+      if (loop.contact_active()) contacts.step(loop, cvode, result.contacts);
     } catch (const IntegrationInterrupted&) {
       result.stop_reason = SimulationStopReason::cancelled;
       result.stop_message = "cancelled" + at_time(cvode.time());

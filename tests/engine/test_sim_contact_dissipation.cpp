@@ -98,10 +98,12 @@ TEST(ContactDissipation, PointMassOnALinearPlateMatchesTheClosedForm) {
   EXPECT_GT(exact.lost_J, 0.3 * approach_J);
   EXPECT_NEAR(contact.dissipated_J, exact.lost_J, 1e-8 * approach_J);
   EXPECT_NEAR(contact.end_s - contact.begin_s, exact.duration_s, 1e-8);
-  // The peak between samples a quarter step apart (steps of at most 1 ms, F'' ~ w^2 F): (0.25 ms)^2 w^2 / 8 = 2.3e-5 of
-  // it at most, and below the exact peak, which no sample exceeds but for the integration error.
+  // The force at the vertex of the parabola through three step ends (steps of at most 1 ms, w = 54 rad/s): the vertex is
+  // about w h^2 / 6 from the peak, where the force is short of it by w^2 (w h^2 / 6)^2 / 2 = (w h)^4 / 72 = 1.2e-7 of it
+  // at most (1e-6 leaves a margin of 8; measured 6e-10), and below the exact peak, which no sample exceeds but for the
+  // integration error.
   EXPECT_LE(contact.peak_force_N, exact.peak_force_N * (1.0 + 1e-8));
-  EXPECT_GE(contact.peak_force_N, exact.peak_force_N * (1.0 - 2.5e-5));
+  EXPECT_GE(contact.peak_force_N, exact.peak_force_N * (1.0 - 1e-6));
   // The whole balance: what the arm lost is what the plate took (supplied energy w = w_c without friction or motors).
   EXPECT_NEAR(run.frames.back().supplied_energy_J, -exact.lost_J, 1e-8 * approach_J);
 }
