@@ -6,7 +6,7 @@
 #   plant, inspect
 #   dynamics
 #   model
-#   elastic, sundials, metrics
+#   elastic, sundials, ode, metrics
 #   common
 #
 # Each folder's headers are reachable as engine/<folder>/... only through its own include root (build/engine/layers/
@@ -17,7 +17,8 @@
 find_package(NLopt REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
-# SUNDIALS (CVODES with forward sensitivities, its dense matrix) for engine/sundials; the linear solver is our own.
+# SUNDIALS (CVODES with forward sensitivities, its dense matrix) for engine/sundials, which the tests and benchmarks
+# use as an independent integrator beside engine/ode; the linear solver is our own.
 find_library(NNM_SUNDIALS_CVODES sundials_cvodes REQUIRED)
 find_library(NNM_SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)
 find_library(NNM_SUNDIALS_SUNMATRIXDENSE sundials_sunmatrixdense REQUIRED)
@@ -39,8 +40,9 @@ nnm_engine_layer(elastic LINKS nnm_common)
 nnm_engine_layer(sundials LINKS nnm_common ${NNM_SUNDIALS_CVODES} ${NNM_SUNDIALS_NVECSERIAL}
                  ${NNM_SUNDIALS_SUNMATRIXDENSE})
 # GCC vectorises the N_Vector, matrix and LU kernels' short loops (4n + 2 entries) despite their remainder.
-set_source_files_properties(sundials/nvector_ops.cpp sundials/dense_lu_solver.cpp sundials/dense_matrix.cpp
+set_source_files_properties(sundials/nvector_ops.cpp common/dense_lu.cpp sundials/dense_matrix.cpp
                             PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>)
+nnm_engine_layer(ode LINKS nnm_common)
 nnm_engine_layer(metrics LINKS nnm_common)
 nnm_engine_layer(model LINKS nnm_elastic nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
 nnm_engine_layer(dynamics LINKS nnm_model)
@@ -49,7 +51,7 @@ nnm_engine_layer(plant LINKS nnm_dynamics)
 nnm_engine_layer(modes LINKS nnm_plant Threads::Threads)
 nnm_engine_layer(control LINKS nnm_modes)
 nnm_engine_layer(design LINKS nnm_modes NLopt::nlopt Boost::headers)
-nnm_engine_layer(sim LINKS nnm_control nnm_metrics nnm_sundials)
+nnm_engine_layer(sim LINKS nnm_control nnm_metrics nnm_ode)
 
 # The whole engine for server/ and tests/, which include their own headers by path from the project root.
 add_library(nnm_engine INTERFACE)

@@ -15,7 +15,7 @@ set(NNM_SHARED_FIXTURES "${PROJECT_SOURCE_DIR}/../shared/fixtures")
 # Helpers shared by tests and benchmarks (the KDL reference built from urdfdom).
 add_library(nnm_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/kdl_from_urdf.cpp
                                      ${CMAKE_CURRENT_SOURCE_DIR}/support/child_process.cpp)
-target_link_libraries(nnm_test_support PUBLIC nnm_engine PkgConfig::OROCOS_KDL)
+target_link_libraries(nnm_test_support PUBLIC nnm_engine nnm_sundials PkgConfig::OROCOS_KDL)
 target_include_directories(nnm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Every tests/engine/test_*.cpp goes into one GoogleTest executable: one link instead of one per file (each link of

@@ -11,8 +11,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/metrics/simulation_metrics.hpp"
-#include "engine/sundials/context.hpp"
-#include "engine/sundials/cvode.hpp"
+#include "engine/ode/bdf_integrator.hpp"
 
 namespace nnm {
 namespace {
@@ -87,17 +86,17 @@ class ContactLog {
     c.ended = ended;
     c.dissipated_J = work_at_begin_J_ - x(work_index_);
   }
-  // After a step to cvode.time() inside a contact.
-  void step(ClosedLoop& loop, const Cvode& cvode, std::vector<ContactRecord>& contacts) {
+  // After a step to integrator.time() inside a contact.
+  void step(ClosedLoop& loop, const BdfIntegrator& integrator, std::vector<ContactRecord>& contacts) {
     ContactRecord& c = contacts.back();
-    const double t = cvode.time();
+    const double t = integrator.time();
     if (t <= t_s_[2]) return;  // a root at the step's start: nothing new
-    const double force_N = loop.contact_force_N(cvode.state());
+    const double force_N = loop.contact_force_N(integrator.state());
     c.peak_force_N = std::max(c.peak_force_N, force_N);
     remember(t, force_N);
     const std::optional<double> t_vertex = vertex_in_last_interval();
     if (!t_vertex) return;
-    cvode.interpolate(*t_vertex, 0, x_);
+    integrator.interpolate(*t_vertex, x_);
     c.peak_force_N = std::max(c.peak_force_N, loop.contact_force_N(x_));
   }
 
@@ -131,7 +130,7 @@ class ContactLog {
   int samples_ = 0;
 };
 
-// Reacts to the roots CVODE found at (t, x): events, discrete-state switches, palm marks, contacts. Returns true when
+// Reacts to the roots the integrator found at (t, x): events, discrete-state switches, palm marks, contacts. Returns true when
 // the dynamics changed (the integrator restarts there) and sets stop for a hard stop.
 bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, const Eigen::VectorXd& x,
                   ContactLog& contacts, SimulationResult& result, bool& stop) {
@@ -238,22 +237,16 @@ std::vector<SaturationInterval> saturation_intervals(const std::vector<Simulatio
   return intervals;
 }
 
-CvodeOptions integrator_options(const IntegratorSettings& settings) {
-  CvodeOptions options;
-  options.method = CvodeMethod::bdf;
+BdfOptions integrator_options(const IntegratorSettings& settings) {
+  BdfOptions options;
   options.rtol = settings.relative_tolerance;
   options.atol = settings.absolute_tolerance;
   options.max_step = settings.max_step_s;
-  options.max_steps = 1000000;
-  // The Jacobian drifts slowly over a period of hundreds of steps, and CVODE refreshes a stale one anyway when Newton
-  // fails to converge: refreshing it every 1000 steps (not 51) costs 0.1 % more Newton iterations on the David-like
-  // arm's EP run than every 200 and a quarter of the AD passes (5 instead of 21 in 10 s).
-  options.jacobian_reuse_steps = 1000;
   return options;
 }
 
-// The frames of every sample time (into the result) and stream time (to on_frame), interpolated within CVODE's last
-// step (dense output).
+// The frames of every sample time (into the result) and stream time (to on_frame), interpolated within the
+// integrator's last step (dense output).
 class FrameOutput {
  public:
   FrameOutput(const SimulationRequest& request, const SimulationCallbacks& callbacks, int size)
@@ -272,14 +265,14 @@ class FrameOutput {
     if (streaming_) callbacks_.on_frame(frames.back());
   }
 
-  void emit_until(double t, const Cvode& cvode, ClosedLoop& loop, std::vector<SimulationFrame>& frames) {
+  void emit_until(double t, const BdfIntegrator& integrator, ClosedLoop& loop, std::vector<SimulationFrame>& frames) {
     const double slack = 1e-12 * std::max(1.0, t);
     while (true) {
       const double t_sample = next_sample_ <= sample_count_ ? next_sample_ * sample_dt_ : kNever;
       const double t_stream = next_stream_ <= stream_count_ ? next_stream_ * stream_dt_ : kNever;
       const double t_out = std::min(t_sample, t_stream);
       if (t_out > t + slack) return;
-      cvode.interpolate(std::min(t_out, t), 0, x_out_);
+      integrator.interpolate(std::min(t_out, t), x_out_);
       const bool sample = t_out == t_sample;
       SimulationFrame& f = sample ? frames.emplace_back() : stream_frame_;  // frames has room for every sample
       loop.frame(t_out, x_out_, f);
@@ -329,16 +322,15 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
                                           : Eigen::VectorXd(),
                   scenario.energy_target_J);
   const int size = loop.layout().size();
-  SundialsContext context;
-  Cvode cvode(
-      context.get(), size, [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef xdot) { loop.rhs(t, x, xdot); },
-      integrator_options(request.integrator),
-      [&](double t, Cvode::ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J) { loop.jacobian(t, x, J); });
-  // Cancellation and the time limit hold inside one CVODE call too (a call can take long on a stiff or exploding loop).
-  if (callbacks.cancelled) cvode.set_interrupt(callbacks.cancelled);
-  cvode.set_roots(static_cast<int>(loop.roots().size()),
-                  [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef g) { loop.root_values(t, x, g); });
-  cvode.reset(0.0, scenario.x0);
+  BdfIntegrator integrator(
+      size, [&](double t, BdfIntegrator::ConstVectorRef x, BdfIntegrator::VectorRef xdot) { loop.rhs(t, x, xdot); },
+      [&](double t, BdfIntegrator::ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J) { loop.jacobian(t, x, J); },
+      integrator_options(request.integrator));
+  // Cancellation and the time limit hold inside one step too (a step can take long on a stiff or exploding loop).
+  if (callbacks.cancelled) integrator.set_interrupt(callbacks.cancelled);
+  integrator.set_roots(static_cast<int>(loop.roots().size()),
+                  [&](double t, BdfIntegrator::ConstVectorRef x, BdfIntegrator::VectorRef g) { loop.root_values(t, x, g); });
+  integrator.reset(0.0, scenario.x0);
   loop.init_plate_flags(scenario.x0);
   refresh_saturation(loop, 0.0, scenario.x0, std::vector<bool>(loop.layout().n, false), result);
 
@@ -350,28 +342,28 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   double next_progress = 0.0;
   long steps_before_reset = 0;
   bool stop = false;
-  cvode.set_stop_time(duration);
+  integrator.set_stop_time(duration);
   while (!stop) {
-    Cvode::Stop reached = Cvode::Stop::reached;
+    BdfIntegrator::Stop reached = BdfIntegrator::Stop::reached;
     try {
-      reached = cvode.step_towards(duration);
-      output.emit_until(cvode.time(), cvode, loop, result.frames);
-      if (loop.contact_active()) contacts.step(loop, cvode, result.contacts);
+      reached = integrator.step();
+      output.emit_until(integrator.time(), integrator, loop, result.frames);
+      if (loop.contact_active()) contacts.step(loop, integrator, result.contacts);
     } catch (const IntegrationInterrupted&) {
       result.stop_reason = SimulationStopReason::cancelled;
-      result.stop_message = "cancelled" + at_time(cvode.time());
+      result.stop_message = "cancelled" + at_time(integrator.time());
       break;
     } catch (const std::exception& e) {
-      // CVODE's failures, and a law that cannot be evaluated on the way (a spring inverse out of reach).
+      // The integrator's failures, and a law that cannot be evaluated on the way (a spring inverse out of reach).
       result.stop_reason = SimulationStopReason::integrator_failure;
-      result.stop_message = std::string(e.what()) + at_time(cvode.time());
+      result.stop_message = std::string(e.what()) + at_time(integrator.time());
       break;
     }
-    const double t = cvode.time();
-    if (reached == Cvode::Stop::root) {
-      const Eigen::VectorXd x = cvode.state();
+    const double t = integrator.time();
+    if (reached == BdfIntegrator::Stop::root) {
+      const Eigen::VectorXd x = integrator.state();
       const std::size_t marks_before = result.palm_marks.size();
-      const bool roots_changed = handle_roots(loop, cvode.roots_found(), t, x, contacts, result, stop);
+      const bool roots_changed = handle_roots(loop, integrator.roots_found(), t, x, contacts, result, stop);
       bool learned = false;
       try {
         learned = learn_from_hits(scenario.strike_learning.get(), result.palm_marks, marks_before);
@@ -382,9 +374,9 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
         break;
       }
       if (learned || roots_changed) {
-        steps_before_reset += cvode.steps();
-        cvode.reset(t, x);
-        cvode.set_stop_time(duration);
+        steps_before_reset += integrator.steps();
+        integrator.reset(t, x);
+        integrator.set_stop_time(duration);
       }
       if (stop) {
         result.stop_reason = SimulationStopReason::deflection_bound;
@@ -404,8 +396,8 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       next_progress += 0.01 * duration;
     }
   }
-  if (loop.contact_active()) contacts.end(cvode.time(), cvode.state(), result.contacts, false);
-  finish(scenario, request, loop, steps_before_reset + cvode.steps(), start, result);
+  if (loop.contact_active()) contacts.end(integrator.time(), integrator.state(), result.contacts, false);
+  finish(scenario, request, loop, steps_before_reset + integrator.steps(), start, result);
   if (scenario.strike_learning) result.strike_cycles = scenario.strike_learning->cycles();
   return result;
 }

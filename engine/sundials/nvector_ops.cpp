@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/sundials/loop_hints.hpp"
+#include "engine/common/loop_hints.hpp"
 #include "engine/sundials/nvector.hpp"
 
 namespace nnm {
