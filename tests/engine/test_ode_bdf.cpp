@@ -8,12 +8,9 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/ode/bdf_integrator.hpp"
-#include "engine/sim/closed_loop.hpp"
-#include "engine/sim/scenario_setup.hpp"
-#include "engine/sim/simulate.hpp"
 #include "engine/sundials/context.hpp"
 #include "engine/sundials/cvode.hpp"
-#include "support/david_arm.hpp"
+#include "support/closed_loop_runs.hpp"
 
 namespace nnm {
 namespace {
@@ -178,90 +175,18 @@ TEST(Bdf, ANonFiniteRightHandSideEndsInAnErrorNotAHang) {
 
 // The David-like arm's closed loop under Energy Pumping (candidate 2, 3 s from the generator at 2 J): this BDF and
 // CVODE's at the simulation's default tolerances, both against CVODE at 1e-11 / 1e-13.
-struct LoopRun {
-  Eigen::VectorXd x_end;
-  long rhs = 0;
-};
-
-SimulationRequest energy_pumping_request(const Robot& robot) {
-  const Preset& preset = robot.preset("candidate 2");
-  SimulationRequest r;
-  r.setup.sigma_rad = preset.sigma_rad;
-  r.setup.q_eq_rad = preset.q_eq_rad;
-  r.controller.target = ModeTarget{1, 2.0};
-  r.initial.kind = InitialState::Kind::on_generator;
-  r.initial.mode = *r.controller.target;
-  r.controller.params = EnergyPumpingParams{};
-  return r;
-}
-
 class EnergyPumpingLoop : public ::testing::Test {
  protected:
   static constexpr double kDuration_s = 3.0;
-  static void SetUpTestSuite() {
-    robot_ = &test::david_arm();
-    request_ = new SimulationRequest(energy_pumping_request(*robot_));
-    modes_ = new ModesResult(compute_needed_modes(*robot_, *request_, modes_needed(*robot_, *request_)));
-  }
-  static void TearDownTestSuite() {
-    delete modes_;
-    delete request_;
-  }
-  template <class Integrate>
-  static LoopRun run(Integrate integrate) {
-    PreparedScenario s = prepare_scenario(*robot_, *request_, *modes_);
-    ClosedLoop loop(*s.arm, s.plant, s.phases,
-                    Eigen::VectorXd(0.5 * (s.reference_mode->q_plus_rad - s.reference_mode->q_minus_rad)),
-                    s.energy_target_J);
-    LoopRun r;
-    r.x_end = integrate(loop, s.x0);
-    r.rhs = loop.rhs_evaluations();
-    return r;
-  }
-  static LoopRun cvode(double rtol, double atol) {
-    return run([&](ClosedLoop& loop, const Eigen::VectorXd& x0) {
-      SundialsContext context;
-      CvodeOptions o;
-      o.rtol = rtol;
-      o.atol = atol;
-      o.max_step = 0.01;
-      o.max_steps = 10000000;
-      Cvode integrator(
-          context.get(), static_cast<int>(x0.size()),
-          [&](double t, Cvode::ConstVectorRef x, Cvode::VectorRef xd) { loop.rhs(t, x, xd); }, o,
-          [&](double t, Cvode::ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J) { loop.jacobian(t, x, J); });
-      integrator.reset(0.0, x0);
-      integrator.set_stop_time(kDuration_s);
-      integrator.advance_to(kDuration_s);
-      return Eigen::VectorXd(integrator.state());
-    });
-  }
-  static LoopRun bdf(double rtol, double atol) {
-    return run([&](ClosedLoop& loop, const Eigen::VectorXd& x0) {
-      BdfOptions o;
-      o.rtol = rtol;
-      o.atol = atol;
-      o.max_step = 0.01;
-      BdfIntegrator integrator(
-          static_cast<int>(x0.size()), [&](double t, ConstVectorRef x, VectorRef xd) { loop.rhs(t, x, xd); },
-          [&](double t, ConstVectorRef x, Eigen::Ref<Eigen::MatrixXd> J) { loop.jacobian(t, x, J); }, o);
-      integrator.reset(0.0, x0);
-      integrator.set_stop_time(kDuration_s);
-      while (integrator.time() < kDuration_s) integrator.step();
-      return Eigen::VectorXd(integrator.state());
-    });
-  }
-  static const Robot* robot_;
-  static SimulationRequest* request_;
-  static ModesResult* modes_;
+  static void SetUpTestSuite() { runs_ = new test::EnergyPumpingLoopRuns(); }
+  static void TearDownTestSuite() { delete runs_; }
+  static test::EnergyPumpingLoopRuns* runs_;
 };
-const Robot* EnergyPumpingLoop::robot_ = nullptr;
-SimulationRequest* EnergyPumpingLoop::request_ = nullptr;
-ModesResult* EnergyPumpingLoop::modes_ = nullptr;
+test::EnergyPumpingLoopRuns* EnergyPumpingLoop::runs_ = nullptr;
 
 TEST_F(EnergyPumpingLoop, TheBdfIsAsAccurateAsCvodesAtTheSameTolerances) {
-  const LoopRun reference = cvode(1e-11, 1e-13);
-  const LoopRun ours = bdf(1e-6, 1e-7), theirs = cvode(1e-6, 1e-7);
+  const test::LoopRun reference = runs_->cvode(kDuration_s, 1e-11, 1e-13);
+  const test::LoopRun ours = runs_->bdf(kDuration_s, 1e-6, 1e-7), theirs = runs_->cvode(kDuration_s, 1e-6, 1e-7);
   const double our_error = (ours.x_end - reference.x_end).lpNorm<Eigen::Infinity>();
   const double their_error = (theirs.x_end - reference.x_end).lpNorm<Eigen::Infinity>();
   RecordProperty("error_bdf", std::to_string(our_error));
