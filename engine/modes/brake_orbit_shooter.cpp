@@ -10,6 +10,9 @@ namespace {
 
 // A coarse shot's rtol against the fine one's (1e-9 at the default 1e-12: 2.4 times fewer steps at order 8).
 constexpr double kCoarseRtolFactor = 1e3;
+// The monodromy's tolerance against rtol: its entries need ~1e-8 for the 1e-6 stability threshold and the phases of the
+// fast multipliers (the Floquet branch test).
+constexpr double kMonodromyTolFactor = 1e3;
 
 int flow_jacobian_columns(ShotSensitivities sensitivities, int n) {
   switch (sensitivities) {
@@ -30,9 +33,10 @@ BrakeOrbitShooter::BrakeOrbitShooter(ConservativeSystem& system, const Eigen::Ve
       n_(system.dof()),
       plain_(make_integrator(1, cancel)),
       position_(make_integrator(1 + n_, cancel)),
-      full_(make_integrator(1 + 2 * n_, cancel)),
+      magnus_(2 * n_, [this](double t_s, Eigen::MatrixXd& A) { system_matrix(t_s, A); }, cancel),
       q_work_(n_),
       qdd_work_(n_),
+      y_work_(2 * n_),
       dqdd_dq_(n_, n_),
       dqdd_dv_(n_, n_) {}
 
@@ -70,11 +74,23 @@ void BrakeOrbitShooter::variational_rhs(const Eigen::MatrixXd& Y, Eigen::MatrixX
   Sdot.bottomRows(n).noalias() += dqdd_dv_ * S.bottomRows(n);
 }
 
+// A = [[0, I], [dq''/dq, dq''/dv]] at the full shot's orbit at t.
+void BrakeOrbitShooter::system_matrix(double t_s, Eigen::MatrixXd& A) {
+  const int n = n_;
+  trajectory_.state(t_s, y_work_);
+  q_work_ = q_ref_ + y_work_.head(n);
+  system_.acceleration_derivatives(q_work_, y_work_.tail(n), qdd_work_, dqdd_dq_, dqdd_dv_);
+  A.topLeftCorner(n, n).setZero();
+  A.topRightCorner(n, n).setIdentity();
+  A.bottomLeftCorner(n, n) = dqdd_dq_;
+  A.bottomRightCorner(n, n) = dqdd_dv_;
+}
+
 DormandPrince853& BrakeOrbitShooter::integrator(ShotSensitivities sensitivities) {
   switch (sensitivities) {
     case ShotSensitivities::none: return plain_;
     case ShotSensitivities::position: return position_;
-    case ShotSensitivities::full: return full_;
+    case ShotSensitivities::full: return plain_;
   }
   return plain_;
 }
@@ -94,17 +110,15 @@ const BrakeOrbitShot& BrakeOrbitShooter::shoot(const Eigen::VectorXd& q0_rad, do
   tolerances.atol.resize(2 * n);
   tolerances.atol.head(n).setConstant(rtol * amplitude);
   tolerances.atol.tail(n).setConstant(rtol * amplitude * std::numbers::pi / tau_s);
-  // The monodromy's columns take part in the error test at a looser tolerance: without it their error reaches 1e-7 on
-  // strongly nonlinear orbits, with it at 1e3 rtol (1e-9) the monodromy is good to ~1e-8 (the 1e-6 stability threshold
-  // needs that). Entries are O(1) (q directions) and O(1 / omega) (v directions): absolute = relative.
-  if (sensitivities == ShotSensitivities::full) tolerances.sensitivity_tol = 1e3 * rtol_;
-  Y0_.setZero(2 * n, 1 + columns);
+  const bool full = sensitivities == ShotSensitivities::full;
+  const int integrated_columns = full ? 0 : columns;  // the monodromy comes after the orbit
+  Y0_.setZero(2 * n, 1 + integrated_columns);
   Y0_.col(0).head(n) = q0_rad - q_ref_;
-  Y0_.rightCols(columns).setIdentity();
+  Y0_.rightCols(integrated_columns).setIdentity();
   output_times_s_.resize(N);
   for (int j = 1; j <= N; ++j) output_times_s_(j - 1) = (j == N) ? tau_s : tau_s * j / N;
   DormandPrince853& integrator = this->integrator(sensitivities);
-  integrator.integrate(Y0_, tau_s, tolerances, output_times_s_, outputs_);
+  integrator.integrate(Y0_, tau_s, tolerances, output_times_s_, outputs_, full ? &trajectory_ : nullptr);
 
   shot_.t_s.resize(N + 1);
   shot_.q_rad.resize(n, N + 1);
@@ -120,7 +134,16 @@ const BrakeOrbitShot& BrakeOrbitShooter::shoot(const Eigen::VectorXd& q0_rad, do
   shot_.a_end_rad_s2 = system_.acceleration(shot_.q_end_rad, shot_.v_end_rad_s);
   shot_.steps = integrator.steps();
   shot_.flow_jacobian.resize(columns > 0 ? 2 * n : 0, columns);
-  if (columns > 0) shot_.flow_jacobian = integrator.state().rightCols(columns);
+  shot_.monodromy_steps = 0;
+  if (full) {
+    // The Magnus steps' local error at 1e3 rtol (1e-9), the tolerance the monodromy's DOP853 columns had (measured:
+    // the multipliers within 1e-10 of DOP853's at 1e-12). The orbit's mean step is the first one tried.
+    const double first_step_s = tau_s / static_cast<double>(shot_.steps);
+    shot_.flow_jacobian = magnus_.fundamental_matrix(tau_s, first_step_s, kMonodromyTolFactor * rtol_);
+    shot_.monodromy_steps = magnus_.steps();
+  } else if (columns > 0) {
+    shot_.flow_jacobian = integrator.state().rightCols(columns);
+  }
   return shot_;
 }
 

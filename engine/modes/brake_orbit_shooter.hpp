@@ -1,13 +1,15 @@
 #pragma once
-// One shooting evaluation (physics.md 2, "Shooting"): integrate (q, q')' = (q', q''(q, q')) from rest at q0 for tau with
-// DOP853, and the flow Jacobian from the variational equations (integrated with the state, their right-hand side the
-// exact Jacobian of the dynamics, never differences of trajectories).
+// One shooting evaluation (physics.md 2, "Shooting"): integrate (q, q')' = (q', q''(q, q')) from rest at q0 for tau
+// with DOP853, and the flow Jacobian from the variational equations (their right-hand side the exact Jacobian of the
+// dynamics, never differences of trajectories): Newton's columns integrated with the state, the monodromy by a Magnus
+// integrator along the state's dense output.
 #include <Eigen/Core>
 #include <atomic>
 #include <memory>
 
 #include "engine/modes/conservative_system.hpp"
 #include "engine/modes/dormand_prince_853.hpp"
+#include "engine/modes/magnus_integrator.hpp"
 
 namespace nnm {
 
@@ -17,8 +19,9 @@ enum class ShotSensitivities {
   // d(q, v)(tau) / dq0 (2n x n), outside the error test: what Newton needs. Starting from rest in the q directions only
   // and unchecked, the fast modes they excite do not set the step: a plain shot's steps at n more vectors.
   position,
-  // d(q, v)(tau) / d(q0, v0) (2n x 2n) inside the error test: the monodromy, whose fast multipliers' phases (the
-  // Floquet branch test) are wrong by O(1) unless the fastest mode is resolved.
+  // d(q, v)(tau) / d(q0, v0) (2n x 2n), the monodromy, whose fast multipliers' phases (the Floquet branch test) are
+  // wrong by O(1) unless the fastest mode is followed: S' = A(t) S by a Magnus integrator on the plain shot's dense
+  // output, whose exponentials follow the fast modes exactly, so its steps follow the orbit (issue 10).
   full,
 };
 
@@ -33,6 +36,7 @@ struct BrakeOrbitShot {
   Eigen::VectorXd t_s;                    // samples at t = j tau / N, j = 0..N (N = sample_intervals)
   Eigen::MatrixXd q_rad, v_rad_s;         // n x (N + 1)
   long steps = 0;                         // the integrator's internal steps
+  long monodromy_steps = 0;               // the Magnus integrator's steps (full shots)
 };
 
 class BrakeOrbitShooter {
@@ -52,6 +56,7 @@ class BrakeOrbitShooter {
  private:
   void state_rhs(const Eigen::VectorXd& y, Eigen::VectorXd& ydot);
   void variational_rhs(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Ydot);
+  void system_matrix(double t_s, Eigen::MatrixXd& A);  // A(t) of the variational equations on the dense output
   DormandPrince853 make_integrator(int columns, const std::atomic<bool>* cancel);
   DormandPrince853& integrator(ShotSensitivities sensitivities);
 
@@ -59,10 +64,12 @@ class BrakeOrbitShooter {
   Eigen::VectorXd q_ref_;
   double rtol_;
   int n_;
-  // One integrator per column count of Y = [y, S]: plain (1), position (1 + n) and full (1 + 2n).
-  DormandPrince853 plain_, position_, full_;
+  // One integrator per column count of Y = [y, S]: plain (1, also the full shot's orbit) and position (1 + n).
+  DormandPrince853 plain_, position_;
+  DenseTrajectory trajectory_;  // the full shot's orbit, for the Magnus integrator's nodes
+  MagnusIntegrator magnus_;
   BrakeOrbitShot shot_;
-  Eigen::VectorXd q_work_, qdd_work_, output_times_s_;
+  Eigen::VectorXd q_work_, qdd_work_, y_work_, output_times_s_;
   Eigen::MatrixXd dqdd_dq_, dqdd_dv_, Y0_, outputs_;
 };
 

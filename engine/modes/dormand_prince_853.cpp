@@ -91,7 +91,33 @@ constexpr std::array<Row, 4> kD = {{
 // Hairer's step controller: safety 0.9, the step changes by a factor in [1/3, 6], never grows right after a rejection.
 constexpr double kSafety = 0.9, kMinScale = 1.0 / 3.0, kMaxScale = 6.0;
 
+// Hairer's interpolant (dop853.f, CONTD8) at theta in [0, 1] of its step, from its coefficients (rows x 8).
+void interpolate(const Eigen::MatrixXd& dense, double theta, Eigen::Ref<Eigen::VectorXd> y) {
+  const double eta = 1.0 - theta;
+  y = dense.col(7);
+  for (int d = 6; d >= 1; --d) y = dense.col(d) + ((d % 2 == 0) ? theta : eta) * y;
+  y = dense.col(0) + theta * y;
+}
+
 }  // namespace
+
+void DenseTrajectory::state(double t_s, Eigen::Ref<Eigen::VectorXd> y) const {
+  const auto after = std::upper_bound(start_s_.begin(), start_s_.end(), t_s);
+  const std::size_t k = after == start_s_.begin() ? 0 : static_cast<std::size_t>(after - start_s_.begin()) - 1;
+  interpolate(coefficients_[k], (t_s - start_s_[k]) / h_s_[k], y);
+}
+
+void DenseTrajectory::clear() {
+  start_s_.clear();
+  h_s_.clear();
+}
+
+void DenseTrajectory::append(double start_s, double h_s, const Eigen::MatrixXd& coefficients) {
+  if (coefficients_.size() <= start_s_.size()) coefficients_.emplace_back();
+  coefficients_[start_s_.size()] = coefficients;
+  start_s_.push_back(start_s);
+  h_s_.push_back(h_s);
+}
 
 DormandPrince853::DormandPrince853(int rows, int columns, MatrixRhs rhs, StateRhs state_rhs,
                                    const std::atomic<bool>* cancel)
@@ -100,7 +126,7 @@ DormandPrince853::DormandPrince853(int rows, int columns, MatrixRhs rhs, StateRh
     m->resize(rows, columns);
   for (Eigen::MatrixXd& k : k_) k.resize(rows, columns);
   for (Eigen::VectorXd& d : dense_stage_) d.resize(rows);
-  for (Eigen::VectorXd& d : dense_) d.resize(rows);
+  dense_.resize(rows, 8);
   y_dense_work_.resize(rows);
   f_dense_work_.resize(rows);
 }
@@ -176,27 +202,22 @@ void DormandPrince853::prepare_dense_output(double h) {
     state_rhs_(y_dense_work_, dense_stage_[s - 13]);
   }
   const Eigen::VectorXd difference = Y_new_.col(0) - Y_.col(0);
-  dense_[0] = Y_.col(0);
-  dense_[1] = difference;
-  dense_[2] = h * k_[0].col(0) - difference;
-  dense_[3] = difference - h * F_new_.col(0) - dense_[2];
+  dense_.col(0) = Y_.col(0);
+  dense_.col(1) = difference;
+  dense_.col(2) = h * k_[0].col(0) - difference;
+  dense_.col(3) = difference - h * F_new_.col(0) - dense_.col(2);
   for (int d = 0; d < 4; ++d) {
-    dense_[4 + d].setZero();
+    dense_.col(4 + d).setZero();
     for (int j = 0; j < kDenseStages; ++j)
-      if (kD[d][j] != 0.0) dense_[4 + d].noalias() += (h * kD[d][j]) * stage(j);
+      if (kD[d][j] != 0.0) dense_.col(4 + d).noalias() += (h * kD[d][j]) * stage(j);
   }
 }
 
-void DormandPrince853::dense_state(double theta, Eigen::Ref<Eigen::VectorXd> y) const {
-  const double eta = 1.0 - theta;
-  y = dense_[7];
-  for (int d = 6; d >= 1; --d) y = dense_[d] + ((d % 2 == 0) ? theta : eta) * y;
-  y = dense_[0] + theta * y;
-}
-
 void DormandPrince853::integrate(const Eigen::MatrixXd& Y0, double t_end_s, const DormandPrinceTolerances& tolerances,
-                                 const Eigen::VectorXd& output_times_s, Eigen::MatrixXd& state_outputs) {
+                                 const Eigen::VectorXd& output_times_s, Eigen::MatrixXd& state_outputs,
+                                 DenseTrajectory* trajectory) {
   Y_ = Y0;
+  if (trajectory) trajectory->clear();
   rhs_(Y_, k_[0]);
   steps_ = 0;
   state_outputs.resize(rows_, output_times_s.size());
@@ -218,12 +239,15 @@ void DormandPrince853::integrate(const Eigen::MatrixXd& Y0, double t_end_s, cons
     }
     rhs_(Y_new_, F_new_);
     const double t_new = last ? t_end_s : t + h;
-    if (next_output < output_times_s.size() && output_times_s(next_output) < t_new) prepare_dense_output(h);
+    if (trajectory || (next_output < output_times_s.size() && output_times_s(next_output) < t_new)) {
+      prepare_dense_output(h);
+      if (trajectory) trajectory->append(t, h, dense_);
+    }
     for (; next_output < output_times_s.size() && output_times_s(next_output) <= t_new; ++next_output) {
       if (output_times_s(next_output) >= t_new)
         state_outputs.col(next_output) = Y_new_.col(0);
       else
-        dense_state((output_times_s(next_output) - t) / h, state_outputs.col(next_output));
+        interpolate(dense_, (output_times_s(next_output) - t) / h, state_outputs.col(next_output));
     }
     const double scale = error == 0.0 ? kMaxScale : std::clamp(kSafety * std::pow(error, -1.0 / 8.0), kMinScale, kMaxScale);
     std::swap(Y_, Y_new_);

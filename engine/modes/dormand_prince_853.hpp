@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <functional>
+#include <vector>
 
 namespace nnm {
 
@@ -15,6 +16,22 @@ struct DormandPrinceTolerances {
   double rtol = 1e-12;          // relative, of the state column
   Eigen::VectorXd atol;         // absolute, per row of the state column
   double sensitivity_tol = 0.0;  // relative = absolute, of the other columns; 0 leaves them outside the error test
+};
+
+// The state column's interpolant (order 7) on every accepted step of one integration: the state anywhere in [0, t_end]
+// afterwards, at the integration's own accuracy (the Magnus monodromy's nodes).
+class DenseTrajectory {
+ public:
+  // y(t) from the interpolant of the step that holds t (the first or last one beyond the ends).
+  void state(double t_s, Eigen::Ref<Eigen::VectorXd> y) const;
+
+ private:
+  friend class DormandPrince853;
+  void clear();
+  void append(double start_s, double h_s, const Eigen::MatrixXd& coefficients);
+
+  std::vector<double> start_s_, h_s_;
+  std::vector<Eigen::MatrixXd> coefficients_;  // rows x 8 per step; kept between integrations to reuse their storage
 };
 
 class DormandPrince853 {
@@ -27,10 +44,12 @@ class DormandPrince853 {
   DormandPrince853(int rows, int columns, MatrixRhs rhs, StateRhs state_rhs, const std::atomic<bool>* cancel = nullptr);
 
   // From Y0 at t = 0 to t_end > 0; the state column at output_times (increasing, in (0, t_end]) goes to the columns of
-  // state_outputs (rows x output_times.size()). Throws IntegrationError if the step size falls below rounding (a
-  // non-finite error estimate rejects every step) or after max_steps.
+  // state_outputs (rows x output_times.size()), every step's interpolant to *trajectory when given (three more
+  // evaluations of the state's f per step). Throws IntegrationError if the step size falls below rounding (a non-finite
+  // error estimate rejects every step) or after max_steps.
   void integrate(const Eigen::MatrixXd& Y0, double t_end_s, const DormandPrinceTolerances& tolerances,
-                 const Eigen::VectorXd& output_times_s, Eigen::MatrixXd& state_outputs);
+                 const Eigen::VectorXd& output_times_s, Eigen::MatrixXd& state_outputs,
+                 DenseTrajectory* trajectory = nullptr);
 
   const Eigen::MatrixXd& state() const { return Y_; }  // at t_end
   long steps() const { return steps_; }                // accepted steps of the last integration
@@ -44,7 +63,6 @@ class DormandPrince853 {
   void try_step(double h);
   double error_norm(double h, const DormandPrinceTolerances& tolerances) const;
   void prepare_dense_output(double h);
-  void dense_state(double theta, Eigen::Ref<Eigen::VectorXd> y) const;
 
   int rows_, columns_;
   MatrixRhs rhs_;
@@ -54,7 +72,7 @@ class DormandPrince853 {
   std::array<Eigen::MatrixXd, kStages> k_;       // k_[i]: stage i + 1; k_[0] = F(Y_)
   Eigen::MatrixXd increment_, error3_, error5_;    // sum b_i k_i, and the two error estimators' sums
   std::array<Eigen::VectorXd, 3> dense_stage_;      // stages 14 .. 16, state column only
-  std::array<Eigen::VectorXd, 8> dense_;            // the interpolant's coefficients
+  Eigen::MatrixXd dense_;                           // the interpolant's 8 coefficients, one per column
   Eigen::VectorXd y_dense_work_, f_dense_work_;
   long steps_ = 0;
 };

@@ -68,6 +68,27 @@ TEST(DormandPrince853, FollowsTheOscillatorAndItsFundamentalMatrix) {
   EXPECT_TRUE(outputs.col(times.size() - 1) == integrator.state().col(0));
 }
 
+TEST(DormandPrince853, ItsDenseTrajectoryHoldsTheStateEverywhereAndChangesNoStep) {
+  DormandPrince853 integrator = oscillator(1);
+  const double t_end = 3.0 * 2.0 * std::numbers::pi / kOmega_rad_s;
+  const Eigen::VectorXd end(Eigen::VectorXd::Constant(1, t_end));
+  Eigen::MatrixXd outputs, outputs_with_trajectory;
+  integrator.integrate(start(1), t_end, tolerances(1e-12), end, outputs);
+  const long steps = integrator.steps();
+  DenseTrajectory trajectory;
+  integrator.integrate(start(1), t_end, tolerances(1e-12), end, outputs_with_trajectory, &trajectory);
+  EXPECT_EQ(integrator.steps(), steps);
+  EXPECT_TRUE(outputs_with_trajectory == outputs);  // recording the interpolants changes no number
+  // As the outputs between steps: 1e-10 bounds the global error, at any t and at both ends.
+  Eigen::Vector2d y;
+  for (double t = 0.0; t <= t_end; t += t_end / 97.0) {
+    trajectory.state(t, y);
+    EXPECT_LT((y - exact_state(t)).cwiseAbs().maxCoeff(), 1e-10) << "t = " << t;
+  }
+  trajectory.state(t_end, y);
+  EXPECT_LT((y - exact_state(t_end)).cwiseAbs().maxCoeff(), 1e-10);
+}
+
 TEST(DormandPrince853, StepCountsShowOrderEight) {
   // A method of order p needs tol^(-1 / (p + 1)) steps: 10^(4 / 9) = 2.8 times as many at 1e-12 as at 1e-8 for p = 8.
   // A wrong coefficient drops the order to 4 or less (10^(4 / 5) = 6.3 and more); 4 separates the two.

@@ -70,8 +70,8 @@ struct LockedIiwa {
 
 // Issue 10's stiff, light wrist: along the slowest mode's orbit (2.4 Hz) the sensitivities from the identity excite the
 // wrist (51 Hz). Newton's position sensitivities stay outside the error test, so they cost no steps beyond a plain shot
-// and still give dr/dq0 to the integration's accuracy; only the full shot (the monodromy) resolves the wrist (printed:
-// at this amplitude the orbit's own steps are close to it, at the generator's low energies a third of it).
+// and still give dr/dq0 to the integration's accuracy; the full shot (the monodromy) takes the plain shot's orbit and
+// a Magnus integrator's steps on it (printed; test_modes_magnus checks it against DOP853's columns).
 TEST(IiwaModes, NewtonSensitivitiesDoNotMakeTheSlowOrbitResolveTheWrist) {
   LockedIiwa iiwa;
   const Equilibrium& eq = iiwa.eq;
@@ -86,8 +86,9 @@ TEST(IiwaModes, NewtonSensitivitiesDoNotMakeTheSlowOrbitResolveTheWrist) {
   const BrakeOrbitShot full = shooter.shoot(q0, tau_s, 64, ShotSensitivities::full);
   ASSERT_EQ(position.flow_jacobian.cols(), 7);
   ASSERT_EQ(full.flow_jacobian.cols(), 14);
-  std::printf("[ iiwa ] steps along mode 1's half period: plain %ld, position sensitivities %ld, full %ld\n", plain_steps,
-              position.steps, full.steps);
+  std::printf("[ iiwa ] steps along mode 1's half period: plain %ld, position sensitivities %ld, full %ld + %ld Magnus\n",
+              plain_steps, position.steps, full.steps, full.monodromy_steps);
+  EXPECT_EQ(full.steps, plain_steps);  // the full shot's orbit is the plain one
   EXPECT_LE(position.steps, plain_steps + plain_steps / 10);
   // Newton's block dv(tau)/dq0 against the monodromy's, entries O(omega) = O(10) 1/s; 1e-5 relative is far below what
   // slows Newton down.
