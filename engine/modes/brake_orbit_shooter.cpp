@@ -10,9 +10,11 @@ namespace {
 
 // A coarse shot's rtol against the fine one's (1e-9 at the default 1e-12: 2.4 times fewer steps at order 8).
 constexpr double kCoarseRtolFactor = 1e3;
-// The monodromy's tolerance against rtol: its entries need ~1e-8 for the 1e-6 stability threshold and the phases of the
-// fast multipliers (the Floquet branch test).
-constexpr double kMonodromyTolFactor = 1e3;
+// The monodromy's tolerances against rtol: the Magnus steps' local error, and A's Chebyshev series an order below it
+// (its error is the same at every step). Measured on the iiwa's 49 points and candidate 1's 42: the multipliers within
+// 7e-11 and 3.3e-9 of DOP853's variational columns at 1e-12, closer than those columns at the shooter's former 1e-9
+// were (7.5e-8 and 1.4e-8); the stability threshold (1e-6) and the branch test's phases need ~1e-8.
+constexpr double kMonodromyTolFactor = 1e4, kSeriesTolFactor = 1e3;
 
 int flow_jacobian_columns(ShotSensitivities sensitivities, int n) {
   switch (sensitivities) {
@@ -74,16 +76,23 @@ void BrakeOrbitShooter::variational_rhs(const Eigen::MatrixXd& Y, Eigen::MatrixX
   Sdot.bottomRows(n).noalias() += dqdd_dv_ * S.bottomRows(n);
 }
 
-// A = [[0, I], [dq''/dq, dq''/dv]] at the full shot's orbit at t.
-void BrakeOrbitShooter::system_matrix(double t_s, Eigen::MatrixXd& A) {
+// [dq''/dq, dq''/dv] (n x 2n) at the full shot's orbit at t.
+void BrakeOrbitShooter::acceleration_jacobian(double t_s, Eigen::MatrixXd& jacobian) {
   const int n = n_;
   trajectory_.state(t_s, y_work_);
   q_work_ = q_ref_ + y_work_.head(n);
   system_.acceleration_derivatives(q_work_, y_work_.tail(n), qdd_work_, dqdd_dq_, dqdd_dv_);
+  jacobian.resize(n, 2 * n);
+  jacobian << dqdd_dq_, dqdd_dv_;
+}
+
+// A = [[0, I], [dq''/dq, dq''/dv]] at t.
+void BrakeOrbitShooter::system_matrix(double t_s, Eigen::MatrixXd& A) {
+  const int n = n_;
+  acceleration_jacobian_.evaluate(t_s, jacobian_work_);
   A.topLeftCorner(n, n).setZero();
   A.topRightCorner(n, n).setIdentity();
-  A.bottomLeftCorner(n, n) = dqdd_dq_;
-  A.bottomRightCorner(n, n) = dqdd_dv_;
+  A.bottomRows(n) = jacobian_work_;
 }
 
 DormandPrince853& BrakeOrbitShooter::integrator(ShotSensitivities sensitivities) {
@@ -136,8 +145,11 @@ const BrakeOrbitShot& BrakeOrbitShooter::shoot(const Eigen::VectorXd& q0_rad, do
   shot_.flow_jacobian.resize(columns > 0 ? 2 * n : 0, columns);
   shot_.monodromy_steps = 0;
   if (full) {
-    // The Magnus steps' local error at 1e3 rtol (1e-9), the tolerance the monodromy's DOP853 columns had (measured:
-    // the multipliers within 1e-10 of DOP853's at 1e-12). The orbit's mean step is the first one tried.
+    // A along the orbit as a Chebyshev series, which a Magnus node evaluates at a fraction of the cost of the
+    // dynamics' derivatives; the orbit's mean step is the first one tried.
+    acceleration_jacobian_.fit(
+        tau_s, [this](double t_s, Eigen::MatrixXd& jacobian) { acceleration_jacobian(t_s, jacobian); },
+        kSeriesTolFactor * rtol_, n);
     const double first_step_s = tau_s / static_cast<double>(shot_.steps);
     shot_.flow_jacobian = magnus_.fundamental_matrix(tau_s, first_step_s, kMonodromyTolFactor * rtol_);
     shot_.monodromy_steps = magnus_.steps();

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <memory>
 
+#include "engine/modes/chebyshev_series.hpp"
 #include "engine/modes/conservative_system.hpp"
 #include "engine/modes/dormand_prince_853.hpp"
 #include "engine/modes/magnus_integrator.hpp"
@@ -56,7 +57,8 @@ class BrakeOrbitShooter {
  private:
   void state_rhs(const Eigen::VectorXd& y, Eigen::VectorXd& ydot);
   void variational_rhs(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Ydot);
-  void system_matrix(double t_s, Eigen::MatrixXd& A);  // A(t) of the variational equations on the dense output
+  void acceleration_jacobian(double t_s, Eigen::MatrixXd& jacobian);  // [dq''/dq, dq''/dv] on the dense output
+  void system_matrix(double t_s, Eigen::MatrixXd& A);  // A(t) of the variational equations, from its series
   DormandPrince853 make_integrator(int columns, const std::atomic<bool>* cancel);
   DormandPrince853& integrator(ShotSensitivities sensitivities);
 
@@ -66,11 +68,12 @@ class BrakeOrbitShooter {
   int n_;
   // One integrator per column count of Y = [y, S]: plain (1, also the full shot's orbit) and position (1 + n).
   DormandPrince853 plain_, position_;
-  DenseTrajectory trajectory_;  // the full shot's orbit, for the Magnus integrator's nodes
+  DenseTrajectory trajectory_;                  // the full shot's orbit
+  ChebyshevMatrixSeries acceleration_jacobian_;  // [dq''/dq, dq''/dv] along it, for the Magnus integrator's nodes
   MagnusIntegrator magnus_;
   BrakeOrbitShot shot_;
   Eigen::VectorXd q_work_, qdd_work_, y_work_, output_times_s_;
-  Eigen::MatrixXd dqdd_dq_, dqdd_dv_, Y0_, outputs_;
+  Eigen::MatrixXd dqdd_dq_, dqdd_dv_, jacobian_work_, Y0_, outputs_;
 };
 
 }  // namespace nnm
