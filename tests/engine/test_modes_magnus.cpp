@@ -2,9 +2,12 @@
 // linear system (the shooter's monodromy against DOP853's columns: test_modes_iiwa).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "engine/common/errors.hpp"
 #include "engine/modes/magnus_integrator.hpp"
 
 namespace nnm {
@@ -40,6 +43,16 @@ TEST(MagnusIntegrator, FollowsAFastOscillationOnSlowlyRotatingCoefficients) {
     // entries are omega times larger: 1e-7 omega bounds the global error of every entry.
     EXPECT_LT((S - exact).cwiseAbs().maxCoeff(), 1e-7 * omega_fast);
   }
+}
+
+TEST(MagnusIntegrator, ASetCancelFlagInterruptsAndAHopelessStepIsAnError) {
+  const RotatingOscillators system(300.0);
+  std::atomic<bool> cancel{true};
+  MagnusIntegrator cancelled(4, [&](double t, Eigen::MatrixXd& A) { A = system.A(t); }, &cancel);
+  EXPECT_THROW(cancelled.fundamental_matrix(1.5, 0.1, 1e-9), IntegrationInterrupted);
+  // A non-finite A rejects every step until the step size falls below rounding.
+  MagnusIntegrator broken(4, [](double, Eigen::MatrixXd& A) { A.setConstant(std::nan("")); });
+  EXPECT_THROW(broken.fundamental_matrix(1.5, 0.1, 1e-9), IntegrationError);
 }
 
 }  // namespace
