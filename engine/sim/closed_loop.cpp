@@ -226,15 +226,22 @@ double ClosedLoop::contact_force_N(const Eigen::Ref<const Eigen::VectorXd>& x) {
   return ws_.contact.force_N;
 }
 
+void ClosedLoop::frame_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x, SimulationFrame& f) const {
+  const int n = layout_.n;
+  f.t_s = t;
+  f.q_rad = x.segment(layout_.q(), n);
+  f.qd_rad_s = x.segment(layout_.qd(), n);
+  f.theta_rad = x.segment(layout_.theta(), n);
+  f.thetad_rad_s = x.segment(layout_.thetad(), n);
+  f.supplied_energy_J = x(layout_.supplied());
+  f.energy_target_J = energy_target_J_;
+}
+
 void ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x, SimulationFrame& f) {
   x_values_ = x;
   evaluate<double>(t, x_values_, ws_, false);
   const ControlContext<double>& c = ws_.context;
-  f.t_s = t;
-  f.q_rad = c.q;
-  f.qd_rad_s = c.qd;
-  f.theta_rad = c.theta;
-  f.thetad_rad_s = c.thetad;
+  frame_state(t, x, f);
   f.u_Nm = ws_.u_Nm;
   const bool has_energy =
       std::visit([](const auto& controller) { return controller.needs_energy(); }, phases_[phase_].controller);
@@ -243,8 +250,6 @@ void ClosedLoop::frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Sim
   f.energy_J = has_energy ? ws_.context.energy_J
                           : link_energy_after_kinematics<double>(arm_, ws_.arm_data, c.q, c.qd, c.theta) -
                                 plant_.potential_at_equilibrium_J;
-  f.energy_target_J = energy_target_J_;
-  f.supplied_energy_J = x(layout_.supplied());
   const std::optional<double> law_damping = std::visit(
       [](const auto& controller) { return controller.reported_link_damping_Nms_rad(); }, phases_[phase_].controller);
   f.link_damping_Nms_rad = ws_.damping_override ? ws_.link_damping_Nms_rad

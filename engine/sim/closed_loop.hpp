@@ -103,6 +103,8 @@ class ClosedLoop {
   void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dfdx);
   // Every signal of a frame at (t, x), written into f (whose vectors keep their storage when already sized).
   void frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x, SimulationFrame& f);
+  // The part of a frame read off the state, without an evaluation: t, q, q', theta, theta', the supplied energy, E_d.
+  void frame_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x, SimulationFrame& f) const;
   SimulationFrame frame(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
     SimulationFrame f;
     frame(t, x, f);

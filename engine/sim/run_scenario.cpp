@@ -9,6 +9,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/metrics/simulation_metrics.hpp"
+#include "engine/sim/frame_output.hpp"
 #include "engine/sundials/context.hpp"
 #include "engine/sundials/cvode.hpp"
 
@@ -218,55 +219,6 @@ CvodeOptions integrator_options(const IntegratorSettings& settings) {
   return options;
 }
 
-// The frames of every sample time (into the result) and stream time (to on_frame), interpolated within CVODE's last
-// step (dense output).
-class FrameOutput {
- public:
-  FrameOutput(const SimulationRequest& request, const SimulationCallbacks& callbacks, int size)
-      : callbacks_(callbacks),
-        streaming_(static_cast<bool>(callbacks.on_frame) && callbacks.frame_rate_Hz > 0.0),
-        sample_dt_(1.0 / request.sample_rate_Hz),
-        stream_dt_(streaming_ ? 1.0 / callbacks.frame_rate_Hz : 0.0),
-        sample_count_(static_cast<long>(std::floor(request.duration_s / sample_dt_ + 1e-9))),
-        stream_count_(streaming_ ? static_cast<long>(std::floor(request.duration_s / stream_dt_ + 1e-9)) : 0),
-        x_out_(size) {}
-
-  // A frame outside the grid: the first one, or the last one of a hard stop.
-  void emit(SimulationFrame frame, std::vector<SimulationFrame>& frames) {
-    if (frames.empty()) frames.reserve(static_cast<std::size_t>(sample_count_ + 2));
-    frames.push_back(std::move(frame));
-    if (streaming_) callbacks_.on_frame(frames.back());
-  }
-
-  void emit_until(double t, const Cvode& cvode, ClosedLoop& loop, std::vector<SimulationFrame>& frames) {
-    const double slack = 1e-12 * std::max(1.0, t);
-    while (true) {
-      const double t_sample = next_sample_ <= sample_count_ ? next_sample_ * sample_dt_ : kNever;
-      const double t_stream = next_stream_ <= stream_count_ ? next_stream_ * stream_dt_ : kNever;
-      const double t_out = std::min(t_sample, t_stream);
-      if (t_out > t + slack) return;
-      cvode.interpolate(std::min(t_out, t), 0, x_out_);
-      const bool sample = t_out == t_sample;
-      SimulationFrame& f = sample ? frames.emplace_back() : stream_frame_;  // frames has room for every sample
-      loop.frame(t_out, x_out_, f);
-      if (t_out == t_stream) {
-        callbacks_.on_frame(f);
-        ++next_stream_;
-      }
-      if (sample) ++next_sample_;
-    }
-  }
-
- private:
-  const SimulationCallbacks& callbacks_;
-  bool streaming_;
-  double sample_dt_, stream_dt_;
-  long sample_count_, stream_count_;
-  long next_sample_ = 1, next_stream_ = 1;
-  Eigen::VectorXd x_out_;
-  SimulationFrame stream_frame_;  // a stream time between samples
-};
-
 // Solver statistics, timing and the metrics of a finished run.
 void finish(const PreparedScenario& scenario, const SimulationRequest& request, const ClosedLoop& loop,
             long steps, Clock::time_point start, SimulationResult& result) {
@@ -285,7 +237,7 @@ void finish(const PreparedScenario& scenario, const SimulationRequest& request, 
 }  // namespace
 
 SimulationResult run_scenario(PreparedScenario& scenario, const SimulationRequest& request,
-                              const SimulationCallbacks& callbacks) {
+                              const SimulationCallbacks& callbacks, FrameSignals frame_signals) {
   const Clock::time_point start = Clock::now();
   SimulationResult result;
   result.setup = scenario.setup;
@@ -309,7 +261,8 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   refresh_saturation(loop, 0.0, scenario.x0, std::vector<bool>(loop.layout().n, false), result);
 
   const double duration = request.duration_s;
-  FrameOutput output(request, callbacks, size);
+  FrameOutput output(request, callbacks, loop, frame_signals);
+  output.restart(0.0, scenario.x0);
   output.emit(loop.frame(0.0, scenario.x0), result.frames);
   ContactLog contacts(loop.layout());
   if (loop.contact_active()) contacts.begin(loop, 0.0, scenario.x0, result.contacts);
@@ -322,7 +275,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
     const double t_before = cvode.time();
     try {
       reached = cvode.step_towards(duration);
-      output.emit_until(cvode.time(), cvode, loop, result.frames);
+      output.emit_until(cvode, reached == Cvode::Stop::reached, loop, result.frames);
       if (loop.contact_active()) contacts.step(loop, cvode, t_before, result.contacts);
     } catch (const IntegrationInterrupted&) {
       result.stop_reason = SimulationStopReason::cancelled;
@@ -352,6 +305,7 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
         steps_before_reset += cvode.steps();
         cvode.reset(t, x);
         cvode.set_stop_time(duration);
+        output.restart(t, x);
       }
       if (stop) {
         result.stop_reason = SimulationStopReason::deflection_bound;

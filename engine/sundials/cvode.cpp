@@ -256,4 +256,10 @@ long Cvode::steps() const {
   return steps;
 }
 
+int Cvode::last_order() const {
+  int order = 0;
+  check(CVodeGetLastOrder(memory_, &order), "CVodeGetLastOrder");
+  return order;
+}
+
 }  // namespace nnm

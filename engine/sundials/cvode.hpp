@@ -88,6 +88,8 @@ class Cvode {
   std::vector<int> roots_found() const;
   // Steps taken since the last reset.
   long steps() const;
+  // The order of the last internal step: its dense output is a polynomial of that degree.
+  int last_order() const;
   int size() const { return size_; }
 
  private:
