@@ -56,14 +56,16 @@ void StepEndHistory::prepare(int order, const Evaluate& values) {
 
 void StepEndHistory::interpolate(double t_s, Eigen::Ref<Eigen::VectorXd> out) const {
   const int first = count_ - used_;
-  out = nodes_[count_ - 1].values;
-  std::array<double, kMaxNodes> offsets{};
+  // L_j = inverse_denominator_j * prod_{i != j} (t - t_i), the product as the ones before j times the ones after.
+  std::array<double, kMaxNodes> offsets{}, after{};
   for (int i = 0; i < used_; ++i) offsets[i] = t_s - nodes_[first + i].t_s;
+  after[used_ - 1] = 1.0;
+  for (int i = used_ - 1; i > 0; --i) after[i - 1] = after[i] * offsets[i];
+  out = nodes_[count_ - 1].values;
+  double before = 1.0;
   for (int j = 0; j + 1 < used_; ++j) {
-    double weight = inverse_denominators_[j];
-    for (int i = 0; i < used_; ++i)
-      if (i != j) weight *= offsets[i];
-    out += weight * differences_[j];
+    out += (inverse_denominators_[j] * before * after[j]) * differences_[j];
+    before *= offsets[j];
   }
 }
 
