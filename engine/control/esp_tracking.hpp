@@ -1,6 +1,7 @@
 #pragma once
 // 6. ESP tracking of a mode (physics.md 3.6, study 4.2): the ESP law on the mode's periodic reference (Fourier, or the
 // study's seamed one), whose phase 0 is the rest point q+. Along an exact mode without friction it keeps theta = theta_0.
+#include <limits>
 #include <optional>
 #include <variant>
 
@@ -23,7 +24,10 @@ class EspTracking : public ControllerDefaults {
 
   template <class S>
   Eigen::VectorX<S> motor_input(const ControlContext<S>& c) {
-    std::visit([&](const auto& r) { r.evaluate(c.t_s, 4, desired_); }, reference_);
+    // The reference reads the clock only: a step's Newton iterations, its Jacobian and the frame evaluation at its end
+    // share one time.
+    if (c.t_s != desired_t_s_) std::visit([&](const auto& r) { r.evaluate(c.t_s, 4, desired_); }, reference_);
+    desired_t_s_ = c.t_s;
     return law_.input(c, desired_);
   }
 
@@ -33,6 +37,7 @@ class EspTracking : public ControllerDefaults {
   EspLaw law_;
   EspReference reference_;
   Eigen::MatrixXd desired_;
+  double desired_t_s_ = std::numeric_limits<double>::quiet_NaN();  // the clock desired_ was evaluated at
 };
 
 }  // namespace nnm
