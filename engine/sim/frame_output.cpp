@@ -74,7 +74,7 @@ long FrameOutput::frames_until(double t) const {
 // state at a frame is CVODE's polynomial of degree q, off the solution by O(h^(q+1) x^(q+1)), the size its error test
 // holds near the tolerance, and s at that state inherits it through ds/dx. The degree-q polynomial through s at the
 // last q + 1 step ends (converged states) is off by h^(q+1) s^(q+1) w(t) / (q + 1)! (w(t) = prod (t - t_i) / h^(q+1),
-// below 15 inside the last step of nearly equal steps, q <= 5), the same order and, for signals that change on the
+// at most 17 inside the last of equal steps, q <= 5), the same order and, for signals that change on the
 // state's time scale, the same size. test_sim_frame_signals checks it against the exact evaluation.
 void FrameOutput::emit_until(const Cvode& cvode, bool step_end, ClosedLoop& loop,
                              std::vector<SimulationFrame>& frames) {
