@@ -99,10 +99,12 @@ TEST_P(FrameSignalsRun, InterpolatedSignalsMatchTheExactEvaluation) {
     ASSERT_EQ(f.thetad_rad_s, g.thetad_rad_s) << "t = " << f.t_s;
     ASSERT_EQ(f.supplied_energy_J, g.supplied_energy_J) << "t = " << f.t_s;
   }
-  // The state's local error is held at rtol |x| (CVODE's weighted RMS over 18 components, so one of them up to
-  // sqrt(18) rtol |x|), and a signal's sensitivity to the state maps that onto a share of the signal's range: 5 rtol
-  // times the range (measured: up to 1.3, the torques with impacts; E 0.9; p_WTcp 0.05). A constant signal (d here)
-  // has range 0 and must come out exact.
+  // Both values are the signal at the true state to about the tolerance: the exact one through the dense output's
+  // error (the error test holds the weighted RMS of 18 components near rtol |x|, so one component up to sqrt(18)
+  // rtol |x|), the interpolated one through the polynomial's, of the same order and size (frame_output.cpp). In the
+  // signal's units rtol |x| is about rtol times the signal's range over the run, so the bound is 5 rtol x range
+  // (measured: up to 1.33, the torques with impacts; E 0.91; p_WTcp 0.05). A constant signal (d here) has range 0
+  // and must come out exact.
   const double rtol = bench_request(GetParam()).integrator.relative_tolerance;
   std::size_t interpolated = 0;  // frames whose u differs at all: their signals came from the step ends
   for (std::size_t k = 0; k < a.frames.size(); ++k) interpolated += a.frames[k].u_Nm != b.frames[k].u_Nm;
