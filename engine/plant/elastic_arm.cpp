@@ -1,5 +1,7 @@
 #include "engine/plant/elastic_arm.hpp"
 
+#include <algorithm>
+
 #include "engine/dynamics/aba.hpp"
 #include "engine/dynamics/autodiff.hpp"
 #include "engine/dynamics/energy.hpp"
@@ -31,16 +33,43 @@ const Eigen::VectorX<S>& elastic_torques(const ElasticArm& arm, ElasticArmDataTp
   return data.psi;
 }
 
+namespace {
+
+// data.tau = psi(theta - q) - D_l q' + tau_ext, the torque ABA takes.
+template <class S>
+void link_torques(const ElasticArm& arm, ElasticArmDataTpl<S>& data, const ConstVectorRef<S>& q,
+                  const ConstVectorRef<S>& v, const ConstVectorRef<S>& theta,
+                  const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad, const ConstVectorRef<S>& tau_ext_Nm) {
+  data.tau = elastic_torques<S>(arm, data, q, theta);
+  if (link_friction_Nms_rad.size() > 0)
+    for (int i = 0; i < arm.dof(); ++i) data.tau(i) -= link_friction_Nms_rad(i) * v(i);
+  if (tau_ext_Nm.size() > 0) data.tau += tau_ext_Nm;
+}
+
+// The values of x and their AD directions as the rows of D (directions a constant lacks are zero).
+void split(const ConstVectorRef<AdScalar>& x, Eigen::Ref<Eigen::VectorXd> value, Eigen::Ref<Eigen::MatrixXd> D) {
+  D.setZero();
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    value(i) = x(i).value();
+    if (x(i).derivatives().size() > 0) D.row(i) = x(i).derivatives().transpose();
+  }
+}
+
+Eigen::Index directions(const ConstVectorRef<AdScalar>& x) {
+  Eigen::Index m = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) m = std::max(m, x(i).derivatives().size());
+  return m;
+}
+
+}  // namespace
+
 template <class S>
 const Eigen::VectorX<S>& link_acceleration_at_position_stage(const ElasticArm& arm, ElasticArmDataTpl<S>& data,
                                                              const ConstVectorRef<S>& q, const ConstVectorRef<S>& v,
                                                              const ConstVectorRef<S>& theta,
                                                              const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad,
                                                              const ConstVectorRef<S>& tau_ext_Nm) {
-  data.tau = elastic_torques<S>(arm, data, q, theta);
-  if (link_friction_Nms_rad.size() > 0)
-    for (int i = 0; i < arm.dof(); ++i) data.tau(i) -= link_friction_Nms_rad(i) * v(i);
-  if (tau_ext_Nm.size() > 0) data.tau += tau_ext_Nm;
+  link_torques<S>(arm, data, q, v, theta, link_friction_Nms_rad, tau_ext_Nm);
   return aba_at_position_stage<S>(arm.model(), data.dynamics, v, data.tau);
 }
 
@@ -51,6 +80,29 @@ const Eigen::VectorX<S>& link_acceleration(const ElasticArm& arm, ElasticArmData
                                            const ConstVectorRef<S>& tau_ext_Nm) {
   position_stage<S>(arm.model(), data.dynamics, q);
   return link_acceleration_at_position_stage<S>(arm, data, q, v, theta, link_friction_Nms_rad, tau_ext_Nm);
+}
+
+const AdVector& link_acceleration_by_derivatives(const ElasticArm& arm, ElasticArmDataTpl<AdScalar>& data,
+                                                 ForwardDynamicsDerivativesData& work, const ConstVectorRef<AdScalar>& q,
+                                                 const ConstVectorRef<AdScalar>& v,
+                                                 const ConstVectorRef<AdScalar>& theta,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad,
+                                                 const ConstVectorRef<AdScalar>& tau_ext_Nm) {
+  link_torques<AdScalar>(arm, data, q, v, theta, link_friction_Nms_rad, tau_ext_Nm);
+  const int n = arm.dof();
+  const ConstVectorRef<AdScalar> tau = data.tau;
+  const Eigen::Index m = std::max({directions(q), directions(v), directions(tau)});
+  Eigen::VectorXd q_value(n), v_value(n), tau_value(n);
+  Eigen::MatrixXd Dq(n, m), Dv(n, m), Dtau(n, m);
+  split(q, q_value, Dq);
+  split(v, v_value, Dv);
+  split(tau, tau_value, Dtau);
+  const ForwardDynamicsDerivatives& d = forward_dynamics_derivatives(arm.model(), work, q_value, v_value, tau_value);
+  const Eigen::MatrixXd D = d.dqdd_dq * Dq + d.dqdd_dv * Dv + d.dqdd_dtau * Dtau;
+  AdVector& qdd = data.dynamics.qdd;
+  qdd.resize(n);
+  for (int i = 0; i < n; ++i) qdd(i) = AdScalar(d.qdd(i), D.row(i).transpose());
+  return qdd;
 }
 
 namespace {

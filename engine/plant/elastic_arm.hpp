@@ -4,7 +4,9 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "engine/dynamics/autodiff.hpp"
 #include "engine/dynamics/data.hpp"
+#include "engine/dynamics/derivatives.hpp"
 #include "engine/elastic/elastic.hpp"
 #include "engine/model/robot.hpp"
 
@@ -55,6 +57,17 @@ const Eigen::VectorX<S>& link_acceleration_at_position_stage(const ElasticArm& a
                                                              const ConstVectorRef<S>& theta,
                                                              const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad,
                                                              const ConstVectorRef<S>& tau_ext_Nm);
+
+// The same in AD scalars by the analytical derivatives of ABA (dynamics/derivatives.hpp) instead of ABA in AD: q'' at
+// the values, its directions those of q, q' and the torque chained through dq''/dq, dq''/dq' and M^-1. No kinematics
+// needed before it; work is the derivatives' workspace (the closed loop's Jacobian: 230 000 instructions of AD ABA on
+// the 4-DOF arm, the analytical route a few thousand).
+const AdVector& link_acceleration_by_derivatives(const ElasticArm& arm, ElasticArmDataTpl<AdScalar>& data,
+                                                 ForwardDynamicsDerivativesData& work, const ConstVectorRef<AdScalar>& q,
+                                                 const ConstVectorRef<AdScalar>& v,
+                                                 const ConstVectorRef<AdScalar>& theta,
+                                                 const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad,
+                                                 const ConstVectorRef<AdScalar>& tau_ext_Nm);
 
 // V(q; theta) = V_g(q) + sum_i U_i(theta_i - q_i) [J].
 template <class S>

@@ -39,6 +39,7 @@ ClosedLoop::ClosedLoop(const ElasticArm& arm, PlantParameters plant, std::vector
       ws_ad_(arm),
       x_values_(layout_.size()),
       link_jets_(arm.model()),
+      aba_derivatives_(arm.model()),
       jerk_tau_Nm_(arm.dof()),
       jerk_q_(arm.dof()),
       jerk_v_(arm.dof()),
@@ -86,10 +87,12 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
   const Model& model = arm_.model();
   std::visit(
       [&](auto& controller) {
-        // One kinematics for the contact, the energy and ABA; the body inertias I_W only for ABA.
+        // One kinematics for the contact, the energy and ABA; the body inertias I_W only for ABA in doubles (AD
+        // scalars take q'' from the analytical derivatives of ABA).
+        constexpr bool by_derivatives = std::is_same_v<S, AdScalar>;
         const bool aba = link_acceleration || controller.needs_link_jerk();
         ws.kinematics_done = aba || controller.needs_energy() || plant_.plate.has_value();
-        if (aba) position_stage<S>(model, ws.arm_data.dynamics, c.q);
+        if (aba && !by_derivatives) position_stage<S>(model, ws.arm_data.dynamics, c.q);
         else if (ws.kinematics_done) forward_kinematics<S>(model, ws.arm_data.dynamics, c.q);
         if (plant_.plate)
           plate_contact_after_kinematics<S>(model, ws.arm_data.dynamics, arm_.robot.tcp_frame, *plant_.plate, c.qd,
@@ -106,8 +109,12 @@ void ClosedLoop::evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>
         }
         const Eigen::VectorXd& friction = damping ? no_friction_ : plant_.link_friction_Nms_rad;
         if (aba) {
-          c.qdd = link_acceleration_at_position_stage<S>(arm_, ws.arm_data, c.q, c.qd, c.theta, friction,
-                                                         ws.tau_ext_Nm);
+          if constexpr (by_derivatives)
+            c.qdd = link_acceleration_by_derivatives(arm_, ws.arm_data, aba_derivatives_, c.q, c.qd, c.theta, friction,
+                                                     ws.tau_ext_Nm);
+          else
+            c.qdd = link_acceleration_at_position_stage<S>(arm_, ws.arm_data, c.q, c.qd, c.theta, friction,
+                                                           ws.tau_ext_Nm);
           c.psi_Nm = ws.arm_data.psi;
         } else {
           c.psi_Nm = elastic_torques<S>(arm_, ws.arm_data, c.q, c.theta);

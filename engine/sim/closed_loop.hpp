@@ -163,6 +163,7 @@ class ClosedLoop {
   Eigen::VectorXd x_values_;
   AdVector x_ad_;
   LinkJets link_jets_;                  // the link jerk's stage, shared with the controller's passes
+  ForwardDynamicsDerivativesData aba_derivatives_;  // the Jacobian's q'' by the analytical derivatives of ABA
   Eigen::VectorXd jerk_tau_Nm_;         // tau + r of the jerk's ABA pass
   PlateContact<TimeJet2> jerk_contact_;
   Eigen::VectorX<TimeJet2> jerk_q_, jerk_v_, jerk_a_;

@@ -1,7 +1,8 @@
 #pragma once
-// The David-like arm's Energy Pumping loop (candidate 2, from its lowest mode at 2 J, the study's friction) integrated
-// by this project's BDF (engine/ode) and by CVODE's (engine/sundials), without frames or roots: the two integrators
-// on the same right-hand side, for tests and benchmarks. Header-only.
+// The David-like arm's Energy Pumping loop (candidate 2, from its lowest mode at 2 J, the study's friction; optionally
+// with bench_sim's plate 1 cm above the palm's low point) integrated by this project's BDF (engine/ode) and by CVODE's
+// (engine/sundials), without frames or roots: the two integrators on the same right-hand side, for tests and
+// benchmarks; and the loop itself. Header-only.
 #include <Eigen/Core>
 
 #include "engine/ode/bdf_integrator.hpp"
@@ -21,7 +22,22 @@ struct LoopRun {
 
 class EnergyPumpingLoopRuns {
  public:
-  EnergyPumpingLoopRuns() : request_(make_request()), modes_(compute_needed_modes(david_arm(), request_, modes_needed(david_arm(), request_))) {}
+  explicit EnergyPumpingLoopRuns(bool with_plate = false)
+      : request_(make_request()), modes_(compute_needed_modes(david_arm(), request_, modes_needed(david_arm(), request_))) {
+    if (!with_plate) return;
+    const PreparedScenario probe = prepare_scenario(david_arm(), request_, modes_);
+    request_.impacts = ImpactParams{probe.target->orbit.p_WTcp_m.row(2).minCoeff() + 0.01, 6000.0, 2000.0};
+  }
+
+  // use(loop, x0) on a fresh loop at its initial state.
+  template <class Use>
+  void with_loop(Use use) const {
+    PreparedScenario s = prepare_scenario(david_arm(), request_, modes_);
+    ClosedLoop loop(*s.arm, s.plant, s.phases,
+                    Eigen::VectorXd(0.5 * (s.reference_mode->q_plus_rad - s.reference_mode->q_minus_rad)),
+                    s.energy_target_J);
+    use(loop, s.x0);
+  }
 
   LoopRun bdf(double duration_s, double rtol, double atol) const {
     return run([&](ClosedLoop& loop, const Eigen::VectorXd& x0, LoopRun& r) {
@@ -79,13 +95,11 @@ class EnergyPumpingLoopRuns {
 
   template <class Integrate>
   LoopRun run(Integrate integrate) const {
-    PreparedScenario s = prepare_scenario(david_arm(), request_, modes_);
-    ClosedLoop loop(*s.arm, s.plant, s.phases,
-                    Eigen::VectorXd(0.5 * (s.reference_mode->q_plus_rad - s.reference_mode->q_minus_rad)),
-                    s.energy_target_J);
     LoopRun r;
-    integrate(loop, s.x0, r);
-    r.rhs = loop.rhs_evaluations();
+    with_loop([&](ClosedLoop& loop, const Eigen::VectorXd& x0) {
+      integrate(loop, x0, r);
+      r.rhs = loop.rhs_evaluations();
+    });
     return r;
   }
 
