@@ -83,8 +83,8 @@ const Eigen::VectorX<S>& link_acceleration(const ElasticArm& arm, ElasticArmData
 }
 
 const AdVector& link_acceleration_by_derivatives(const ElasticArm& arm, ElasticArmDataTpl<AdScalar>& data,
-                                                 ForwardDynamicsDerivativesData& work, const ConstVectorRef<AdScalar>& q,
-                                                 const ConstVectorRef<AdScalar>& v,
+                                                 ForwardDynamicsDerivativesData& work,
+                                                 const ConstVectorRef<AdScalar>& q, const ConstVectorRef<AdScalar>& v,
                                                  const ConstVectorRef<AdScalar>& theta,
                                                  const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad,
                                                  const ConstVectorRef<AdScalar>& tau_ext_Nm) {

@@ -63,8 +63,8 @@ const Eigen::VectorX<S>& link_acceleration_at_position_stage(const ElasticArm& a
 // needed before it; work is the derivatives' workspace (the closed loop's Jacobian: 230 000 instructions of AD ABA on
 // the 4-DOF arm, the analytical route a few thousand).
 const AdVector& link_acceleration_by_derivatives(const ElasticArm& arm, ElasticArmDataTpl<AdScalar>& data,
-                                                 ForwardDynamicsDerivativesData& work, const ConstVectorRef<AdScalar>& q,
-                                                 const ConstVectorRef<AdScalar>& v,
+                                                 ForwardDynamicsDerivativesData& work,
+                                                 const ConstVectorRef<AdScalar>& q, const ConstVectorRef<AdScalar>& v,
                                                  const ConstVectorRef<AdScalar>& theta,
                                                  const Eigen::Ref<const Eigen::VectorXd>& link_friction_Nms_rad,
                                                  const ConstVectorRef<AdScalar>& tau_ext_Nm);

@@ -226,11 +226,20 @@ double ClosedLoop::energy(const Eigen::Ref<const Eigen::VectorXd>& x) {
 
 double ClosedLoop::contact_force_N(const Eigen::Ref<const Eigen::VectorXd>& x) {
   if (!plant_.plate || !contact_active()) return 0.0;
+  return plate_contact_at(x).force_N;
+}
+
+const PlateContact<double>& ClosedLoop::plate_contact_at(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  if (plate_state_x_.size() == x.size() && plate_state_active_ == contact_active() && plate_state_x_ == x)
+    return plate_state_;
   x_values_ = x;
   const int n = layout_.n;
   plate_contact(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
-                x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), true, ws_.contact);
-  return ws_.contact.force_N;
+                x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), contact_active(),
+                plate_state_);
+  plate_state_x_ = x;
+  plate_state_active_ = contact_active();
+  return plate_state_;
 }
 
 void ClosedLoop::frame_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x, SimulationFrame& f) const {
@@ -282,7 +291,8 @@ void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& 
   const auto q = x.segment(layout_.q(), n);
   const auto qd = x.segment(layout_.qd(), n);
   const auto theta = x.segment(layout_.theta(), n);
-  bool contact_done = false, demand_done = false;
+  const PlateContact<double>* contact = nullptr;
+  bool demand_done = false;
   for (std::size_t k = 0; k < roots_.size(); ++k) {
     const RootSpec& root = roots_[k];
     switch (root.kind) {
@@ -291,14 +301,8 @@ void ClosedLoop::root_values(double t, const Eigen::Ref<const Eigen::VectorXd>& 
         break;
       case RootKind::plate_surface:
       case RootKind::plate_push:
-        if (!contact_done) {
-          x_values_ = x;
-          plate_contact(arm_.model(), ws_.energy_data.dynamics, arm_.robot.tcp_frame, *plant_.plate,
-                        x_values_.segment(layout_.q(), n), x_values_.segment(layout_.qd(), n), false,
-                        ws_.contact);
-          contact_done = true;
-        }
-        g(k) = root.kind == RootKind::plate_surface ? ws_.contact.distance_m : ws_.contact.push_sign;
+        if (!contact) contact = &plate_contact_at(x);
+        g(k) = root.kind == RootKind::plate_surface ? contact->distance_m : contact->push_sign;
         break;
       case RootKind::joint_lower:
         g(k) = q(root.index) - arm_.model().bodies[root.index].lower;

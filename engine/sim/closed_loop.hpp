@@ -141,6 +141,8 @@ class ClosedLoop {
   long jacobian_evaluations() const { return jacobian_evaluations_; }
 
  private:
+  // The plate at x (distance, push and, in contact, force), computed once per state (plate_state_).
+  const PlateContact<double>& plate_contact_at(const Eigen::Ref<const Eigen::VectorXd>& x);
   // Everything at (t, x); without link_acceleration, q'' is left out unless the controller needs it (frames).
   template <class S>
   void evaluate(double t, const Eigen::VectorX<S>& x, LoopWorkspace<S>& ws, bool link_acceleration = true);
@@ -169,6 +171,10 @@ class ClosedLoop {
   Eigen::VectorX<TimeJet2> jerk_q_, jerk_v_, jerk_a_;
   Eigen::VectorXd jerk_;
   const Eigen::VectorXd no_friction_;   // empty: the link damping comes with tau_ext
+  // The plate at the last state the roots or the contact force asked about: at a step's end both ask for the same.
+  PlateContact<double> plate_state_;
+  Eigen::VectorXd plate_state_x_;
+  bool plate_state_active_ = false;
   long rhs_evaluations_ = 0, jacobian_evaluations_ = 0;
 };
 

@@ -23,7 +23,8 @@ struct LoopRun {
 class EnergyPumpingLoopRuns {
  public:
   explicit EnergyPumpingLoopRuns(bool with_plate = false)
-      : request_(make_request()), modes_(compute_needed_modes(david_arm(), request_, modes_needed(david_arm(), request_))) {
+      : request_(make_request()),
+        modes_(compute_needed_modes(david_arm(), request_, modes_needed(david_arm(), request_))) {
     if (!with_plate) return;
     const PreparedScenario probe = prepare_scenario(david_arm(), request_, modes_);
     request_.impacts = ImpactParams{probe.target->orbit.p_WTcp_m.row(2).minCoeff() + 0.01, 6000.0, 2000.0};
