@@ -57,7 +57,7 @@ void BdfIntegrator::reset(double t0, ConstVectorRef y0) {
   y_ = y_out_ = y0;
   k_ = k_next_ = 1;
   steps_ = 0;
-  started_ = rate_known_ = false;
+  started_ = rate_known_ = roots_reported_ = false;
   std::fill(roots_found_.begin(), roots_found_.end(), 0);
 }
 
@@ -124,7 +124,11 @@ void BdfIntegrator::start() {
   factorize();  // a singular matrix fails the first Newton iteration, which then shrinks the step
   if (root_count_ > 0) {
     evaluate_roots(t_, y_, g_out_);
-    for (int i = 0; i < root_count_; ++i) root_active_[i] = g_out_(i) != 0.0;
+    inactive_roots_ = 0;
+    for (int i = 0; i < root_count_; ++i) {
+      root_active_[i] = g_out_(i) != 0.0;
+      inactive_roots_ += root_active_[i] ? 0 : 1;
+    }
   }
   started_ = true;
 }
@@ -138,6 +142,8 @@ BdfIntegrator::Stop BdfIntegrator::step() {
       evaluate_roots(t_left, y_mid_, g_left_);
       return look_for_root(t_left);
     }
+    std::fill(roots_found_.begin(), roots_found_.end(), 0);
+    roots_reported_ = false;
     t_out_ = t_;
     y_out_ = y_;
     g_out_ = g_right_;
@@ -145,7 +151,7 @@ BdfIntegrator::Stop BdfIntegrator::step() {
   }
   if (!started_) start();
   const double t_left = t_;
-  g_left_ = g_out_;
+  g_left_.swap(g_out_);  // look_for_root sets g_out_ anew
   take_step();
   if (root_count_ > 0) evaluate_roots(t_, y_, g_right_);
   return look_for_root(t_left);
@@ -197,8 +203,7 @@ void BdfIntegrator::take_step() {
     k_ = k_next_;
     rescale(h_target);
   }
-  weights_ = (options_.rtol * y_.cwiseAbs().array() + options_.atol).inverse().matrix();
-  int error_failures = 0, convergence_failures = 0;
+  int error_failures = 0, convergence_failures = 0;  // the weights are y_'s since start() or accept()
   while (true) {
     const double h_min = 16.0 * kEps * std::abs(t_);
     const double t_new = t_ + h_ >= t_stop_ ? t_stop_ : t_ + h_;
@@ -326,17 +331,27 @@ void BdfIntegrator::interpolate(double t, VectorRef out) const {
   }
 }
 
+// Functions zero at the restart join the search once they are not zero at a step's end (g_right_).
+void BdfIntegrator::activate_roots() {
+  for (int i = 0; i < root_count_ && inactive_roots_ > 0; ++i)
+    if (!root_active_[i] && g_right_(i) != 0.0) {
+      root_active_[i] = true;
+      --inactive_roots_;
+    }
+}
+
 // The first root in (t_left, t_] of the functions that were nonzero at the last restart (CVODE's Illinois iteration on
 // the dense output, to 100 eps (|t| + h)), g_left_ and g_right_ their values at the ends.
 BdfIntegrator::Stop BdfIntegrator::look_for_root(double t_left) {
-  std::fill(roots_found_.begin(), roots_found_.end(), 0);
+  if (roots_reported_) std::fill(roots_found_.begin(), roots_found_.end(), 0);
+  roots_reported_ = false;
   bool any = false;
-  for (int i = 0; i < root_count_; ++i) any = any || crossed(i, g_left_(i), g_right_(i));
+  for (int i = 0; i < root_count_ && !any; ++i) any = crossed(i, g_left_(i), g_right_(i));
   if (!any) {
-    for (int i = 0; i < root_count_; ++i) root_active_[i] = root_active_[i] || g_right_(i) != 0.0;
+    activate_roots();
     t_out_ = t_;
     y_out_ = y_;
-    g_out_ = g_right_;
+    g_out_.swap(g_right_);  // g_right_ is evaluated anew after the next step
     return Stop::reached;
   }
   const double tolerance = 100.0 * kEps * (std::abs(t_) + h_);
@@ -369,7 +384,8 @@ BdfIntegrator::Stop BdfIntegrator::look_for_root(double t_left) {
   }
   for (int i = 0; i < root_count_; ++i)
     if (crossed(i, g_left_(i), g_out_(i))) roots_found_[i] = g_out_(i) > g_left_(i) ? 1 : -1;
-  for (int i = 0; i < root_count_; ++i) root_active_[i] = root_active_[i] || g_right_(i) != 0.0;
+  roots_reported_ = true;
+  activate_roots();
   t_out_ = t_hi;
   if (t_hi == t_) y_out_ = y_;
   else interpolate(t_hi, y_out_);

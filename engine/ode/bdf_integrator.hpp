@@ -71,6 +71,7 @@ class BdfIntegrator {
   void evaluate_roots(double t, const Eigen::VectorXd& y, Eigen::VectorXd& g);
   double weighted_rms(const Eigen::VectorXd& v) const;
   Stop look_for_root(double t_left);
+  void activate_roots();
   // Root function i changed sign (or reached zero) from g_before to g_after.
   bool crossed(int i, double g_before, double g_after) const {
     return root_active_[i] && ((g_before < 0.0 && g_after >= 0.0) || (g_before > 0.0 && g_after <= 0.0));
@@ -100,6 +101,8 @@ class BdfIntegrator {
   Eigen::VectorXd g_out_, g_left_, g_right_, g_mid_, y_mid_;
   std::vector<bool> root_active_;     // a function zero at the restart stays out until it leaves zero
   std::vector<int> roots_found_;
+  int inactive_roots_ = 0;           // of root_active_
+  bool roots_reported_ = false;      // roots_found_ has nonzero entries
 };
 
 }  // namespace nnm
