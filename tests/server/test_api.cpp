@@ -27,7 +27,7 @@ nlohmann::json read_json(const std::filesystem::path& path) {
 class Api : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    server_ = new ServerProcess(scratch_dir("api"), {"--max-duration", "30000", "--workers", "2"});
+    server_ = new ServerProcess(scratch_dir("api"), {"--max-duration", "600000", "--workers", "2"});
   }
   static void TearDownTestSuite() {
     delete server_;
@@ -272,7 +272,7 @@ TEST_F(Api, BadRequestBodiesName400And422Fields) {
   body = quick_simulation();
   body["duration"] = -1.0;
   expect_error(http.post("/api/simulations", body), 422, "out_of_range", "duration");
-  body["duration"] = 40000.0;  // above --max-duration 30000
+  body["duration"] = 800000.0;  // above --max-duration 600000
   expect_error(http.post("/api/simulations", body), 422, "out_of_range", "duration");
   body = quick_simulation();
   body["preset"] = "candidate 9";
@@ -330,7 +330,7 @@ TEST_F(Api, SimulationJobResultCsvAndCacheHit) {
 
 TEST_F(Api, CancelAnswersAtOnceAndFreesTheWorker) {
   HttpClient http(port());
-  const HttpAnswer posted = http.post("/api/simulations", long_simulation(25000.0));
+  const HttpAnswer posted = http.post("/api/simulations", long_simulation(500000.0));
   ASSERT_EQ(posted.status, 202) << posted.body;
   const std::int64_t job = posted.json()["job"];
   ASSERT_EQ(wait_for_job(http, job, "running")["state"], "running");
@@ -340,7 +340,7 @@ TEST_F(Api, CancelAnswersAtOnceAndFreesTheWorker) {
   EXPECT_EQ(cancelled.json()["state"], "cancelled");
   EXPECT_EQ(http.get("/api/jobs/" + std::to_string(job)).json()["state"], "cancelled");
   expect_error(http.get("/api/results/" + std::to_string(job)), 404, "not_found", nullptr);
-  // The worker is free again while the 25000 s simulation would still run for hours: the cancel reached the engine.
+  // The worker is free again while the 500000 s simulation would still run for minutes: the cancel reached the engine.
   bool freed = false;
   while (!freed && std::chrono::steady_clock::now() - before < std::chrono::seconds(60))
     freed = http.get("/api/health").json()["jobs"]["running"] == 0;
@@ -524,17 +524,17 @@ TEST(ApiModels, AModelThatDoesNotLoadIsLeftOutAndReported) {
 
 TEST(ApiLimits, FullQueueIs429WithRetryAfterAndTheTimeLimitFailsAJob) {
   ServerProcess server(scratch_dir("api_limits"),
-                       {"--workers", "1", "--queue", "1", "--max-duration", "100000", "--job-timeout", "1.5"});
+                       {"--workers", "1", "--queue", "1", "--max-duration", "2000000", "--job-timeout", "1.5"});
   HttpClient http(server.port());
-  const std::int64_t first = http.post("/api/simulations", long_simulation(30000.0)).json()["job"];
+  const std::int64_t first = http.post("/api/simulations", long_simulation(600000.0)).json()["job"];
   ASSERT_EQ(wait_for_job(http, first, "running")["state"], "running");
-  const HttpAnswer second = http.post("/api/simulations", long_simulation(30001.0));
+  const HttpAnswer second = http.post("/api/simulations", long_simulation(600001.0));
   ASSERT_EQ(second.status, 202);
-  const HttpAnswer third = http.post("/api/simulations", long_simulation(30002.0));
+  const HttpAnswer third = http.post("/api/simulations", long_simulation(600002.0));
   expect_error(third, 429, "queue_full", nullptr);
   EXPECT_EQ(third.header("retry-after"), "5");
   // The same request as the running one is that job, not a new one, even with the queue full.
-  const HttpAnswer same = http.post("/api/simulations", long_simulation(30000.0));
+  const HttpAnswer same = http.post("/api/simulations", long_simulation(600000.0));
   EXPECT_EQ(same.status, 202);
   EXPECT_EQ(same.json()["job"], first);
   const nlohmann::json failed = wait_for_job(http, first, "", std::chrono::seconds(30));

@@ -73,7 +73,7 @@ void expect_answer_is_engines(const json& answer, const EngineLinearModes& engin
 class LinearModesApi : public ::testing::Test {
  protected:
   // One job worker, so that two long jobs fill it and the queue.
-  static void SetUpTestSuite() { server_ = new ServerProcess(scratch_dir("linear_modes"), {"--workers", "1", "--max-duration", "30000"}); }
+  static void SetUpTestSuite() { server_ = new ServerProcess(scratch_dir("linear_modes"), {"--workers", "1", "--max-duration", "600000"}); }
   static void TearDownTestSuite() {
     delete server_;
     server_ = nullptr;
@@ -150,7 +150,7 @@ TEST_F(LinearModesApi, RefusesWhatTheModesRequestRefusesNamingTheSameField) {
 TEST_F(LinearModesApi, IsAnsweredWhileTheJobWorkerIsBusyAndTheQueueWaits) {
   HttpClient http(port());
   const std::int64_t running = http.post("/api/simulations", long_simulation()).json()["job"];
-  const std::int64_t queued = http.post("/api/simulations", long_simulation(20001.0)).json()["job"];
+  const std::int64_t queued = http.post("/api/simulations", long_simulation(400001.0)).json()["job"];
   ASSERT_EQ(wait_for_job(http, running, "running")["state"], "running");
   ASSERT_EQ(http.get("/api/jobs/" + std::to_string(queued)).json()["state"], "queued");
   const HttpAnswer answer = http.post("/api/linear_modes", {{"model", "david_arm"}, {"preset", "candidate 2"}});

@@ -13,7 +13,7 @@ using namespace std::chrono_literals;
 
 class Ws : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { server_ = new ServerProcess(scratch_dir("ws"), {"--max-duration", "30000"}); }
+  static void SetUpTestSuite() { server_ = new ServerProcess(scratch_dir("ws"), {"--max-duration", "600000"}); }
   static void TearDownTestSuite() {
     delete server_;
     server_ = nullptr;
@@ -156,7 +156,7 @@ TEST_F(Ws, SimulationStreamsPoseFramesAtMostAtTheRequestedRateAndNeverAheadOfRea
 TEST_F(Ws, CancelEndsTheStream) {
   HttpClient http(port());
   WsClient client(port());
-  const std::int64_t job = http.post("/api/simulations", long_simulation(26000.0)).json()["job"];
+  const std::int64_t job = http.post("/api/simulations", long_simulation(520000.0)).json()["job"];
   client.send({{"type", "subscribe"}, {"job", job}});
   ASSERT_EQ(wait_for_job(http, job, "running")["state"], "running");
   EXPECT_EQ(http.del("/api/jobs/" + std::to_string(job)).json()["state"], "cancelled");

@@ -27,9 +27,11 @@ inline nlohmann::json small_modes(int max_points = 6) {
 }
 
 // A simulation long enough to be cancelled, killed or timed out mid-way on any machine: the arm keeps moving, so the
-// integrator's steps stay short (minutes of computing for thousands of simulated seconds at 1 Hz output; an arm at
-// rest let CVODE take steps so long that a fast machine finished it). The server needs a --max-duration that allows it.
-inline nlohmann::json long_simulation(double duration_s = 20000.0) { return moving_simulation(duration_s, 1.0); }
+// integrator's steps stay short (an arm at rest let CVODE take steps so long that a fast machine finished it), and
+// hundreds of thousands of simulated seconds take minutes (the own BDF runs this free swing at RTF 3 500: 28 000 s
+// ended within a 10 s shutdown grace). Frames every 20 s keep the result small. The server needs a --max-duration that
+// allows it.
+inline nlohmann::json long_simulation(double duration_s = 400000.0) { return moving_simulation(duration_s, 0.05); }
 
 inline bool is_final_state(const std::string& state) {
   return state == "done" || state == "failed" || state == "cancelled" || state == "interrupted";
