@@ -534,8 +534,9 @@ json canonical_simulation_json(const SimulationRequest& r, const std::string& mo
   c["sample_rate"] = r.sample_rate_Hz;
   c["metrics"] = {{"settle_time", r.metric_windows.settle_time_s},
                   {"power_window", {r.metric_windows.power_start_s, r.metric_windows.power_end_s}}};
+  // Results of CVODE (before issue 10's own BDF, which also interpolates the frames' signals) keep their own keys.
   c["integrator"] = {{"rtol", r.integrator.relative_tolerance}, {"atol", r.integrator.absolute_tolerance},
-                     {"max_step", r.integrator.max_step_s}};
+                     {"max_step", r.integrator.max_step_s}, {"method", "bdf"}};
   return c;
 }
 

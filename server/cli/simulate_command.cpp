@@ -18,8 +18,8 @@ namespace {
 const CommandSpec kSimulate{
     "simulate",
     "Runs one scenario (JSON: sigma_deg, q_eq_deg | theta_deg | preset, initial, controller, startup, friction, "
-    "impacts, duration [s], sample_rate [Hz]; docs/api.md) with CVODE BDF. Prints the metrics, events and timing as "
-    "JSON; --out writes the whole result (frames as columns), --csv one row per frame.",
+    "impacts, duration [s], sample_rate [Hz]; docs/api.md) with a BDF integrator. Prints the metrics, events and "
+    "timing as JSON; --out writes the whole result (frames as columns), --csv one row per frame.",
     {{"model", "FILE", "model file (JSON next to its URDF)", true},
      {"scenario", "FILE", "scenario JSON", true},
      {"out", "FILE", "result JSON (what GET /api/results/{id} answers)"},
