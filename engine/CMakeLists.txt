@@ -17,7 +17,7 @@
 find_package(NLopt REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
-# SUNDIALS (CVODES with forward sensitivities, its dense matrix) for engine/sundials, which the tests and benchmarks
+# SUNDIALS (CVODE's BDF from libsundials_cvodes, its dense matrix) for engine/sundials, which the tests and benchmarks
 # use as an independent integrator beside engine/ode; the linear solver is our own.
 find_library(NNM_SUNDIALS_CVODES sundials_cvodes REQUIRED)
 find_library(NNM_SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)

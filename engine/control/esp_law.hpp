@@ -32,7 +32,7 @@ class EspLaw {
 
   // The same value for the Jacobian pass. Its derivatives keep the motor-side feedback -K_theta theta -
   // (D_theta - D_m) theta' only: tau_c'' and xi'' depend on the state through third derivatives of the dynamics, which
-  // CVODE's Newton iteration does not need (they are not stiff; the PD-free closed loop is mild).
+  // the integrator's Newton iteration does not need (they are not stiff; the PD-free closed loop is mild).
   AdVector input(const ControlContext<AdScalar>& c, const Eigen::Ref<const Eigen::MatrixXd>& desired);
 
   // The link damping D of the following inputs (the energy-regulating hybrid changes it online).

@@ -69,18 +69,22 @@ void BdfIntegrator::set_roots(int count, RootFunctions g) {
   roots_found_.assign(count, 0);
 }
 
-void BdfIntegrator::evaluate_rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& f) {
+void BdfIntegrator::poll_interrupt() const {
   if (interrupted_ && interrupted_()) throw IntegrationInterrupted();
+}
+
+void BdfIntegrator::evaluate_rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& f) {
+  poll_interrupt();
   rhs_(t, y, f);
 }
 
 void BdfIntegrator::evaluate_roots(double t, const Eigen::VectorXd& y, Eigen::VectorXd& g) {
-  if (interrupted_ && interrupted_()) throw IntegrationInterrupted();
+  poll_interrupt();
   roots_(t, y, g);
 }
 
 void BdfIntegrator::refresh_jacobian(double t, const Eigen::VectorXd& y) {
-  if (interrupted_ && interrupted_()) throw IntegrationInterrupted();
+  poll_interrupt();
   jacobian_(t, y, dfdy_);
   jacobian_current_ = true;
 }
@@ -91,6 +95,11 @@ bool BdfIntegrator::factorize() {
   newton_matrix_.diagonal().array() += 1.0;
   factorized_ = lu_.factorize(newton_matrix_);
   return factorized_;
+}
+
+// CVODE's error weights 1 / (rtol |y| + atol) at the step's start.
+void BdfIntegrator::set_weights() {
+  weights_ = (options_.rtol * y_.cwiseAbs().array() + options_.atol).inverse().matrix();
 }
 
 double BdfIntegrator::weighted_rms(const Eigen::VectorXd& v) const {
@@ -108,7 +117,7 @@ void BdfIntegrator::rescale(double h_new) {
 // (h |f / (|y| + atol / rtol)|_inf = 0.8 sqrt(rtol)), within the step bound and the stop time.
 void BdfIntegrator::start() {
   if (!(t_stop_ > t_)) throw IntegrationError("BdfIntegrator: no time left before the stop time" + at_time(t_));
-  weights_ = (options_.rtol * y_.cwiseAbs().array() + options_.atol).inverse().matrix();
+  set_weights();
   evaluate_rhs(t_, y_, f_);
   double rate = 0.0;
   for (int i = 0; i < n_; ++i)
@@ -142,12 +151,7 @@ BdfIntegrator::Stop BdfIntegrator::step() {
       evaluate_roots(t_left, y_mid_, g_left_);
       return look_for_root(t_left);
     }
-    std::fill(roots_found_.begin(), roots_found_.end(), 0);
-    roots_reported_ = false;
-    t_out_ = t_;
-    y_out_ = y_;
-    g_out_ = g_right_;
-    return Stop::reached;
+    return reach_step_end();
   }
   if (!started_) start();
   const double t_left = t_;
@@ -222,7 +226,7 @@ void BdfIntegrator::take_step() {
         factorize();
         continue;
       }
-      if (0.3 * h_ < h_min) throw IntegrationError("the step size fell below rounding" + at_time(t_));
+      require_step_above(0.3 * h_, h_min);
       rescale(0.3 * h_);
       continue;
     }
@@ -252,16 +256,20 @@ void BdfIntegrator::take_step() {
         }
       }
     }
-    if (h_new < h_min) throw IntegrationError("the step size fell below rounding" + at_time(t_));
+    require_step_above(h_new, h_min);
     k_ = k_new;
     rescale(h_new);
   }
 }
 
+void BdfIntegrator::require_step_above(double h_new, double h_min) const {
+  if (h_new < h_min) throw IntegrationError("the step size fell below rounding" + at_time(t_));
+}
+
 // CVODE's way past a jump in f (a step that keeps failing its error test): order 1 from a fresh f(t, y), the history
 // dropped, h a tenth.
 void BdfIntegrator::restart_at_order_one(double h_new, double h_min) {
-  if (h_new < h_min) throw IntegrationError("the step size fell below rounding" + at_time(t_));
+  require_step_above(h_new, h_min);
   evaluate_rhs(t_, y_, f_);
   k_ = 1;
   h_ = h_new;
@@ -279,7 +287,7 @@ void BdfIntegrator::accept(double t_new, double err) {
   y_ = y_new_;
   ++steps_;
   jacobian_current_ = false;
-  weights_ = (options_.rtol * y_.cwiseAbs().array() + options_.atol).inverse().matrix();
+  set_weights();
   choose_next_step(err);
 }
 
@@ -331,6 +339,18 @@ void BdfIntegrator::interpolate(double t, VectorRef out) const {
   }
 }
 
+// No root (left) in the step: the caller is at its end, where g_right_ holds the functions (evaluated anew after the
+// next step, so swapped rather than copied).
+BdfIntegrator::Stop BdfIntegrator::reach_step_end() {
+  if (roots_reported_) std::fill(roots_found_.begin(), roots_found_.end(), 0);
+  roots_reported_ = false;
+  activate_roots();
+  t_out_ = t_;
+  y_out_ = y_;
+  g_out_.swap(g_right_);
+  return Stop::reached;
+}
+
 // Functions zero at the restart join the search once they are not zero at a step's end (g_right_).
 void BdfIntegrator::activate_roots() {
   for (int i = 0; i < root_count_ && inactive_roots_ > 0; ++i)
@@ -343,17 +363,10 @@ void BdfIntegrator::activate_roots() {
 // The first root in (t_left, t_] of the functions that were nonzero at the last restart (CVODE's Illinois iteration on
 // the dense output, to 100 eps (|t| + h)), g_left_ and g_right_ their values at the ends.
 BdfIntegrator::Stop BdfIntegrator::look_for_root(double t_left) {
-  if (roots_reported_) std::fill(roots_found_.begin(), roots_found_.end(), 0);
-  roots_reported_ = false;
   bool any = false;
   for (int i = 0; i < root_count_ && !any; ++i) any = crossed(i, g_left_(i), g_right_(i));
-  if (!any) {
-    activate_roots();
-    t_out_ = t_;
-    y_out_ = y_;
-    g_out_.swap(g_right_);  // g_right_ is evaluated anew after the next step
-    return Stop::reached;
-  }
+  if (!any) return reach_step_end();
+  if (roots_reported_) std::fill(roots_found_.begin(), roots_found_.end(), 0);
   const double tolerance = 100.0 * kEps * (std::abs(t_) + h_);
   double t_lo = t_left, t_hi = t_, alpha = 1.0;
   g_out_ = g_right_;  // g_out_ holds g at t_hi, g_left_ at t_lo

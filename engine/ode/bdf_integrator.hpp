@@ -67,10 +67,14 @@ class BdfIntegrator {
   void restart_at_order_one(double h_new, double h_min);
   bool factorize();
   void refresh_jacobian(double t, const Eigen::VectorXd& y);
+  void poll_interrupt() const;
   void evaluate_rhs(double t, const Eigen::VectorXd& y, Eigen::VectorXd& f);
   void evaluate_roots(double t, const Eigen::VectorXd& y, Eigen::VectorXd& g);
+  void set_weights();
   double weighted_rms(const Eigen::VectorXd& v) const;
+  void require_step_above(double h_new, double h_min) const;
   Stop look_for_root(double t_left);
+  Stop reach_step_end();
   void activate_roots();
   // Root function i changed sign (or reached zero) from g_before to g_after.
   bool crossed(int i, double g_before, double g_after) const {

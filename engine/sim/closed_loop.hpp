@@ -1,5 +1,5 @@
 #pragma once
-// The arm with motors, friction, plate and a schedule of controllers as one ODE x' = f(t, x) for CVODE: its exact
+// The arm with motors, friction, plate and a schedule of controllers as one ODE x' = f(t, x) for the BDF: its exact
 // Jacobian by forward-mode AD, the signals of a frame, and the root functions of every discontinuity and event.
 #include <Eigen/Core>
 #include <optional>

@@ -72,9 +72,9 @@ long FrameOutput::frames_until(double t) const {
 
 // Why interpolating the signals s(x) (u, E, d, p_WTcp, F) costs no accuracy: in a step of length h and order q the
 // state at a frame is the integrator's polynomial of degree q, off the solution by O(h^(q+1) x^(q+1)), the size its
-// error test holds near the tolerance, and s at that state inherits it through ds/dx. The degree-q polynomial through s at the
-// last q + 1 step ends (converged states) is off by h^(q+1) s^(q+1) w(t) / (q + 1)! (w(t) = prod (t - t_i) / h^(q+1),
-// at most 17 inside the last of equal steps, q <= 5), the same order and, for signals that change on the
+// error test holds near the tolerance, and s at that state inherits it through ds/dx. The degree-q polynomial through
+// s at the last q + 1 step ends (converged states) is off by h^(q+1) s^(q+1) w(t) / (q + 1)! (w(t) = prod (t - t_i) /
+// h^(q+1), at most 17 inside the last of equal steps, q <= 5), the same order and, for signals that change on the
 // state's time scale, the same size. test_sim_frame_signals checks it against the exact evaluation.
 void FrameOutput::emit_until(const BdfIntegrator& integrator, bool step_end, ClosedLoop& loop,
                              std::vector<SimulationFrame>& frames) {

@@ -1,7 +1,7 @@
 #pragma once
 // The frames of a run at every sample time (into the result) and stream time (to on_frame), inside each of the
-// integrator's steps: the state from its dense output, the signals that need the loop's evaluation (u, E, d, p_WTcp, F) either
-// evaluated there or interpolated between the step ends' evaluations (StepEndHistory).
+// integrator's steps: the state from its dense output, the signals that need the loop's evaluation (u, E, d, p_WTcp,
+// F) either evaluated there or interpolated between the step ends' evaluations (StepEndHistory).
 #include <Eigen/Core>
 #include <vector>
 
@@ -31,7 +31,8 @@ class FrameOutput {
   void restart(double t, const Eigen::Ref<const Eigen::VectorXd>& x);
   // The frames up to integrator.time() after a call to step(); step_end: it ended at a step's end (not at a root
   // inside it), whose state integrator.state() is the converged one.
-  void emit_until(const BdfIntegrator& integrator, bool step_end, ClosedLoop& loop, std::vector<SimulationFrame>& frames);
+  void emit_until(const BdfIntegrator& integrator, bool step_end, ClosedLoop& loop,
+                  std::vector<SimulationFrame>& frames);
 
  private:
   // The k-th sample or stream time; infinite past the grid.

@@ -131,8 +131,8 @@ class ContactLog {
   int samples_ = 0;
 };
 
-// Reacts to the roots the integrator found at (t, x): events, discrete-state switches, palm marks, contacts. Returns true when
-// the dynamics changed (the integrator restarts there) and sets stop for a hard stop.
+// Reacts to the roots the integrator found at (t, x): events, discrete-state switches, palm marks, contacts. Returns
+// true when the dynamics changed (the integrator restarts there) and sets stop for a hard stop.
 bool handle_roots(ClosedLoop& loop, const std::vector<int>& found, double t, const Eigen::VectorXd& x,
                   ContactLog& contacts, SimulationResult& result, bool& stop) {
   const bool was_active = loop.contact_active();
@@ -280,8 +280,9 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
       integrator_options(request.integrator));
   // Cancellation and the time limit hold inside one step too (a step can take long on a stiff or exploding loop).
   if (callbacks.cancelled) integrator.set_interrupt(callbacks.cancelled);
-  integrator.set_roots(static_cast<int>(loop.roots().size()),
-                  [&](double t, BdfIntegrator::ConstVectorRef x, BdfIntegrator::VectorRef g) { loop.root_values(t, x, g); });
+  integrator.set_roots(
+      static_cast<int>(loop.roots().size()),
+      [&](double t, BdfIntegrator::ConstVectorRef x, BdfIntegrator::VectorRef g) { loop.root_values(t, x, g); });
   integrator.reset(0.0, scenario.x0);
   loop.init_plate_flags(scenario.x0);
   refresh_saturation(loop, 0.0, scenario.x0, std::vector<bool>(loop.layout().n, false), result);

@@ -182,8 +182,8 @@ struct FrictionOverride {
   Eigen::VectorXd link_Nms_rad;                       // D_l
 };
 
-// CVODE BDF tolerances (every state component: rad, rad/s, J) and step bound. The defaults keep the energy balance
-// to about 2e-5 J over 10 s on the David-like arm (1e-8 / 1e-10: 1e-7 J, at 2.5 times the steps).
+// The BDF's tolerances (every state component: rad, rad/s, J) and step bound. The defaults keep the energy balance
+// to 2.5e-5 J over 10 s of Energy Pumping on the David-like arm (1e-8 / 1e-10: 2.4e-7 J, at 2.5 times the steps).
 struct IntegratorSettings {
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-7;

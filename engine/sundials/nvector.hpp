@@ -28,22 +28,4 @@ class NVector {
   N_Vector vector_ = nullptr;
 };
 
-// n owning serial N_Vectors of one size in SUNDIALS' array form (CVODES sensitivities).
-class NVectorArray {
- public:
-  NVectorArray(SUNContext context, int count, Eigen::Index size);
-  ~NVectorArray();
-  NVectorArray(const NVectorArray&) = delete;
-  NVectorArray& operator=(const NVectorArray&) = delete;
-  N_Vector* get() const { return vectors_; }
-  int count() const { return count_; }
-  // Column j of values is vector j.
-  void assign(const Eigen::Ref<const Eigen::MatrixXd>& values);
-  void copy_to(Eigen::Ref<Eigen::MatrixXd> values) const;
-
- private:
-  N_Vector* vectors_ = nullptr;
-  int count_ = 0;
-};
-
 }  // namespace nnm

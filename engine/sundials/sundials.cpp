@@ -23,21 +23,4 @@ NVector::NVector(SUNContext context, const Eigen::Ref<const Eigen::VectorXd>& va
 
 NVector::~NVector() { N_VDestroy(vector_); }
 
-NVectorArray::NVectorArray(SUNContext context, int count, Eigen::Index size) : count_(count) {
-  NVector prototype(context, size);
-  vectors_ = N_VCloneVectorArray(count, prototype.get());
-  if (!vectors_) throw std::runtime_error("N_VCloneVectorArray failed");
-  for (int j = 0; j < count; ++j) as_eigen(vectors_[j]).setZero();
-}
-
-NVectorArray::~NVectorArray() { N_VDestroyVectorArray(vectors_, count_); }
-
-void NVectorArray::assign(const Eigen::Ref<const Eigen::MatrixXd>& values) {
-  for (int j = 0; j < count_; ++j) as_eigen(vectors_[j]) = values.col(j);
-}
-
-void NVectorArray::copy_to(Eigen::Ref<Eigen::MatrixXd> values) const {
-  for (int j = 0; j < count_; ++j) values.col(j) = as_eigen(vectors_[j]);
-}
-
 }  // namespace nnm

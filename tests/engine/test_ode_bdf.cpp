@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 #include "engine/ode/bdf_integrator.hpp"
 #include "engine/sundials/context.hpp"
 #include "engine/sundials/cvode.hpp"
@@ -91,7 +92,7 @@ TEST(Bdf, AStiffOscillatingLinearSystemMatchesItsClosedFormAsCloselyAsCvode) {
   for (const double rtol : {1e-6, 1e-9}) {
     long our_steps = 0, their_steps = 0;
     const double ours = bdf_error(rtol, our_steps), theirs = cvode_error(rtol, their_steps);
-    RecordProperty("rtol_" + std::to_string(rtol), "error " + std::to_string(ours / rtol) + " rtol in " +
+    RecordProperty("rtol_" + number_text(rtol), "error " + std::to_string(ours / rtol) + " rtol in " +
                                                       std::to_string(our_steps) + " steps (CVODE " +
                                                       std::to_string(theirs / rtol) + " rtol in " +
                                                       std::to_string(their_steps) + ")");
@@ -189,13 +190,13 @@ TEST_F(EnergyPumpingLoop, TheBdfIsAsAccurateAsCvodesAtTheSameTolerances) {
   const test::LoopRun ours = runs_->bdf(kDuration_s, 1e-6, 1e-7), theirs = runs_->cvode(kDuration_s, 1e-6, 1e-7);
   const double our_error = (ours.x_end - reference.x_end).lpNorm<Eigen::Infinity>();
   const double their_error = (theirs.x_end - reference.x_end).lpNorm<Eigen::Infinity>();
-  RecordProperty("error_bdf", std::to_string(our_error));
-  RecordProperty("error_cvode", std::to_string(their_error));
+  RecordProperty("error_bdf", number_text(our_error));
+  RecordProperty("error_cvode", number_text(their_error));
   RecordProperty("rhs_bdf_cvode", std::to_string(ours.rhs) + " " + std::to_string(theirs.rhs));
-  // Two BDFs under the same local error test: the global errors are of one size, not equal (measured 1.2e-5 against
+  // Two BDFs under the same local error test: the global errors are of one size, not equal (measured 6.5e-6 against
   // 1.6e-5 after 3 s); twice CVODE's leaves room for the different step sequences.
   EXPECT_LT(our_error, 2.0 * their_error);
-  // And it does not buy that accuracy with more evaluations (measured 1 384 against 1 491).
+  // And it does not buy that accuracy with more evaluations (measured 1 390 against 1 491).
   EXPECT_LT(ours.rhs, 1.1 * theirs.rhs);
   // Both are far from the reference compared with the state's size (rad, rad/s: order 1), a sanity bound.
   EXPECT_LT(our_error, 1e-3);

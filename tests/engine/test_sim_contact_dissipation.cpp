@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "engine/elastic/number_text.hpp"
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
 #include "support/fixtures.hpp"
@@ -92,6 +93,7 @@ TEST(ContactDissipation, PointMassOnALinearPlateMatchesTheClosedForm) {
   const ClosedFormImpact exact = closed_form_impact();
   RecordProperty("dissipated_J", std::to_string(contact.dissipated_J) + " (closed form " + std::to_string(exact.lost_J) + ")");
   RecordProperty("peak_force_N", std::to_string(contact.peak_force_N) + " (closed form " + std::to_string(exact.peak_force_N) + ")");
+  RecordProperty("peak_force_relative_error", number_text(contact.peak_force_N / exact.peak_force_N - 1.0));
   const double approach_J = 0.5 * kSpring_N_m * kStart_m * kStart_m;
   // The energy lost is 64 % of the approach energy (0.0625 J); the quadrature at rtol 1e-10 and the contact's
   // ends found by root finding give it to about 1e-9 J: 1e-8 of the approach energy leaves a margin of 10.
@@ -100,7 +102,7 @@ TEST(ContactDissipation, PointMassOnALinearPlateMatchesTheClosedForm) {
   EXPECT_NEAR(contact.end_s - contact.begin_s, exact.duration_s, 1e-8);
   // The force at the vertex of the parabola through three step ends (steps of at most 1 ms, w = 54 rad/s): the vertex is
   // about w h^2 / 6 from the peak, where the force is short of it by w^2 (w h^2 / 6)^2 / 2 = (w h)^4 / 72 = 1.2e-7 of it
-  // at most (1e-6 leaves a margin of 8; measured 6e-10), and below the exact peak, which no sample exceeds but for the
+  // at most (1e-6 leaves a margin of 8; measured 1.1e-10), and below the exact peak, which no sample exceeds but for the
   // integration error.
   EXPECT_LE(contact.peak_force_N, exact.peak_force_N * (1.0 + 1e-8));
   EXPECT_GE(contact.peak_force_N, exact.peak_force_N * (1.0 - 1e-6));

@@ -1,5 +1,6 @@
-// The frames' evaluated signals (u, E, d, p_WTcp, F) interpolated between CVODE's step ends (FrameSignals::interpolated,
-// engine/sim/frame_output) against the loop evaluated exactly at every frame's interpolated state (FrameSignals::exact),
+// The frames' evaluated signals (u, E, d, p_WTcp, F) interpolated between the integrator's step ends
+// (FrameSignals::interpolated, engine/sim/frame_output) against the loop evaluated exactly at every frame's
+// interpolated state (FrameSignals::exact),
 // on bench_sim's three runs: the state part of every frame is bit-identical, each signal within a few times the
 // tolerance; and StepEndHistory's interpolant against polynomials it must reproduce.
 #include <gtest/gtest.h>

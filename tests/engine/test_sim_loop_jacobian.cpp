@@ -3,6 +3,7 @@
 // loop away from and in contact with a plate.
 #include <gtest/gtest.h>
 
+#include "engine/elastic/number_text.hpp"
 #include "support/closed_loop_runs.hpp"
 
 namespace nnm {
@@ -48,7 +49,7 @@ TEST(LoopJacobian, MatchesCentralDifferencesOfTheRightHandSide) {
         ASSERT_NE(loop.contact_force_N(x), 0.0);  // the plate's force (here pulling, the loop is away from it) counts
       }
       const double error = largest_relative_error(loop, x, 0.25);
-      RecordProperty(with_plate ? "error_in_contact" : "error_free", std::to_string(error));
+      RecordProperty(with_plate ? "error_in_contact" : "error_free", number_text(error));
       // The differences' own error is about 1e-10 of a row's scale (above; measured 2.4e-10 in both cases): 1e-6
       // leaves a margin and still fails a wrong derivative (without the M^-1 d tau term: 1.0 and 1.07).
       EXPECT_LT(error, 1e-6) << (with_plate ? "in contact" : "free");
