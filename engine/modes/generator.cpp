@@ -61,6 +61,14 @@ double closure_value(const GeneratorPoint& last, const GeneratorPoint& p) {
   return (d0 + nearest * chord).norm() < 0.25 * std::max(d0.norm(), d.norm()) ? g : -1.0;
 }
 
+// [J; row^T], the (n + 1) x (n + 1) system of the tangent, the branch test and the corrector's step.
+Eigen::MatrixXd bordered(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& row) {
+  Eigen::MatrixXd augmented(jacobian.rows() + 1, jacobian.cols());
+  augmented.topRows(jacobian.rows()) = jacobian;
+  augmented.bottomRows(1) = row.transpose();
+  return augmented;
+}
+
 // A converged orbit as a generator point, with its event values.
 struct Candidate {
   GeneratorPoint point;
@@ -122,6 +130,8 @@ class GeneratorTracer {
   double next_step(double h, const Corrected& c, const Eigen::VectorXd& predicted) const;
   // Lands on the first event crossed between the current point (step 0) and step h: the final candidate, or nullopt.
   std::optional<Candidate> land_on_event(Event event, double h, Candidate beyond);
+  // d(sqrt(E / E_max)) / d step at a converged station of an energy landing.
+  double energy_amplitude_slope(const Corrected& c, double step) const;
   static double value_of(Event event, const EventValues& v) {
     switch (event) {
       case Event::energy: return v.energy;
@@ -212,13 +222,10 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     accuracy = next != ShotSensitivities::full && (far || end == CorrectionEnd::near_convergence) ? ShotAccuracy::coarse
                                                                                                  : ShotAccuracy::fine;
     previous_residual = residual;
-    Eigen::MatrixXd augmented(n + 1, n + 1);
-    augmented.topRows(n) = c.jacobian;
-    augmented.row(n) = t.transpose();
     Eigen::VectorXd rhs(n + 1);
     rhs.head(n) = -c.shot.v_end_rad_s;
     rhs(n) = -t.dot(c.zeta - zeta_predicted);
-    step = augmented.partialPivLu().solve(rhs);
+    step = bordered(c.jacobian, t).partialPivLu().solve(rhs);
     previous_r = c.shot.v_end_rad_s;
     c.zeta += step;
   }
@@ -227,22 +234,14 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
 
 Eigen::VectorXd GeneratorTracer::tangent(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& previous) const {
   // Null vector of J with t_prev^T t = 1, so the sign follows the branch.
-  const int n = n_;
-  Eigen::MatrixXd augmented(n + 1, n + 1);
-  augmented.topRows(n) = jacobian;
-  augmented.row(n) = previous.transpose();
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
-  e(n) = 1.0;
-  return augmented.partialPivLu().solve(e).normalized();
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n_ + 1);
+  e(n_) = 1.0;
+  return bordered(jacobian, previous).partialPivLu().solve(e).normalized();
 }
 
 double GeneratorTracer::branch_test(const Eigen::MatrixXd& jacobian, const Eigen::VectorXd& t) const {
   // det [J; t^T] changes sign at a simple branch point, not at a fold.
-  const int n = n_;
-  Eigen::MatrixXd augmented(n + 1, n + 1);
-  augmented.topRows(n) = jacobian;
-  augmented.row(n) = t.transpose();
-  return augmented.partialPivLu().determinant();
+  return bordered(jacobian, t).partialPivLu().determinant();
 }
 
 Candidate GeneratorTracer::make_candidate(const Corrected& c) {
@@ -362,7 +361,9 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
   // Regula falsi (Illinois) on g(step) between the current point (g < 0) and the crossing step (g > 0). The energy
   // limit keeps the last point at or below it (g in (-tol, 0]), limits, bounds and the closure keep the first point
   // beyond them (g in (0, tol)). It aims at the middle of that window, so the first shot inside it ends the search
-  // instead of a one-sided approach to g = 0 (the presets' eight landings took 30 shots, now 17).
+  // instead of a one-sided approach to g = 0 (the presets' eight landings took 30 shots, now 17). The energy, whose
+  // slope along the hyperplanes the station's Jacobian gives, takes Newton steps instead once a trial converged: the
+  // iiwa's slowest generator landed on 2 J in two trials instead of four (regula falsi crept up from one side).
   const double tolerance = event == Event::energy ? 1e-3 : 1e-4;
   const auto landed = [&](double g) {
     return event == Event::energy ? g <= 0.0 && g > -tolerance : g > 0.0 && g < tolerance;
@@ -376,20 +377,29 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
   bool hi_known = true;  // false after a failed correction at hi: bisect until a shot there succeeds
   int last_side = 0;     // +1: the last shot replaced hi, -1: lo; twice on one side halves the other end's value
   Eigen::MatrixXd guess = branch_.jacobian;  // then the last trial's: nearer than the current point's
-  const CorrectionEnd trial_end = event == Event::closure ? CorrectionEnd::at_convergence : CorrectionEnd::near_convergence;
+  // The last converged trial's correction (zeta - prediction) starts the next: it changes slowly with the step, so the
+  // next trial begins ~1e-6 rad/s off instead of the prediction's ~1e-3.
+  Eigen::VectorXd correction = Eigen::VectorXd::Zero(n_ + 1);
+  std::optional<double> newton_step;  // the energy's Newton step from the last trial
+  const CorrectionEnd trial_end =
+      event == Event::closure ? CorrectionEnd::at_convergence : CorrectionEnd::near_convergence;
   for (int iteration = 0; iteration < 10; ++iteration) {
-    double step = hi_known ? lo + (hi - lo) * f_lo / (f_lo - f_hi) : 0.5 * (lo + hi);
-    if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);
+    double step = newton_step   ? *newton_step
+                  : hi_known    ? lo + (hi - lo) * f_lo / (f_lo - f_hi)
+                                : 0.5 * (lo + hi);
+    if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);  // also a Newton step outside the bracket
     // The trials need the orbit only (to a coarse residual but for the closure): the monodromy's shot (on a slow orbit
     // it resolves the fastest mode) and the fine tolerance wait for the one that lands.
-    const std::optional<Corrected> c = correct(predict(branch_.zeta, branch_.tangent, step), branch_.tangent,
-                                               guess, trial_end);
+    const Eigen::VectorXd predicted = predict(branch_.zeta, branch_.tangent, step);
+    const std::optional<Corrected> c = correct(predicted + correction, branch_.tangent, guess, trial_end);
+    newton_step.reset();
     if (!c) {
       if (cancelled()) return std::nullopt;
       hi = step, hi_known = false;  // treat a failed correction like a crossing: search closer to the current point
       continue;
     }
     guess = c->jacobian;
+    correction = c->zeta - predicted;
     const double g = value_of(event, make_candidate(*c).events);
     if (landed(g)) {
       // The same station to the fine tolerance, now with the monodromy: within 1e3 times the tolerance already, so
@@ -408,8 +418,26 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
       if (last_side == -1) f_hi *= 0.5;
       last_side = -1;
     }
+    if (event == Event::energy) {
+      const double slope = energy_amplitude_slope(*c, step);
+      if (slope > 0.0) newton_step = step + (aim - linear(g)) / slope;
+    }
   }
   return std::nullopt;  // not landed (a long step, corrections failing near the event): the caller shortens the step
+}
+
+// The station moves along dz with [J; t^T] dz = [0; t^T prediction'(step)] (J dz = 0 keeps the residual zero, the last
+// row follows the hyperplane), and E = V(q+) - V_eq changes by grad V . dz_q (a central difference: ~1e-12 relative).
+double GeneratorTracer::energy_amplitude_slope(const Corrected& c, double step) const {
+  const int n = n_;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
+  rhs(n) = 1.0 + (curvature_.size() == n + 1 ? step * branch_.tangent.dot(curvature_) : 0.0);
+  const Eigen::VectorXd dq = bordered(c.jacobian, branch_.tangent).partialPivLu().solve(rhs).head(n);
+  const Eigen::VectorXd q_plus = setup_.q_eq_rad + c.zeta.head(n);
+  const double eps = 1e-6 / std::max(dq.norm(), 1e-300);
+  const double dE = (system_.potential(q_plus + eps * dq) - system_.potential(q_plus - eps * dq)) / (2.0 * eps);
+  const double E = system_.potential(q_plus) - setup_.potential_eq_J;
+  return E > 0.0 ? 0.5 * dE / std::sqrt(E * setup_.max_energy_J) : 0.0;
 }
 
 void GeneratorTracer::stop(StopReason reason, std::string detail) {
