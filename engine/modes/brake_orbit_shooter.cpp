@@ -35,7 +35,10 @@ BrakeOrbitShooter::BrakeOrbitShooter(ConservativeSystem& system, const Eigen::Ve
       n_(system.dof()),
       plain_(make_integrator(1, cancel)),
       position_(make_integrator(1 + n_, cancel)),
-      magnus_(2 * n_, [this](double t_s, Eigen::MatrixXd& A) { system_matrix(t_s, A); }, cancel),
+      magnus_(
+          n_,
+          [this](const std::array<double, 3>& t_s, Eigen::MatrixXd& J) { acceleration_jacobian_.evaluate(t_s, J); },
+          cancel),
       q_work_(n_),
       qdd_work_(n_),
       y_work_(2 * n_),
@@ -84,15 +87,6 @@ void BrakeOrbitShooter::acceleration_jacobian(double t_s, Eigen::MatrixXd& jacob
   system_.acceleration_derivatives(q_work_, y_work_.tail(n), qdd_work_, dqdd_dq_, dqdd_dv_);
   jacobian.resize(n, 2 * n);
   jacobian << dqdd_dq_, dqdd_dv_;
-}
-
-// A = [[0, I], [dq''/dq, dq''/dv]] at t.
-void BrakeOrbitShooter::system_matrix(double t_s, Eigen::MatrixXd& A) {
-  const int n = n_;
-  acceleration_jacobian_.evaluate(t_s, jacobian_work_);
-  A.topLeftCorner(n, n).setZero();
-  A.topRightCorner(n, n).setIdentity();
-  A.bottomRows(n) = jacobian_work_;
 }
 
 DormandPrince853& BrakeOrbitShooter::integrator(ShotSensitivities sensitivities) {

@@ -58,7 +58,6 @@ class BrakeOrbitShooter {
   void state_rhs(const Eigen::VectorXd& y, Eigen::VectorXd& ydot);
   void variational_rhs(const Eigen::MatrixXd& Y, Eigen::MatrixXd& Ydot);
   void acceleration_jacobian(double t_s, Eigen::MatrixXd& jacobian);  // [dq''/dq, dq''/dv] on the dense output
-  void system_matrix(double t_s, Eigen::MatrixXd& A);  // A(t) of the variational equations, from its series
   DormandPrince853 make_integrator(int columns, const std::atomic<bool>* cancel);
   DormandPrince853& integrator(ShotSensitivities sensitivities);
 
@@ -73,7 +72,7 @@ class BrakeOrbitShooter {
   MagnusIntegrator magnus_;
   BrakeOrbitShot shot_;
   Eigen::VectorXd q_work_, qdd_work_, y_work_, output_times_s_;
-  Eigen::MatrixXd dqdd_dq_, dqdd_dv_, jacobian_work_, Y0_, outputs_;
+  Eigen::MatrixXd dqdd_dq_, dqdd_dv_, Y0_, outputs_;
 };
 
 }  // namespace nnm

@@ -71,25 +71,23 @@ void ChebyshevMatrixSeries::fit(double t_end_s, const Sample& f, double tol, Eig
   coefficients_.conservativeResize(Eigen::NoChange, needed_degree(tol, block_cols) + 1);
 }
 
-void ChebyshevMatrixSeries::evaluate(double t_s, Eigen::MatrixXd& value) const {
-  // Clenshaw: b_k = c_k + 2 x b_{k+1} - b_{k+2}, f = c_0 + x b_1 - b_2, x = 2 t / T - 1; plain loops over the entries
-  // (vectorised), the three b's rotating by pointer.
-  const double x = 2.0 * t_s / t_end_s_ - 1.0, two_x = 2.0 * x;
+void ChebyshevMatrixSeries::evaluate(std::span<const double> t_s, Eigen::MatrixXd& values) const {
+  // f(t) = sum_k c_k T_k(x), x = 2 t / T - 1, with T_k(x) from T_{k+1} = 2 x T_k - T_{k-1} (stable on [-1, 1]).
+  const Eigen::Index points = static_cast<Eigen::Index>(t_s.size()), terms = coefficients_.cols();
   const Eigen::Index entries = coefficients_.rows();
-  b0_.setZero(entries);
-  b1_.setZero(entries);
-  b2_.resize(entries);
-  double *b0 = b0_.data(), *b1 = b1_.data(), *b2 = b2_.data();  // b_{k}, b_{k+1}, b_{k+2} after each rotation
-  for (int k = degree(); k >= 1; --k) {
-    std::swap(b2, b1);  // b_{k+2} <- b_{k+1}
-    std::swap(b1, b0);  // b_{k+1} <- b_k; b0 now free
-    const double* c = coefficients_.col(k).data();
-    for (Eigen::Index e = 0; e < entries; ++e) b0[e] = c[e] + two_x * b1[e] - b2[e];
+  polynomials_.resize(points, terms);
+  for (Eigen::Index i = 0; i < points; ++i) {
+    const double x = 2.0 * t_s[i] / t_end_s_ - 1.0;
+    polynomials_(i, 0) = 1.0;
+    if (terms > 1) polynomials_(i, 1) = x;
+    for (Eigen::Index k = 2; k < terms; ++k)
+      polynomials_(i, k) = 2.0 * x * polynomials_(i, k - 1) - polynomials_(i, k - 2);
   }
-  value.resize(rows_, cols_);
-  const double* c = coefficients_.col(0).data();
-  double* out = value.data();
-  for (Eigen::Index e = 0; e < entries; ++e) out[e] = c[e] + x * b0[e] - b1[e];
+  // values' columns (all points' entries) are the rows of polynomials_ times coefficients_ transposed, in row-major
+  // terms the very same memory.
+  values.resize(rows_, cols_ * points);
+  multiply(polynomials_, Eigen::Map<const RowMatrix>(coefficients_.data(), terms, entries),
+           Eigen::Map<RowMatrix>(values.data(), points, entries));
 }
 
 }  // namespace nnm

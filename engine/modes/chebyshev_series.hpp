@@ -6,6 +6,9 @@
 // cost. For an analytic function (the variational equations' A along an orbit) the coefficients decay geometrically.
 #include <Eigen/Core>
 #include <functional>
+#include <span>
+
+#include "engine/modes/small_products.hpp"
 
 namespace nnm {
 
@@ -19,8 +22,10 @@ class ChebyshevMatrixSeries {
   // max_degree does not reach tol.
   void fit(double t_end_s, const Sample& f, double tol, Eigen::Index block_cols, int first_degree = 16,
            int max_degree = 512);
-  // f(t) for t in [0, t_end], rows x cols.
-  void evaluate(double t_s, Eigen::MatrixXd& value) const;
+  // f at each t in [0, t_end] side by side, [f(t_0), f(t_1), ..]: rows x (cols t_s.size()); the points share each
+  // coefficient's load (a product of the coefficients and the points' Chebyshev polynomials).
+  void evaluate(std::span<const double> t_s, Eigen::MatrixXd& values) const;
+  void evaluate(double t_s, Eigen::MatrixXd& value) const { evaluate(std::span<const double>(&t_s, 1), value); }
   int degree() const { return static_cast<int>(coefficients_.cols()) - 1; }
 
  private:
@@ -33,7 +38,7 @@ class ChebyshevMatrixSeries {
   Eigen::MatrixXd values_;        // (rows cols) x (m + 1): column j the value at t_j, column-major
   Eigen::MatrixXd coefficients_;  // (rows cols) x (m + 1)
   Eigen::MatrixXd value_work_;
-  mutable Eigen::VectorXd b0_, b1_, b2_;
+  mutable RowMatrix polynomials_;  // T_k(x_i) at the points evaluated: points x (m + 1)
 };
 
 }  // namespace nnm

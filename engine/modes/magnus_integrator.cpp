@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "engine/common/errors.hpp"
 
@@ -11,30 +10,26 @@ namespace nnm {
 
 namespace {
 
-// [X, Y] = X Y - Y X into out.
-void commutator(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, Eigen::MatrixXd& out) {
-  out.noalias() = X * Y;
-  out.noalias() -= Y * X;
-}
-
 // Parlett and Reinsch's balancing (Numer. Math. 13, 1969) by powers of 2, exact in floating point: the diagonal of D
 // with D^-1 X D's off-diagonal row and column norms alike. On the variational equations' [[0, I h], [K h, ..]] it
 // brings both blocks to about h omega, so the exponential's scaling and squaring needs a few squarings instead of
 // log2(h omega^2).
-void balance(const Eigen::MatrixXd& X, Eigen::VectorXd& d) {
+// off_diagonal and d_inverse are workspace.
+void balance(const RowMatrix& X, Eigen::VectorXd& d, RowMatrix& off_diagonal, Eigen::VectorXd& d_inverse) {
   const Eigen::Index n = X.rows();
+  off_diagonal = X.cwiseAbs();
+  off_diagonal.diagonal().setZero();
   d.setOnes(n);
+  d_inverse.setOnes(n);
   for (bool changed = true; changed;) {
     changed = false;
     for (Eigen::Index i = 0; i < n; ++i) {
-      double column = 0.0, row = 0.0;
-      for (Eigen::Index j = 0; j < n; ++j)
-        if (j != i) column += std::abs(X(j, i) * d(i) / d(j)), row += std::abs(X(i, j) * d(j) / d(i));
+      const double column = d(i) * off_diagonal.col(i).dot(d_inverse), row = off_diagonal.row(i).dot(d) / d(i);
       if (column == 0.0 || row == 0.0) continue;
       double f = 1.0;
       while (column * f * f < 0.5 * row) f *= 2.0;
       while (column * f * f > 2.0 * row) f *= 0.5;
-      if (f != 1.0) d(i) *= f, changed = true;
+      if (f != 1.0) d(i) *= f, d_inverse(i) = 1.0 / d(i), changed = true;
     }
   }
 }
@@ -45,37 +40,50 @@ constexpr double kSafety = 0.9, kMinScale = 0.2, kMaxScale = 4.0;
 
 }  // namespace
 
-MagnusIntegrator::MagnusIntegrator(int dimension, SystemMatrix system_matrix, const std::atomic<bool>* cancel)
-    : system_matrix_(std::move(system_matrix)), cancel_(cancel) {
-  for (Eigen::MatrixXd* m : {&S_, &A1_, &A2_, &A3_, &a1_, &a2_, &a3_, &C1_, &X_, &Y_, &Omega_, &product_})
-    m->resize(dimension, dimension);
-  balance_.resize(dimension);
+MagnusIntegrator::MagnusIntegrator(int dof, NodeJacobians node_jacobians, const std::atomic<bool>* cancel)
+    : n_(dof), node_jacobians_(std::move(node_jacobians)), cancel_(cancel), exponential_(2 * dof), J_(dof, 6 * dof) {
+  for (RowMatrix* m : {&S_, &a1_, &a2_, &a3_, &C1_, &X_, &Y_, &Omega_, &product_}) m->setZero(2 * dof, 2 * dof);
+  balance_.resize(2 * dof);
+  balance_inverse_.resize(2 * dof);
+}
+
+// [a1, Z] = a1 Z - Z a1 with a1 = [[0, h I], [G]]: a1 Z = [[h Z_bottom], [G Z]], Z a1 = [0, h Z_left] + Z_right G.
+void MagnusIntegrator::commutator_with_a1(const RowMatrix& Z, RowMatrix& out) const {
+  const int n = n_;
+  const double h = a1_(0, n);
+  const auto G = a1_.bottomRows(n);
+  out.topRows(n) = h * Z.bottomRows(n);
+  multiply(G, Z, out.bottomRows(n));
+  out.rightCols(n) -= h * Z.leftCols(n);
+  multiply(Z.rightCols(n), G, out, -1.0, Accumulate::add);
 }
 
 double MagnusIntegrator::magnus_exponent(double t, double h) {
   // Nodes 1/2 -+ sqrt(15)/10 and 1/2; a_i = O(h^i), A's moments about the midpoint (Blanes, Casas and Ros 2000):
   // Omega_6 = a1 + a3/12 + [-20 a1 - a3 + C1, a2 + C2] / 240 with C1 = [a1, a2], C2 = -[a1, 2 a3 + C1] / 60, and
-  // Omega_4 = a1 + a3/12 - C1/12.
+  // Omega_4 = a1 + a3/12 - C1/12. a1 = h A_2 = [[0, h I], [h J_2]]; a2 and a3, differences of A, have zero top blocks.
+  const int n = n_;
   const double r15 = std::sqrt(15.0);
-  system_matrix_(t + (0.5 - r15 / 10.0) * h, A1_);
-  system_matrix_(t + 0.5 * h, A2_);
-  system_matrix_(t + (0.5 + r15 / 10.0) * h, A3_);
-  a1_ = h * A2_;
-  a2_ = (r15 * h / 3.0) * (A3_ - A1_);
-  a3_ = (10.0 * h / 3.0) * (A3_ - 2.0 * A2_ + A1_);
-  commutator(a1_, a2_, C1_);
+  node_jacobians_({t + (0.5 - r15 / 10.0) * h, t + 0.5 * h, t + (0.5 + r15 / 10.0) * h}, J_);
+  const auto J1 = J_.leftCols(2 * n), J2 = J_.middleCols(2 * n, 2 * n), J3 = J_.rightCols(2 * n);
+  a1_.topRightCorner(n, n).diagonal().setConstant(h);
+  a1_.bottomRows(n) = h * J2;
+  a2_.bottomRows(n) = (r15 * h / 3.0) * (J3 - J1);
+  a3_.bottomRows(n) = (10.0 * h / 3.0) * (J3 - 2.0 * J2 + J1);
+  commutator_with_a1(a2_, C1_);
   X_ = 2.0 * a3_ + C1_;
-  commutator(a1_, X_, product_);
+  commutator_with_a1(X_, product_);
   Y_ = a2_ - product_ / 60.0;
   X_ = -20.0 * a1_ - a3_ + C1_;
-  commutator(X_, Y_, product_);
-  Omega_ = a1_ + a3_ / 12.0 + product_ / 240.0;
-  balance(Omega_, balance_);
-  X_ = balance_.cwiseInverse().asDiagonal() * (product_ / 240.0 + C1_ / 12.0) * balance_.asDiagonal();
+  multiply(X_, Y_, product_, 1.0 / 240.0);
+  multiply(Y_, X_, product_, -1.0 / 240.0, Accumulate::add);
+  Omega_ = a1_ + a3_ / 12.0 + product_;
+  balance(Omega_, balance_, Y_, balance_inverse_);
+  X_ = balance_inverse_.asDiagonal() * (product_ + C1_ / 12.0) * balance_.asDiagonal();
   return X_.cwiseAbs().maxCoeff();
 }
 
-const Eigen::MatrixXd& MagnusIntegrator::fundamental_matrix(double t_end_s, double first_step_s, double tol) {
+const RowMatrix& MagnusIntegrator::fundamental_matrix(double t_end_s, double first_step_s, double tol) {
   S_.setIdentity();
   steps_ = 0;
   double t = 0.0, h = std::min(first_step_s, t_end_s);
@@ -94,10 +102,10 @@ const Eigen::MatrixXd& MagnusIntegrator::fundamental_matrix(double t_end_s, doub
       continue;
     }
     // exp(Omega) = D exp(D^-1 Omega D) D^-1, the balanced exponential.
-    X_ = balance_.cwiseInverse().asDiagonal() * Omega_ * balance_.asDiagonal();
-    Y_ = X_.exp();
-    X_ = balance_.asDiagonal() * Y_ * balance_.cwiseInverse().asDiagonal();
-    product_.noalias() = X_ * S_;
+    X_ = balance_inverse_.asDiagonal() * Omega_ * balance_.asDiagonal();
+    exponential_.compute(X_, Y_);
+    X_ = balance_.asDiagonal() * Y_ * balance_inverse_.asDiagonal();
+    multiply(X_, S_, product_);
     S_.swap(product_);
     t = last ? t_end_s : t + h;
     ++steps_;
