@@ -47,15 +47,17 @@ MagnusIntegrator::MagnusIntegrator(int dof, NodeJacobians node_jacobians, const 
   balance_inverse_.resize(2 * dof);
 }
 
-// [a1, Z] = a1 Z - Z a1 with a1 = [[0, h I], [G]]: a1 Z = [[h Z_bottom], [G Z]], Z a1 = [0, h Z_left] + Z_right G.
-void MagnusIntegrator::commutator_with_a1(const RowMatrix& Z, RowMatrix& out) const {
+// [a1, Z] = a1 Z - Z a1 with a1 = [[0, h I], [G]]: a1 Z = [[h Z_bottom], [G Z]], Z a1 = [0, h Z_left] + Z_right G; the
+// products skip Z's first zero_rows rows (a2's zero top block).
+void MagnusIntegrator::commutator_with_a1(const RowMatrix& Z, Eigen::Index zero_rows, RowMatrix& out) const {
   const int n = n_;
+  const Eigen::Index rows = 2 * n - zero_rows;
   const double h = a1_(0, n);
   const auto G = a1_.bottomRows(n);
   out.topRows(n) = h * Z.bottomRows(n);
-  multiply(G, Z, out.bottomRows(n));
+  multiply(G.rightCols(rows), Z.bottomRows(rows), out.bottomRows(n));
   out.rightCols(n) -= h * Z.leftCols(n);
-  multiply(Z.rightCols(n), G, out, -1.0, Accumulate::add);
+  multiply(Z.bottomRightCorner(rows, n), G, out.bottomRows(rows), -1.0, Accumulate::add);
 }
 
 double MagnusIntegrator::magnus_exponent(double t, double h) {
@@ -70,9 +72,9 @@ double MagnusIntegrator::magnus_exponent(double t, double h) {
   a1_.bottomRows(n) = h * J2;
   a2_.bottomRows(n) = (r15 * h / 3.0) * (J3 - J1);
   a3_.bottomRows(n) = (10.0 * h / 3.0) * (J3 - 2.0 * J2 + J1);
-  commutator_with_a1(a2_, C1_);
+  commutator_with_a1(a2_, n, C1_);
   X_ = 2.0 * a3_ + C1_;
-  commutator_with_a1(X_, product_);
+  commutator_with_a1(X_, 0, product_);
   Y_ = a2_ - product_ / 60.0;
   X_ = -20.0 * a1_ - a3_ + C1_;
   multiply(X_, Y_, product_, 1.0 / 240.0);

@@ -36,7 +36,8 @@ class MagnusIntegrator {
   // Omega_ (sixth order) of the step [t, t + h], its balancing balance_ (and its inverse), and the largest entry of
   // balance_^-1 (Omega_6 - Omega_4) balance_.
   double magnus_exponent(double t_s, double h_s);
-  void commutator_with_a1(const RowMatrix& Z, RowMatrix& out) const;  // [a1_, Z] from a1_'s blocks
+  // [a1_, Z] from a1_'s blocks, Z's first zero_rows rows zero.
+  void commutator_with_a1(const RowMatrix& Z, Eigen::Index zero_rows, RowMatrix& out) const;
 
   int n_;
   NodeJacobians node_jacobians_;
