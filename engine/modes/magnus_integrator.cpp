@@ -34,6 +34,12 @@ void balance(const RowMatrix& X, Eigen::VectorXd& d, RowMatrix& off_diagonal, Ei
   }
 }
 
+// D^-1 X D into out: rows scaled by 1/d_i, columns by d_j (powers of 2: exact), row by row (Eigen's product with
+// two diagonal matrices walks a row-major matrix entry by entry).
+void scale_similar(const Eigen::VectorXd& d_inverse, const RowMatrix& X, const Eigen::VectorXd& d, RowMatrix& out) {
+  for (Eigen::Index i = 0; i < X.rows(); ++i) out.row(i) = d_inverse(i) * X.row(i).cwiseProduct(d.transpose());
+}
+
 // Hairer's step controller for an estimate that errs as h^5: safety 0.9, factors in [1/5, 4], no growth right after a
 // rejection.
 constexpr double kSafety = 0.9, kMinScale = 0.2, kMaxScale = 4.0;
@@ -81,8 +87,9 @@ double MagnusIntegrator::magnus_exponent(double t, double h) {
   multiply(Y_, X_, product_, -1.0 / 240.0, Accumulate::add);
   Omega_ = a1_ + a3_ / 12.0 + product_;
   balance(Omega_, balance_, Y_, balance_inverse_);
-  X_ = balance_inverse_.asDiagonal() * (product_ + C1_ / 12.0) * balance_.asDiagonal();
-  return X_.cwiseAbs().maxCoeff();
+  X_ = product_ + C1_ / 12.0;
+  scale_similar(balance_inverse_, X_, balance_, Y_);
+  return Y_.cwiseAbs().maxCoeff();
 }
 
 const RowMatrix& MagnusIntegrator::fundamental_matrix(double t_end_s, double first_step_s, double tol) {
@@ -104,9 +111,9 @@ const RowMatrix& MagnusIntegrator::fundamental_matrix(double t_end_s, double fir
       continue;
     }
     // exp(Omega) = D exp(D^-1 Omega D) D^-1, the balanced exponential.
-    X_ = balance_inverse_.asDiagonal() * Omega_ * balance_.asDiagonal();
+    scale_similar(balance_inverse_, Omega_, balance_, X_);
     exponential_.compute(X_, Y_);
-    X_ = balance_.asDiagonal() * Y_ * balance_inverse_.asDiagonal();
+    scale_similar(balance_, Y_, balance_inverse_, X_);
     multiply(X_, S_, product_);
     S_.swap(product_);
     t = last ? t_end_s : t + h;
