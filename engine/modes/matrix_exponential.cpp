@@ -45,6 +45,8 @@ MatrixExponential::MatrixExponential(int dimension) {
 }
 
 void MatrixExponential::compute(const RowMatrix& A, RowMatrix& result) {
+  // A NaN would slip past the norm's comparisons (and Eigen's exp returns NaNs without a word).
+  if (!A.allFinite()) throw IntegrationError("matrix exponential: the matrix is not finite");
   const double norm = A.cwiseAbs().colwise().sum().maxCoeff();
   int squarings = 0;
   if (norm < kTheta3) pade(A, 3);
@@ -107,7 +109,7 @@ void MatrixExponential::solve(RowMatrix& result) {
   for (Eigen::Index k = 0; k < n; ++k) {
     Eigen::Index p;
     const double largest = denominator_.col(k).tail(n - k).cwiseAbs().maxCoeff(&p);
-    if (!(largest > 0.0)) throw IntegrationError("matrix exponential: singular Pade denominator");
+    if (!(largest > 0.0)) throw IntegrationError("matrix exponential: the Pade denominator is singular");
     denominator_.row(k).swap(denominator_.row(k + p));
     result.row(k).swap(result.row(k + p));
     const Eigen::Index below = n - k - 1;

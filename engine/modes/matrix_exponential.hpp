@@ -13,8 +13,8 @@ class MatrixExponential {
  public:
   explicit MatrixExponential(int dimension);
 
-  // exp(A) into result (dimension x dimension, not aliasing A). Throws IntegrationError on a singular Pade
-  // denominator (A not finite).
+  // exp(A) into result (dimension x dimension, not aliasing A). Throws IntegrationError when A is not finite or the
+  // Pade denominator is singular.
   void compute(const RowMatrix& A, RowMatrix& result);
 
  private:

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "engine/common/errors.hpp"
@@ -84,6 +85,15 @@ TEST(MatrixExponential, AgreesWithEigensOnEveryPadeDegree) {
           << "dimension " << dimension << ", norm " << norm;
     }
   }
+}
+
+TEST(MatrixExponential, ANonFiniteMatrixIsAnError) {
+  MatrixExponential exponential(4);
+  RowMatrix A = RowMatrix::Identity(4, 4), result(4, 4);
+  A(2, 1) = std::nan("");
+  EXPECT_THROW(exponential.compute(A, result), IntegrationError);
+  A(2, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(exponential.compute(A, result), IntegrationError);
 }
 
 TEST(MagnusIntegrator, ASetCancelFlagInterruptsAndAHopelessStepIsAnError) {
