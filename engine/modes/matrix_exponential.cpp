@@ -73,9 +73,9 @@ void MatrixExponential::pade(const RowMatrix& A, int degree) {
   const int half = (degree - 1) / 2;
   multiply(A, A, even_powers_[0]);
   for (int j = 1; j < half; ++j) multiply(even_powers_[j - 1], even_powers_[0], even_powers_[j]);
-  work_.setZero();
-  V_.setZero();
-  for (int j = half; j >= 1; --j) {
+  work_ = b[2 * half + 1] * even_powers_[half - 1];
+  V_ = b[2 * half] * even_powers_[half - 1];
+  for (int j = half - 1; j >= 1; --j) {
     work_ += b[2 * j + 1] * even_powers_[j - 1];
     V_ += b[2 * j] * even_powers_[j - 1];
   }
