@@ -2,7 +2,7 @@
 // A matrix-valued function of t on [0, T] as a Chebyshev series (Trefethen, Approximation Theory and Approximation
 // Practice, 2013, ch. 3 and 8): sampled at the Chebyshev points t_j = T (1 + cos(pi j / m)) / 2, the degree m doubled
 // (the points nest: each doubling samples the new half only) until the last coefficients of each column block fall
-// below tol of that block's variation, then evaluated anywhere by Clenshaw's recurrence at a fraction of a sample's
+// below tol of that block's variation, then evaluated anywhere as sum_k c_k T_k at a fraction of a sample's
 // cost. For an analytic function (the variational equations' A along an orbit) the coefficients decay geometrically.
 #include <Eigen/Core>
 #include <functional>
