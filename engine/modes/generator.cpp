@@ -208,16 +208,17 @@ std::optional<Corrected> GeneratorTracer::correct(const Eigen::VectorXd& zeta_pr
     }
     const double rate = residual / previous_residual;  // 0 on the first shot
     if (rate > 2.0 || (exact && iteration >= options_.max_newton_iterations)) return std::nullopt;  // diverging
-    // Chord steps converge linearly (assume a rate of 0.1 until measured): position sensitivities when they are slow,
-    // the full shot at once when the next residual will be well below the tolerance. A full shot not converged (its
-    // error test takes other steps, so its residual differs by the integration error) is followed by full Newton.
+    // Chord steps converge linearly (assume a rate of 0.1 until measured): position sensitivities when they are slow
+    // (not twice in a row: an exact shot's rate is the chord step's before it), the full shot at once when the next
+    // residual will be well below the tolerance. A full shot not converged (its error test takes other steps, so its
+    // residual differs by the integration error) is followed by full Newton.
     const double expected_rate = iteration == 0 ? 0.1 : rate;
     const bool monodromy_next =
         end == CorrectionEnd::with_monodromy &&
         (kind == ShotSensitivities::full || expected_rate * residual < 0.1 * options_.residual_tol_rad_s);
-    next = monodromy_next ? ShotSensitivities::full
-           : rate > 0.5 ? ShotSensitivities::position
-                        : ShotSensitivities::none;
+    next = monodromy_next           ? ShotSensitivities::full
+           : rate > 0.5 && !exact ? ShotSensitivities::position
+                                  : ShotSensitivities::none;
     const bool far = expected_rate * residual > kCoarseShotsAbove * options_.residual_tol_rad_s;
     accuracy = next != ShotSensitivities::full && (far || end == CorrectionEnd::near_convergence) ? ShotAccuracy::coarse
                                                                                                  : ShotAccuracy::fine;
