@@ -381,19 +381,21 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
   // The last converged trial's correction (zeta - prediction) starts the next: it changes slowly with the step, so the
   // next trial begins ~1e-6 rad/s off instead of the prediction's ~1e-3.
   Eigen::VectorXd correction = Eigen::VectorXd::Zero(n_ + 1);
-  std::optional<double> newton_step;  // the energy's Newton step from the last trial
+  // The energy's Newton step from the last trial; NaN for none (a std::optional here trips GCC 12's
+  // -Wmaybe-uninitialized in the -O1 sanitizer builds).
+  double newton_step = std::numeric_limits<double>::quiet_NaN();
   const CorrectionEnd trial_end =
       event == Event::closure ? CorrectionEnd::at_convergence : CorrectionEnd::near_convergence;
   for (int iteration = 0; iteration < 10; ++iteration) {
-    double step = newton_step   ? *newton_step
-                  : hi_known    ? lo + (hi - lo) * f_lo / (f_lo - f_hi)
-                                : 0.5 * (lo + hi);
+    double step = !std::isnan(newton_step) ? newton_step
+                  : hi_known               ? lo + (hi - lo) * f_lo / (f_lo - f_hi)
+                                           : 0.5 * (lo + hi);
     if (!(step > lo && step < hi)) step = 0.5 * (lo + hi);  // also a Newton step outside the bracket
     // The trials need the orbit only (to a coarse residual but for the closure): the monodromy's shot (on a slow orbit
     // it resolves the fastest mode) and the fine tolerance wait for the one that lands.
     const Eigen::VectorXd predicted = predict(branch_.zeta, branch_.tangent, step);
     const std::optional<Corrected> c = correct(predicted + correction, branch_.tangent, guess, trial_end);
-    newton_step.reset();
+    newton_step = std::numeric_limits<double>::quiet_NaN();
     if (!c) {
       if (cancelled()) return std::nullopt;
       hi = step, hi_known = false;  // treat a failed correction like a crossing: search closer to the current point
