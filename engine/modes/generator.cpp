@@ -130,8 +130,8 @@ class GeneratorTracer {
   double next_step(double h, const Corrected& c, const Eigen::VectorXd& predicted) const;
   // Lands on the first event crossed between the current point (step 0) and step h: the final candidate, or nullopt.
   std::optional<Candidate> land_on_event(Event event, double h, Candidate beyond);
-  // d(sqrt(E / E_max)) / d step at a converged station of an energy landing.
-  double energy_amplitude_slope(const Corrected& c, double step) const;
+  // d(sqrt(E / E_max)) / d step at a converged station of an energy landing, whose energy value is g.
+  double energy_amplitude_slope(const Corrected& c, double step, double g) const;
   static double value_of(Event event, const EventValues& v) {
     switch (event) {
       case Event::energy: return v.energy;
@@ -379,7 +379,7 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
   int last_side = 0;     // +1: the last shot replaced hi, -1: lo; twice on one side halves the other end's value
   Eigen::MatrixXd guess = branch_.jacobian;  // then the last trial's: nearer than the current point's
   // The last converged trial's correction (zeta - prediction) starts the next: it changes slowly with the step, so the
-  // next trial begins ~1e-6 rad/s off instead of the prediction's ~1e-3.
+  // next trial begins ~1e-5 rad/s off instead of the prediction's ~6e-4 (measured on the iiwa's generator 1).
   Eigen::VectorXd correction = Eigen::VectorXd::Zero(n_ + 1);
   // The energy's Newton step from the last trial; NaN for none (a std::optional here trips GCC 12's
   // -Wmaybe-uninitialized in the -O1 sanitizer builds).
@@ -422,7 +422,7 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
       last_side = -1;
     }
     if (event == Event::energy) {
-      const double slope = energy_amplitude_slope(*c, step);
+      const double slope = energy_amplitude_slope(*c, step, g);
       if (slope > 0.0) newton_step = step + (aim - linear(g)) / slope;
     }
   }
@@ -430,17 +430,14 @@ std::optional<Candidate> GeneratorTracer::land_on_event(Event event, double h, C
 }
 
 // The station moves along dz with [J; t^T] dz = [0; t^T prediction'(step)] (J dz = 0 keeps the residual zero, the last
-// row follows the hyperplane), and E = V(q+) - V_eq changes by grad V . dz_q (a central difference: ~1e-12 relative).
-double GeneratorTracer::energy_amplitude_slope(const Corrected& c, double step) const {
+// row follows the hyperplane), and E = V(q+) - V_eq = E_max (1 + g) changes by grad V . dz_q.
+double GeneratorTracer::energy_amplitude_slope(const Corrected& c, double step, double g) const {
   const int n = n_;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
   rhs(n) = 1.0 + (curvature_.size() == n + 1 ? step * branch_.tangent.dot(curvature_) : 0.0);
   const Eigen::VectorXd dq = bordered(c.jacobian, branch_.tangent).partialPivLu().solve(rhs).head(n);
-  const Eigen::VectorXd q_plus = setup_.q_eq_rad + c.zeta.head(n);
-  const double eps = 1e-6 / std::max(dq.norm(), 1e-300);
-  const double dE = (system_.potential(q_plus + eps * dq) - system_.potential(q_plus - eps * dq)) / (2.0 * eps);
-  const double E = system_.potential(q_plus) - setup_.potential_eq_J;
-  return E > 0.0 ? 0.5 * dE / std::sqrt(E * setup_.max_energy_J) : 0.0;
+  const double dE = system_.potential_gradient(setup_.q_eq_rad + c.zeta.head(n)).dot(dq);
+  return g > -1.0 ? 0.5 * dE / (setup_.max_energy_J * std::sqrt(1.0 + g)) : 0.0;
 }
 
 void GeneratorTracer::stop(StopReason reason, std::string detail) {

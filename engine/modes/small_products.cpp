@@ -38,7 +38,8 @@ void product_rows(const double* x, Eigen::Index ldx, ConstRowBlock Y, double* c,
                   Accumulate accumulate) {
   const Eigen::Index cols = Y.cols(), depth = Y.rows(), ldy = Y.outerStride();
   Eigen::Index j = 0;
-  for (; j + 4 <= cols; j += 4) product_block<Rows, 2, 2>(x, ldx, Y.data() + j, ldy, depth, c + j, ldc, alpha, accumulate);
+  for (; j + 4 <= cols; j += 4)
+    product_block<Rows, 2, 2>(x, ldx, Y.data() + j, ldy, depth, c + j, ldc, alpha, accumulate);
   if (j + 2 <= cols) product_block<Rows, 1, 2>(x, ldx, Y.data() + j, ldy, depth, c + j, ldc, alpha, accumulate), j += 2;
   if (j < cols) product_block<Rows, 1, 1>(x, ldx, Y.data() + j, ldy, depth, c + j, ldc, alpha, accumulate);
 }

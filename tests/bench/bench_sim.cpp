@@ -13,6 +13,7 @@
 
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
+#include "support/bench_plate.hpp"
 
 namespace {
 
@@ -58,10 +59,7 @@ Case& candidate2(Scenario scenario) {
   c->request = candidate2_request(c->robot, scenario);
   nnm::SimulationRequest& r = c->request;
   c->modes = nnm::compute_needed_modes(c->robot, r, nnm::modes_needed(c->robot, r));
-  if (scenario == Scenario::energy_pumping_impacts) {
-    nnm::PreparedScenario probe = nnm::prepare_scenario(c->robot, r, c->modes);
-    r.impacts = nnm::ImpactParams{probe.target->orbit.p_WTcp_m.row(2).minCoeff() + 0.01, 6000.0, 2000.0};
-  }
+  if (scenario == Scenario::energy_pumping_impacts) r.impacts = nnm::test::plate_under_palm(c->robot, r, c->modes);
   return *c;
 }
 

@@ -15,6 +15,7 @@
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
 #include "engine/sim/step_end_history.hpp"
+#include "support/bench_plate.hpp"
 #include "support/david_arm.hpp"
 
 namespace nnm {
@@ -50,10 +51,7 @@ Runs run_both(Run run) {
   const Robot& robot = test::david_arm();
   SimulationRequest request = bench_request(run);
   const ModesResult modes = compute_needed_modes(robot, request, modes_needed(robot, request));
-  if (run == Run::energy_pumping_impacts) {
-    const PreparedScenario probe = prepare_scenario(robot, request, modes);
-    request.impacts = ImpactParams{probe.target->orbit.p_WTcp_m.row(2).minCoeff() + 0.01, 6000.0, 2000.0};
-  }
+  if (run == Run::energy_pumping_impacts) request.impacts = test::plate_under_palm(robot, request, modes);
   Runs runs;
   PreparedScenario first = prepare_scenario(robot, request, modes);
   runs.interpolated = run_scenario(first, request, {}, FrameSignals::interpolated);

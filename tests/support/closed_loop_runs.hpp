@@ -11,6 +11,7 @@
 #include "engine/sim/simulate.hpp"
 #include "engine/sundials/context.hpp"
 #include "engine/sundials/cvode.hpp"
+#include "support/bench_plate.hpp"
 #include "support/david_arm.hpp"
 
 namespace nnm::test {
@@ -25,9 +26,7 @@ class EnergyPumpingLoopRuns {
   explicit EnergyPumpingLoopRuns(bool with_plate = false)
       : request_(make_request()),
         modes_(compute_needed_modes(david_arm(), request_, modes_needed(david_arm(), request_))) {
-    if (!with_plate) return;
-    const PreparedScenario probe = prepare_scenario(david_arm(), request_, modes_);
-    request_.impacts = ImpactParams{probe.target->orbit.p_WTcp_m.row(2).minCoeff() + 0.01, 6000.0, 2000.0};
+    if (with_plate) request_.impacts = plate_under_palm(david_arm(), request_, modes_);
   }
 
   // use(loop, x0) on a fresh loop at its initial state.
