@@ -288,9 +288,11 @@ TEST(Pacer, PastItsBoundQueuedFramesAreThinnedEvenlyKeepingTheLatestAndEveryOthe
   EXPECT_LE(frames.size(), kBound);
   EXPECT_TRUE(std::is_sorted(frames.begin(), frames.end()));
   EXPECT_EQ(pacer.dropped_frames(), static_cast<std::uint64_t>(kFrames) - frames.size());
-  // Thinned evenly: no gap between kept frames wider than a tenth of the stream.
+  // Thinned evenly: no gap between kept frames, nor before the first, wider than a tenth of the stream. (Not frame 0
+  // itself: delivered more than 1 ms late, as on a loaded machine, it is an overdue frame with a newer one behind it,
+  // which the pacer rightly drops; a clean clone's run kept 32 first.)
   ASSERT_GE(frames.size(), 10u);
-  EXPECT_EQ(frames.front(), 0);
+  EXPECT_LT(frames.front(), kFrames / 10);
   for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_LT(frames[i] - frames[i - 1], kFrames / 10) << "frame " << frames[i];
 }
 
