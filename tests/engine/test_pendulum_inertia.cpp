@@ -66,6 +66,10 @@ TEST(PendulumInertia, RejectsNonPhysicalInputNamingTheField) {
   PendulumMeasurement too_fast = valid;
   too_fast.period_s = 2.0 * std::numbers::pi * std::sqrt(valid.d_m / valid.gravity_m_s2) * 0.999;
   expect_field(too_fast, "period_s");
+  // Finite inputs whose product overflows: J_o = inf used to pass the J_cm > 0 check and print as null.
+  PendulumMeasurement overflowing = valid;
+  overflowing.period_s = 1e300;
+  expect_field(overflowing, "period_s");
 }
 
 }  // namespace
