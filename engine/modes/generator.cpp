@@ -450,8 +450,10 @@ void GeneratorTracer::stop(StopReason reason, std::string detail) {
 bool GeneratorTracer::start() {
   const int n = n_;
   const Eigen::VectorXd& v = setup_.mode.shape;
-  // q0 = q_eq + s v_k with E = 1/2 s^2 omega^2 v^T M0 v = seed_energy (v is M0-normalized).
-  const double s = std::sqrt(2.0 * options_.seed_energy_J) / omega_;
+  // q0 = q_eq + s v_k with E = 1/2 s^2 omega^2 v^T M0 v = seed_energy (v is M0-normalized), below an energy limit
+  // smaller than the seed's default, so that every point stays within the limit.
+  const double seed_energy_J = std::min(options_.seed_energy_J, 0.5 * setup_.max_energy_J);
+  const double s = std::sqrt(2.0 * seed_energy_J) / omega_;
   Eigen::VectorXd zeta(n + 1);
   zeta.head(n) = s * v;
   zeta(n) = std::numbers::pi;

@@ -47,8 +47,8 @@ void validate(const Robot& robot, const ModesRequest& request) {
   for (int k : request.generators)
     if (k < 1 || k > robot.dof())
       throw InputError("generators", "mode " + std::to_string(k) + " does not exist (1.." + std::to_string(robot.dof()) + ")");
-  if (!(request.max_energy_J > 0.0) || !std::isfinite(request.max_energy_J))
-    throw InputError("max_energy", "must be a positive number of joules");
+  if (!(request.max_energy_J >= kMinModeEnergyJ) || !std::isfinite(request.max_energy_J))
+    throw InputError("max_energy", "must be positive, at least 1e-8 J");
   if (request.max_points < 1) throw InputError("max_points", "must be at least 1");
   if (request.orbit_samples < 3 || request.orbit_samples % 2 == 0)
     throw InputError("orbit_samples", "must be odd and at least 3");

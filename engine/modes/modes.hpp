@@ -42,6 +42,10 @@ struct ContinuationOptions {
   double rtol = 1e-12;                   // the shots' relative tolerance (DOP853); absolute ones scale with the amplitude
 };
 
+// The lowest energy limit of a generator: below it the orbits' velocities come within a few orders of magnitude of
+// Newton's residual tolerance.
+inline constexpr double kMinModeEnergyJ = 1e-8;
+
 // A modes computation: equilibrium, which generators, and the budget of each.
 struct ModesRequest {
   SetupRequest setup;

@@ -200,7 +200,7 @@ void check_simulation_request(const Robot& robot, const SimulationRequest& reque
   check_timing(request.duration_s, request.sample_rate_Hz);
   checked_equilibrium(robot, request.setup);
   for (const NamedModeTarget& named : named_mode_targets(robot, request))
-    check_positive_up_to(named.target.energy_J, B::max_energy_J, named.energy_field, " J");
+    check_within(named.target.energy_J, B::min_energy_J, B::max_energy_J, named.energy_field, " J");
   check_controller(request.controller, n);
   if (request.startup) check_startup(*request.startup);
   check_joint_values(request.friction.motor_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.motor", " N m s/rad");
@@ -218,7 +218,7 @@ void check_comparison_request(const Robot& robot, const ComparisonRequest& reque
   if (request.target.generator < 1 || request.target.generator > robot.dof())
     throw InputError("generator", "mode " + std::to_string(request.target.generator) +
                                       " does not exist: the model has modes 1.." + std::to_string(robot.dof()));
-  check_positive_up_to(request.target.energy_J, B::max_energy_J, "energy", " J");
+  check_within(request.target.energy_J, B::min_energy_J, B::max_energy_J, "energy", " J");
   check_metric_windows(request.metric_windows);
   check_reference_step(request.esp_reference_step_s, "esp_reference_step");
 }

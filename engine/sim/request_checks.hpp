@@ -28,7 +28,7 @@ struct ScenarioBounds {
   static constexpr double max_stiffness_gain_Nm_rad = 1e7;        // kp, K_theta
   static constexpr double max_damping_gain_Nms_rad = 1e5;         // kd, D, D_theta, friction
   static constexpr double max_link_damping_Nms_rad = 1e3;         // |d| of free release, K_E
-  static constexpr double max_energy_J = 1e4;                     // mode energies
+  static constexpr double min_energy_J = kMinModeEnergyJ, max_energy_J = 1e4;  // mode energies
   static constexpr double max_eps = 10.0, max_velocity_scale_rad2_s = 1e4;  // energy pumping
 };
 

@@ -121,6 +121,35 @@ TEST(DoublePendulum, LinearFrequenciesAndReintegratedBrakeOrbits) {
   }
 }
 
+// An energy limit below the default seed's 1e-4 J: the seed starts at half the limit, so no point lies above it (the
+// seed used to be reported at 1e-4 J with "energy limit reached"). At 1e-6 J the backbones' frequency shift is about
+// E / (8 m g l) ~ 3e-8 relative, so the frequencies are the closed-form linear ones within 1e-6.
+TEST(DoublePendulum, AnEnergyLimitBelowTheSeedsKeepsEveryPointWithinIt) {
+  const Robot robot = load_robot(test::source_dir() / "tests/fixtures/double_pendulum.json");
+  const double max_energy_J = 1e-6;
+  const ModesResult result = compute_modes(robot, at_theta(robot, max_energy_J, 8));
+  const double omega_exact[2] = {std::sqrt(kG / 0.5 * (2.0 - std::sqrt(2.0))), std::sqrt(kG / 0.5 * (2.0 + std::sqrt(2.0)))};
+  ASSERT_EQ(result.generators.size(), 2u);
+  for (const GeneratorResult& g : result.generators) {
+    SCOPED_TRACE("generator " + std::to_string(g.index) + ": " + g.stop_detail);
+    EXPECT_EQ(g.stop_reason, StopReason::energy_limit);
+    ASSERT_GE(g.points.size(), 2u);
+    EXPECT_NEAR(g.points.front().energy_J / (0.5 * max_energy_J), 1.0, 1e-6);
+    for (const GeneratorPoint& p : g.points) {
+      EXPECT_LE(p.energy_J, max_energy_J);  // the landing keeps the last point at or below the limit
+      EXPECT_NEAR(2.0 * kPi * p.frequency_hz / omega_exact[g.index - 1], 1.0, 1e-6);
+    }
+    EXPECT_GT(g.points.back().energy_J, (1.0 - 1e-3) * max_energy_J);  // and within its window below it
+  }
+  ModesRequest too_low = at_theta(robot, 1e-9, 8);
+  try {
+    compute_modes(robot, too_low);
+    ADD_FAILURE() << "an energy limit of 1e-9 J was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "max_energy");
+  }
+}
+
 TEST(DoublePendulum, ThreadsGiveIdenticalResultsAndCallbacksReportEveryPoint) {
   const Robot robot = load_robot(test::source_dir() / "tests/fixtures/double_pendulum.json");
   ModesRequest request = at_theta(robot, 1.0, 8);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "engine/common/errors.hpp"
+#include "engine/sim/request_checks.hpp"
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
 #include "support/david_arm.hpp"
@@ -113,6 +114,18 @@ TEST(Scenario, BadScenariosNameTheirField) {
   s = good_scenario();
   s["initial"] = {{"at", "home"}};
   EXPECT_EQ(failing_field(s), "initial.at");
+}
+
+TEST(Scenario, EnergyBelowTheModesLowestLimitIsAnInputError) {
+  json s = good_scenario();
+  s["controller"]["target"] = {{"generator", 1}, {"energy", 1e-9}};  // below kMinModeEnergyJ
+  try {
+    check_simulation_request(david_arm(), api::simulation_request_from_json(s, david_arm()));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "controller.target.energy");
+    EXPECT_NE(e.reason().find("1e-08 .. 10000 J"), std::string::npos) << e.reason();
+  }
 }
 
 TEST(Scenario, EnergyAboveTheGeneratorsReachIsAnInputError) {

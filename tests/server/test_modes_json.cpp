@@ -65,6 +65,8 @@ TEST(ModesJson, RejectsBadFieldsNamingThem) {
   EXPECT_EQ(field_of_error(with("max_energy", "five")), "max_energy");
   EXPECT_EQ(field_of_error(with("max_energy", -1.0)), "max_energy");
   EXPECT_EQ(field_of_error(with("max_energy", 1e6)), "max_energy");
+  EXPECT_EQ(field_of_error(with("max_energy", 1e-9)), "max_energy");  // below kMinModeEnergyJ
+  EXPECT_EQ(field_of_error(with("max_energy", 1e-6)), "(no error)");
   EXPECT_EQ(field_of_error(with("max_energy", std::numeric_limits<double>::quiet_NaN())), "max_energy");
   EXPECT_EQ(field_of_error(with("max_points", 2.5)), "max_points");
   EXPECT_EQ(field_of_error(with("max_points", 0)), "max_points");
