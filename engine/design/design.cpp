@@ -199,8 +199,7 @@ void validate_space(const Robot& robot, const DesignSpace& space) {
 }
 
 void validate_target(const Robot& robot, const DesignTarget& target) {
-  if (!(target.energy_J >= kMinModeEnergyJ) || !std::isfinite(target.energy_J))
-    throw InputError("target.energy", "must be positive, at least 1e-8 J");
+  check_mode_energy(target.energy_J, "target.energy");
   if (target.frequency_hz && !(*target.frequency_hz > 0.0 && std::isfinite(*target.frequency_hz)))
     throw InputError("target.frequency_hz", "must be a positive number of hertz");
   if (target.palm_direction_W && !(target.palm_direction_W->norm() > 0.0 && target.palm_direction_W->allFinite()))

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "engine/modes/generator.hpp"
 #include "engine/modes/linear_modes.hpp"
@@ -40,6 +41,12 @@ const char* branch_point_action_name(BranchPointAction action) {
   return "unknown";
 }
 
+void check_mode_energy(double energy_J, const std::string& field) {
+  if (!(energy_J >= kMinModeEnergyJ) || !std::isfinite(energy_J))
+    throw InputError(field, "must be positive, at least " + number_text(kMinModeEnergyJ) + " J, not " +
+                                number_text(energy_J));
+}
+
 namespace {
 
 // The setup is resolve_equilibrium's check.
@@ -47,8 +54,7 @@ void validate(const Robot& robot, const ModesRequest& request) {
   for (int k : request.generators)
     if (k < 1 || k > robot.dof())
       throw InputError("generators", "mode " + std::to_string(k) + " does not exist (1.." + std::to_string(robot.dof()) + ")");
-  if (!(request.max_energy_J >= kMinModeEnergyJ) || !std::isfinite(request.max_energy_J))
-    throw InputError("max_energy", "must be positive, at least 1e-8 J");
+  check_mode_energy(request.max_energy_J, "max_energy");
   if (request.max_points < 1) throw InputError("max_points", "must be at least 1");
   if (request.orbit_samples < 3 || request.orbit_samples % 2 == 0)
     throw InputError("orbit_samples", "must be odd and at least 3");

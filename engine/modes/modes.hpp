@@ -46,6 +46,9 @@ struct ContinuationOptions {
 // Newton's residual tolerance.
 inline constexpr double kMinModeEnergyJ = 1e-8;
 
+// Throws InputError on field unless energy_J is a finite number of joules of at least kMinModeEnergyJ.
+void check_mode_energy(double energy_J, const std::string& field);
+
 // A modes computation: equilibrium, which generators, and the budget of each.
 struct ModesRequest {
   SetupRequest setup;

@@ -1,9 +1,9 @@
 #include "engine/sim/request_checks.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "engine/sim/scenario_setup.hpp"
 
@@ -11,13 +11,6 @@ namespace nnm {
 namespace {
 
 using B = ScenarioBounds;
-
-std::string number_text(double x) {
-  std::ostringstream out;
-  out.precision(6);
-  out << x;
-  return out.str();
-}
 
 // lowest <= value <= highest.
 void check_within(double value, double lowest, double highest, const std::string& field, const std::string& unit) {

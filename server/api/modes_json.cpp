@@ -87,7 +87,7 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
     request.max_energy_J = jf::positive_number(body["max_energy"], "max_energy");
     if (request.max_energy_J > kMaxModesEnergyJ)
       throw InputError("max_energy", "at most " + std::to_string(static_cast<int>(kMaxModesEnergyJ)) + " J");
-    if (request.max_energy_J < kMinModeEnergyJ) throw InputError("max_energy", "at least 1e-8 J");
+    check_mode_energy(request.max_energy_J, "max_energy");
   }
   if (body.contains("max_points")) {
     request.max_points = jf::integer(body["max_points"], "max_points");

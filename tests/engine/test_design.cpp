@@ -203,7 +203,7 @@ TEST(Design, BadSpecsAreRefusedNamingTheField) {
   spec.target.energy_J = 0.0;
   expect_refused(spec, "target.energy", "positive");
   spec.target.energy_J = 1e-9;  // below kMinModeEnergyJ
-  expect_refused(spec, "target.energy", "at least 1e-8 J");
+  expect_refused(spec, "target.energy", "at least 1e-08 J");
   spec = small_spec();
   spec.target.generators = {5};
   expect_refused(spec, "target.generators[0]", "does not exist");

@@ -123,7 +123,9 @@ TEST(DoublePendulum, LinearFrequenciesAndReintegratedBrakeOrbits) {
 
 // An energy limit below the default seed's 1e-4 J: the seed starts at half the limit, so no point lies above it (the
 // seed used to be reported at 1e-4 J with "energy limit reached"). At 1e-6 J the backbones' frequency shift is about
-// E / (8 m g l) ~ 3e-8 relative, so the frequencies are the closed-form linear ones within 1e-6.
+// E / (8 m g l) ~ 3e-8 relative, so the frequencies are the closed-form linear ones within 1e-6; the corrector moves
+// the linear-mode seed within its hyperplane by a nonlinear term of the same relative order, so the seed's energy is
+// half the limit within 1e-6 too.
 TEST(DoublePendulum, AnEnergyLimitBelowTheSeedsKeepsEveryPointWithinIt) {
   const Robot robot = load_robot(test::source_dir() / "tests/fixtures/double_pendulum.json");
   const double max_energy_J = 1e-6;

@@ -7,7 +7,9 @@ namespace nnm::test {
 
 inline ImpactParams plate_under_palm(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
   const PreparedScenario probe = prepare_scenario(robot, request, modes);
-  return ImpactParams{probe.target->orbit.p_WTcp_m.row(2).minCoeff() + 0.01, 6000.0, 2000.0};
+  ImpactParams plate;  // the default stiffness and damping
+  plate.plate_height_m = probe.target->orbit.p_WTcp_m.row(2).minCoeff() + 0.01;
+  return plate;
 }
 
 }  // namespace nnm::test
