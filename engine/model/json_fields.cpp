@@ -6,12 +6,13 @@
 #include <limits>
 
 #include "engine/common/errors.hpp"
+#include "engine/model/json_unique_keys.hpp"
 
 namespace nnm::json_fields {
 
 nlohmann::json parse_document(std::string_view text, const std::string& field, const std::string& source) {
   try {
-    return nlohmann::json::parse(text);
+    return parse_json_unique_keys(text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(field, source + " is not valid JSON: " + e.what());
   }

@@ -9,7 +9,8 @@
 namespace nnm::json_fields {
 
 // The JSON document `text` (from `source`, for the message); InputError(field) when it is not JSON or holds a number
-// beyond double's range (1e400), which nlohmann reports as out_of_range, not parse_error.
+// beyond double's range (1e400), which nlohmann reports as out_of_range, not parse_error; InputError(path of the key)
+// when an object repeats a key.
 nlohmann::json parse_document(std::string_view text, const std::string& field, const std::string& source);
 
 // Throws InputError(path.key) for any key of `object` not in `allowed`; and InputError(path) unless it is an object.

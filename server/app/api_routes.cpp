@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include "engine/common/errors.hpp"
+#include "engine/model/json_unique_keys.hpp"
 #include "server/api/linear_modes_json.hpp"
 #include "server/assets/glb_export.hpp"
 #include "server/app/jobs_listing.hpp"
@@ -151,8 +152,14 @@ Response result(const ApiContext& context, const std::string& name) {
 }  // namespace
 
 nlohmann::json parse_json_body(const http::Request& request) {
-  nlohmann::json body = nlohmann::json::parse(request.body(), nullptr, false);
-  if (body.is_discarded()) throw api::ApiException({400, "malformed_json", "the body is not JSON", ""});
+  nlohmann::json body;
+  try {
+    body = parse_json_unique_keys(request.body());
+  } catch (const nlohmann::json::exception&) {
+    throw api::ApiException({400, "malformed_json", "the body is not JSON", ""});
+  } catch (const InputError& e) {
+    throw api::ApiException({400, "duplicate_key", e.what(), e.field()});
+  }
   if (!body.is_object()) throw api::ApiException({400, "wrong_type", "the body must be a JSON object", ""});
   return body;
 }

@@ -23,7 +23,7 @@ struct ApiContext {
   RequestLimits limits;
 };
 
-// A request's body as a JSON object; 400 malformed_json / wrong_type otherwise.
+// A request's body as a JSON object; 400 malformed_json / duplicate_key / wrong_type otherwise.
 nlohmann::json parse_json_body(const http::Request& request);
 
 void add_api_routes(http::Router& router, std::shared_ptr<const ApiContext> context);

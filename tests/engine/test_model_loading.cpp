@@ -202,6 +202,13 @@ TEST(ModelLoading, ANumberBeyondDoubleRangeIsAnInputErrorNamingTheModel) {
   EXPECT_EQ(InputErrorField([&] { load_robot(path); }).substr(0, 8), "model | ");
 }
 
+// A key given twice is refused by its path, not read as its last value (nlohmann's default).
+TEST(ModelLoading, AKeyGivenTwiceIsAnInputErrorNamingIt) {
+  ScratchDir dir;
+  const fs::path path = dir.write("model.json", R"({"urdf": "x.urdf", "sigma_deg": 5, "sigma_deg": 12})");
+  EXPECT_EQ(InputErrorField([&] { load_robot(path); }), "sigma_deg | appears twice in one object: each key may be given once");
+}
+
 // The David-like arm's model file over an edited copy of its URDF: the InputError, or "no error".
 std::string load_david_with_urdf(const ScratchDir& dir, const std::function<std::string(std::string)>& edit) {
   std::ifstream model_source(test::david_dir() / "david_arm.json"), urdf_source(test::david_dir() / "david_arm.urdf");

@@ -269,6 +269,10 @@ TEST_F(Api, BadRequestBodiesName400And422Fields) {
   std::string infinite = quick_simulation().dump();
   infinite.replace(infinite.find("\"duration\":1.0"), std::string("\"duration\":1.0").size(), "\"duration\":1e999");
   expect_error(post(infinite), 400, "malformed_json", nullptr);
+  // A key given twice leaves the meaning open: refused, not the last one taken.
+  std::string twice = quick_simulation().dump();
+  twice.insert(1, "\"duration\":1e9,");
+  expect_error(post(twice), 400, "duplicate_key", "duration");
   body = quick_simulation();
   body["duration"] = -1.0;
   expect_error(http.post("/api/simulations", body), 422, "out_of_range", "duration");
