@@ -137,10 +137,12 @@ std::vector<DesignSample> screen(const DesignSpec& spec, const DesignVariables& 
     if (!grid_index.empty()) s.grid_index = grid_index[i];
     s.setup = variables.setup_at(points[i]);
   }
-  const std::vector<std::vector<DesignSample>> outcomes = stages.run(tasks);
+  std::vector<std::vector<DesignSample>> outcomes = stages.run(tasks);
   std::vector<DesignSample> samples;
+  samples.reserve(tasks.size());
   // A task cancelled before it ran keeps its unscreened setup.
-  for (std::size_t i = 0; i < tasks.size(); ++i) samples.push_back(outcomes[i].empty() ? tasks[i].sample : outcomes[i][0]);
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    samples.push_back(std::move(outcomes[i].empty() ? tasks[i].sample : outcomes[i][0]));
   return samples;
 }
 
@@ -347,9 +349,12 @@ DesignResult run_design(const Robot& robot, const DesignSpec& spec, const Design
   const Stages stages(robot, spec, callbacks, threads, reporter);
   DesignResult result;
   result.samples = screen(spec, variables, stages);
-  continue_best(spec, result.samples, stages);
-  const std::vector<int> superseded =
-      variables.count() > 0 ? polish_best(spec, result.samples, stages) : std::vector<int>{};
+  std::vector<int> superseded;
+  // Cancelled: the stages' tasks would all be skipped, but copying 1e5 setups into them held a worker for seconds.
+  if (!cancelled(callbacks)) {
+    continue_best(spec, result.samples, stages);
+    if (variables.count() > 0) superseded = polish_best(spec, result.samples, stages);
+  }
   for (const DesignSample* s : ranked_modes(result.samples)) {
     if (static_cast<int>(result.candidates.size()) == spec.candidates) break;
     if (std::find(superseded.begin(), superseded.end(), s->index) == superseded.end()) result.candidates.push_back(*s);

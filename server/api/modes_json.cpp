@@ -91,8 +91,9 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
   }
   if (body.contains("max_points")) {
     request.max_points = jf::integer(body["max_points"], "max_points");
-    if (request.max_points < 1 || request.max_points > kMaxModesPoints)
-      throw InputError("max_points", "must be 1.." + std::to_string(kMaxModesPoints));
+    if (request.max_points < 1) throw InputError("max_points", "must be at least 1, not " + std::to_string(request.max_points));
+    if (request.max_points > kMaxModesPoints)
+      throw InputError("max_points", "must be at most " + std::to_string(kMaxModesPoints));
   }
   if (body.contains("max_step")) {
     request.continuation.max_step_rad = jf::positive_number(body["max_step"], "max_step");
