@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/elastic/number_text.hpp"
+
 namespace nnm {
 namespace {
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
@@ -30,10 +32,10 @@ void check_sigma(const Robot& robot, const Eigen::VectorXd& sigma_rad) {
     const SigmaRange range = sigma_range(robot.elastic[i]);
     const bool adjustable = range.upper_rad > range.lower_rad;
     if (!std::isfinite(sigma_rad[i]) || (adjustable && (sigma_rad[i] < range.lower_rad - 1e-12 || sigma_rad[i] > range.upper_rad + 1e-12)))
-      throw InputError("sigma_deg", "sigma " + std::to_string(sigma_rad[i] / kRadPerDeg) + " deg for joint '" +
+      throw InputError("sigma_deg", "sigma " + number_text(sigma_rad[i] / kRadPerDeg) + " deg for joint '" +
                                         robot.rigid.bodies[i].joint_name + "' is outside " +
-                                        std::to_string(range.lower_rad / kRadPerDeg) + " .. " +
-                                        std::to_string(range.upper_rad / kRadPerDeg) + " deg");
+                                        number_text(range.lower_rad / kRadPerDeg) + " .. " +
+                                        number_text(range.upper_rad / kRadPerDeg) + " deg");
   }
 }
 
