@@ -11,6 +11,8 @@ class InputError : public std::runtime_error {
       : std::runtime_error(field + ": " + reason), field_(std::move(field)), reason_(reason) {}
   const std::string& field() const { return field_; }
   const std::string& reason() const { return reason_; }
+  // what() as a string: a NUL inside a name the user sent (a preset, a key) would end what()'s C string there.
+  std::string message() const { return field_ + ": " + reason_; }
 
  private:
   std::string field_;

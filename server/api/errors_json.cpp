@@ -26,11 +26,11 @@ nlohmann::json error_body(const ApiError& error) { return {{"error", error_json(
 ApiError api_error_from_input(const InputError& error) {
   const std::string& reason = error.reason();
   if (reason.rfind("unknown key", 0) == 0 || reason.rfind("unknown field", 0) == 0)
-    return {400, "unknown_field", error.what(), error.field()};
+    return {400, "unknown_field", error.message(), error.field()};
   if (reason == "missing" || reason.rfind("missing", 0) == 0 || reason.rfind("is required", 0) == 0)
-    return {400, "missing_field", error.what(), error.field()};
-  if (is_type_error(reason)) return {400, "wrong_type", error.what(), error.field()};
-  return {422, "out_of_range", error.what(), error.field()};
+    return {400, "missing_field", error.message(), error.field()};
+  if (is_type_error(reason)) return {400, "wrong_type", error.message(), error.field()};
+  return {422, "out_of_range", error.message(), error.field()};
 }
 
 }  // namespace nnm::api

@@ -158,7 +158,7 @@ nlohmann::json parse_json_body(const http::Request& request) {
   } catch (const nlohmann::json::exception&) {
     throw api::ApiException({400, "malformed_json", "the body is not JSON", ""});
   } catch (const InputError& e) {
-    throw api::ApiException({400, "duplicate_key", e.what(), e.field()});
+    throw api::ApiException({400, "duplicate_key", e.message(), e.field()});
   }
   if (!body.is_object()) throw api::ApiException({400, "wrong_type", "the body must be a JSON object", ""});
   return body;

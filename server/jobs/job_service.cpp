@@ -291,7 +291,7 @@ void JobService::execute(const std::shared_ptr<LiveJob>& job) {
   try {
     output = job->run(context);
   } catch (const InputError& e) {
-    error = error_object({422, "invalid", e.what(), e.field()});
+    error = error_object({422, "invalid", e.message(), e.field()});
   } catch (const std::exception& e) {
     error = error_object({500, "internal", e.what(), ""});
   }

@@ -273,6 +273,11 @@ TEST_F(Api, BadRequestBodiesName400And422Fields) {
   std::string twice = quick_simulation().dump();
   twice.insert(1, "\"duration\":1e9,");
   expect_error(post(twice), 400, "duplicate_key", "duration");
+  // A NUL inside a name the user sent stays in the message (what() would have ended there).
+  body = quick_simulation();
+  body["preset"] = std::string("candidate 1\0x", 13);
+  const nlohmann::json error = expect_error(http.post("/api/simulations", body), 422, "out_of_range", "preset");
+  EXPECT_NE(error["error"]["message"].get<std::string>().find("(known: "), std::string::npos) << error.dump();
   body = quick_simulation();
   body["duration"] = -1.0;
   expect_error(http.post("/api/simulations", body), 422, "out_of_range", "duration");
