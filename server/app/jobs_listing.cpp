@@ -83,6 +83,16 @@ std::string number(double value) {
   return text;
 }
 
+// "(0/0/-0.5)" from a 3-vector.
+std::string triple(const json& v) {
+  return "(" + number(v.at(0)) + "/" + number(v.at(1)) + "/" + number(v.at(2)) + ")";
+}
+
+// The canonical plate is a point and a normal (a horizontal one given by "z" is stored so too).
+std::string plate_summary(const json& impacts) {
+  return "plate through " + triple(impacts.at("point")) + " m, normal " + triple(impacts.at("normal"));
+}
+
 // One line a researcher recognises a job by: stiffness, equilibrium, and what the kind varies.
 std::string design_summary(const json& request) {
   const json& target = request.at("target");
@@ -110,7 +120,7 @@ std::string setup_summary(const std::string& kind, const json& request) {
   const json target = controller.value("target", json());
   out += ", " + controller.at("type").get<std::string>();
   if (target.is_object()) out += " G" + target.at("generator").dump() + " at " + number(target.at("energy")) + " J";
-  if (request.at("impacts").is_object()) out += ", impacts z* " + number(request["impacts"].at("z")) + " m";
+  if (request.at("impacts").is_object()) out += ", " + plate_summary(request["impacts"]);
   return out + ", " + number(request.at("duration")) + " s";
 }
 

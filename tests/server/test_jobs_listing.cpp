@@ -69,6 +69,16 @@ TEST_F(JobsListing, ListsJobsNewestFirstWithKindModelSetupStateAndTimes) {
   EXPECT_TRUE(http.get("/api/jobs?job=" + std::to_string(ids[2] + 100)).json()["jobs"].empty());
 }
 
+TEST_F(JobsListing, SummarisesThePlateOfASimulationWithImpactsFromItsPointAndNormal) {
+  HttpClient http(server_->port());
+  nlohmann::json request = quick_simulation(0.2);
+  request["impacts"] = {{"z", -0.75}};  // stored canonically as point (0, 0, -0.75) and normal (0, 0, 1)
+  const std::int64_t id = http.post("/api/simulations", request).json()["job"];
+  wait_for_job(http, id);
+  const std::string setup = http.get("/api/jobs?job=" + std::to_string(id)).json()["jobs"][0]["setup"];
+  EXPECT_NE(setup.find("plate through (0/0/-0.75) m, normal (0/0/1)"), std::string::npos) << setup;
+}
+
 TEST_F(JobsListing, RejectsBadPagingNamingTheParameter) {
   HttpClient http(server_->port());
   const auto error_of = [&](const std::string& target, int status) {
