@@ -152,12 +152,6 @@ int sample_count(const DesignSpec& spec) {
   return count;
 }
 
-// A grid continues every point (no screen cut).
-int continued_count(const DesignSpec& spec) {
-  if (!spec.grid.empty()) return sample_count(spec);
-  return spec.continued > 0 ? spec.continued : std::max({1, spec.refine, spec.samples / 4});
-}
-
 // Polished candidates: none for a grid, which is a plain sweep.
 int refined_count(const DesignSpec& spec) { return spec.grid.empty() ? spec.refine : 0; }
 
@@ -202,7 +196,7 @@ void validate_target(const Robot& robot, const DesignTarget& target) {
   check_mode_energy(target.energy_J, "target.energy");
   if (target.frequency_hz && !(*target.frequency_hz > 0.0 && std::isfinite(*target.frequency_hz)))
     throw InputError("target.frequency_hz", "must be a positive number of hertz");
-  if (target.palm_direction_W && !(target.palm_direction_W->norm() > 0.0 && target.palm_direction_W->allFinite()))
+  if (target.palm_direction_W && !(target.palm_direction_W->allFinite() && target.palm_direction_W->stableNorm() > 0.0))
     throw InputError("target.palm_direction", "must be a non-zero finite 3-vector");
   if (target.min_stroke_m && !(*target.min_stroke_m > 0.0 && std::isfinite(*target.min_stroke_m)))
     throw InputError("target.min_stroke_m", "must be a positive number of metres");
@@ -235,6 +229,12 @@ void validate_grid(const DesignSpec& spec) {
 }
 
 }  // namespace
+
+// A grid continues every point (no screen cut).
+int continued_count(const DesignSpec& spec) {
+  if (!spec.grid.empty()) return sample_count(spec);
+  return spec.continued > 0 ? spec.continued : std::max({1, spec.refine, spec.samples / 4});
+}
 
 void validate_design_spec(const Robot& robot, const DesignSpec& spec) {
   validate_space(robot, spec.space);

@@ -163,6 +163,9 @@ struct DesignCallbacks {
 // target.frequency_hz, target.palm_direction, target.generators, samples, refine, grid) before computing anything.
 void validate_design_spec(const Robot& robot, const DesignSpec& spec);
 
+// Setups the run continues to the target energy: spec.continued, its automatic value when 0, every point of a grid.
+int continued_count(const DesignSpec& spec);
+
 // The modes request that computes a setup's generator at the target energy: what `nnm modes --generators k
 // --max-energy E` computes at that setup.
 ModesRequest design_modes_request(const DesignSetup& setup, int generator, double energy_J);

@@ -31,7 +31,7 @@ void judge(const DesignTarget& target, DesignEvaluation& e) {
   if (target.frequency_hz) t.frequency = (e.frequency_hz - *target.frequency_hz) / *target.frequency_hz;
   if (target.palm_direction_W) {
     // A palm that does not move has no direction: the worst error, 90 deg.
-    const double cosine = e.stroke_m > 0.0 ? std::abs(e.palm_direction_W.dot(target.palm_direction_W->normalized())) : 0.0;
+    const double cosine = e.stroke_m > 0.0 ? std::abs(e.palm_direction_W.dot(target.palm_direction_W->stableNormalized())) : 0.0;
     t.direction_rad = std::acos(std::min(cosine, 1.0));
     e.direction_error_deg = t.direction_rad * kDegPerRad;
   }

@@ -137,7 +137,7 @@ DesignSpec design_spec_from_json(const json& body, const Robot& robot) {
   read_equilibrium(body, robot, spec.space);
   spec.target = target(jf::member(body, "", "target"));
   read_count(body, "samples", 1, kMaxDesignSamples, spec.samples);
-  read_count(body, "continued", 0, kMaxDesignSamples, spec.continued);
+  read_count(body, "continued", 1, kMaxDesignSamples, spec.continued);  // left out: automatic
   read_count(body, "refine", 0, kMaxDesignSamples, spec.refine);
   read_count(body, "candidates", 1, kMaxDesignSamples, spec.candidates);
   read_count(body, "polish_evaluations", 0, kMaxDesignPolishEvaluations, spec.polish_evaluations);
@@ -235,7 +235,7 @@ json canonical_design_json(const DesignSpec& spec, const std::string& model_id) 
                       {"generators", t.generators},
                       {"weights", {{"frequency", w.frequency}, {"direction", w.direction}, {"stroke", w.stroke},
                                    {"straightness", w.straightness}, {"stable", w.stable}}}}},
-          {"samples", spec.samples}, {"continued", spec.continued}, {"refine", spec.refine},
+          {"samples", spec.samples}, {"continued", continued_count(spec)}, {"refine", spec.refine},
           {"candidates", spec.candidates}, {"polish_evaluations", spec.polish_evaluations}, {"seed", spec.seed}};
   // Only with a grid: the keys of a search stay those of the results stored before grids existed.
   if (!spec.grid.empty()) canonical["grid"] = spec.grid;

@@ -9,6 +9,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/design/design.hpp"
+#include "engine/design/design_evaluation.hpp"
 #include "engine/design/design_polish.hpp"
 #include "engine/design/design_space.hpp"
 #include "server/api/design_json.hpp"
@@ -207,6 +208,20 @@ TEST(Design, BadSpecsAreRefusedNamingTheField) {
   spec = small_spec();
   spec.target.generators = {5};
   expect_refused(spec, "target.generators[0]", "does not exist");
+}
+
+TEST(Design, DirectionErrorOfAHugeOrTinyTargetDirectionIsItsAngle) {
+  // A palm along x judged against target directions along (1, 1, 0): 45 deg exactly, whatever the target's scale
+  // (a plain norm overflows at 1e200 and underflows at 1e-200; tolerance: a few ulps through acos).
+  for (const double scale : {1e-200, 1.0, 1e200, 1e308}) {
+    DesignTarget target;
+    target.palm_direction_W = Eigen::Vector3d(scale, scale, 0.0);
+    DesignEvaluation e;
+    e.stroke_m = 0.1;
+    e.palm_direction_W = Eigen::Vector3d::UnitX();
+    judge(target, e);
+    EXPECT_NEAR(e.direction_error_deg, 45.0, 1e-12) << "scale " << scale;
+  }
 }
 
 TEST(DesignGrid, HasItsSizeItsEndsAndTheLastVariableRunningFastest) {

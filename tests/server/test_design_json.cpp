@@ -84,6 +84,9 @@ TEST(DesignJson, RejectsBadSpecsNamingThePath) {
   EXPECT_EQ(with("/target/energy", -1), "target.energy");
   EXPECT_EQ(with("/target/generators", {7}), "target.generators[0]");
   EXPECT_EQ(with("/samples", 0), "samples");
+  EXPECT_EQ(with("/continued", 0), "continued");  // not a silent "automatic": leave it out for that
+  EXPECT_EQ(with("/target/palm_direction", {1e-200, 1e-200, 0}), "(no error)");  // its norm underflows, stableNorm's not
+  EXPECT_EQ(with("/target/palm_direction", {1e308, 1e308, 0}), "(no error)");
   EXPECT_EQ(with("/seed", -1), "seed");
   json both = base_spec();
   both["theta_deg"] = {0, 0, 0, 0};
@@ -91,6 +94,15 @@ TEST(DesignJson, RejectsBadSpecsNamingThePath) {
   json no_target = base_spec();
   no_target.erase("target");
   EXPECT_EQ(field_of_error(no_target), "target");
+}
+
+TEST(DesignJson, CanonicalSpecHoldsTheContinuedCountThatRuns) {
+  // 8 samples, the default refine 3: max(1, 3, 8 / 4) = 3, the same count and so the same cache key as "continued": 3
+  EXPECT_EQ(canonical_design_json(design_spec_from_json(base_spec(), david_arm()), "m")["continued"], 3);
+  json explicit_count = base_spec();
+  explicit_count["continued"] = 3;
+  EXPECT_EQ(canonical_design_json(design_spec_from_json(explicit_count, david_arm()), "m"),
+            canonical_design_json(design_spec_from_json(base_spec(), david_arm()), "m"));
 }
 
 TEST(DesignJson, ReadsAGridAndRefusesTheSearchOptionsWithIt) {
