@@ -33,10 +33,20 @@ struct ComparisonResult {
   SimulationSetup setup;
   FrictionLevel friction = FrictionLevel::baseline;
   EspReferenceKind esp_reference = EspReferenceKind::fourier;
-  MetricWindows metric_windows;
+  MetricWindows metric_windows;                       // as used: comparison_windows(request)
   std::vector<ComparisonRow> rows;
   double wall_time_s = 0.0;
 };
+
+// The shortest power window after the settle time: two periods of the David-like arm's slowest mode (0.42 s).
+inline constexpr double kMinComparisonWindowS = 1.0;
+
+// check_comparison_request, and a duration that leaves kMinComparisonWindowS after the settle time and the power
+// window's start (InputError naming "duration").
+void check_comparison(const Robot& robot, const ComparisonRequest& request);
+
+// The metric windows the runs use: the power window ends at the duration when that comes first.
+MetricWindows comparison_windows(const ComparisonRequest& request);
 
 // Each controller starts at rest at q+ of the target (the ESP reference's phase 0) with the given friction.
 ComparisonResult compare(const Robot& robot, const ComparisonRequest& request, const SimulationCallbacks& callbacks);

@@ -396,8 +396,11 @@ TEST_F(Api, ModesJobResultCsvAndCacheHit) {
 TEST_F(Api, ComparisonJobAndItsErrors) {
   HttpClient http(port());
   const nlohmann::json request = {{"model", "david_arm"}, {"preset", "candidate 2"}, {"generator", 1}, {"energy", 0.5},
-                                  {"duration", 1.0}, {"sample_rate", 100.0}};
+                                  {"duration", 6.0}, {"sample_rate", 100.0}};  // the shortest: 1 s after the 5 s settle time
   nlohmann::json bad = request;
+  bad["duration"] = 5.5;
+  expect_error(http.post("/api/comparisons", bad), 422, "out_of_range", "duration");
+  bad = request;
   bad["energy"] = 60.0;
   expect_error(http.post("/api/comparisons", bad), 422, "out_of_range", "energy");
   bad = request;
