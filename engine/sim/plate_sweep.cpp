@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 #include "engine/sim/request_checks.hpp"
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
@@ -20,11 +21,10 @@ PlateSweepPoint measure(const SimulationResult& run, double height_m, double low
   point.stop_reason = run.stop_reason;
   double lost = 0.0;
   for (const ContactRecord& c : run.contacts) {
+    if (!c.ended || c.begin_s < settle_s) continue;  // the steady state's hits: their count, loss and peak
     point.peak_force_N = std::max(point.peak_force_N, c.peak_force_N);
-    if (c.ended && c.begin_s >= settle_s) {
-      lost += c.dissipated_J;
-      ++point.hits;
-    }
+    lost += c.dissipated_J;
+    ++point.hits;
   }
   point.energy_lost_per_hit_J = point.hits > 0 ? lost / point.hits : NAN;
   point.distance_to_mode_rad = run.metrics.distance_to_mode_rad;
@@ -47,6 +47,10 @@ void check_plate_sweep_request(const Robot& robot, const PlateSweepRequest& requ
   if (request.plate_heights_m.empty()) throw InputError("heights", "must give at least one height");
   if (request.scenario.impacts && request.scenario.impacts->oriented)
     throw InputError("impacts", "the sweep moves a horizontal plate: give impacts.z (or none), not point and normal");
+  if (!(request.scenario.duration_s > request.scenario.metric_windows.settle_time_s))
+    throw InputError("duration", "must exceed metrics.settle_time (" +
+                                     number_text(request.scenario.metric_windows.settle_time_s) +
+                                     " s): the sweep measures the hits after it");
   if (!request.scenario.controller.target)
     throw InputError("controller.target", "the sweep needs a target mode: it places the plate along it");
   for (std::size_t k = 0; k < request.plate_heights_m.size(); ++k) {

@@ -20,9 +20,9 @@ inline constexpr double kKeepsModeDistance_rad = 0.02;  // the study's ESP track
 struct PlateSweepPoint {
   double plate_height_m = 0.0;
   double above_lowest_m = 0.0;                        // z* above the palm's lowest point on the target orbit
-  int hits = 0;                                       // contacts in the steady state (t >= settle_time)
+  int hits = 0;                                       // contacts begun and ended in the steady state (t >= settle_time)
   double energy_lost_per_hit_J = 0.0;                 // mean of the plate's dissipation per contact; NaN without hits
-  double peak_force_N = 0.0;                          // largest contact force of the run (each contact's window)
+  double peak_force_N = 0.0;                          // largest contact force of those hits (0 without hits)
   double distance_to_mode_rad = 0.0;
   double final_energy_J = 0.0;
   bool keeps_mode = false;
@@ -37,7 +37,8 @@ struct PlateSweepResult {
 };
 
 // Everything check_simulation_request checks, at every height, and the sweep's own needs: InputError naming "impacts"
-// for an oriented plate (the sweep moves a horizontal one), "controller.target" without a target, "heights" for an
+// for an oriented plate (the sweep moves a horizontal one), "duration" not beyond the settle time (no hit would
+// count), "controller.target" without a target, "heights" for an
 // empty row or "heights[k]" for a height out of the arm's reach.
 void check_plate_sweep_request(const Robot& robot, const PlateSweepRequest& request);
 

@@ -25,7 +25,7 @@ const CommandSpec kSweepPlate{
     "parameters (default: the linear 6000 N/m, 2000 N s/m plate). Progress on stderr.",
     {{"model", "FILE", "model file (JSON next to its URDF)", true},
      {"scenario", "FILE", "scenario JSON", true},
-     {"heights", "LO:HI:N", "plate heights z* [m, base frame]: N evenly from LO to HI (N <= 200)", true},
+     {"heights", "LO:HI:N", "plate heights z* [m, base frame]: N evenly from LO to HI (N <= 200; N = 1 needs LO = HI)", true},
      {"out", "FILE", "result JSON"}}};
 
 // "lo:hi:n" -> n heights from lo to hi.
@@ -38,6 +38,7 @@ std::vector<double> heights(const std::string& text) {
     throw InputError("--heights", "must be LO:HI:N, e.g. -0.52:-0.48:9, not '" + text + "'");
   if (!std::isfinite(lo) || !std::isfinite(hi) || hi < lo) throw InputError("--heights", "needs finite LO <= HI");
   if (n < 1 || n > kMaxHeights) throw InputError("--heights", "N must be within 1 .. " + std::to_string(kMaxHeights));
+  if (n == 1 && hi != lo) throw InputError("--heights", "one height (N = 1) needs LO = HI, e.g. -0.5:-0.5:1");
   std::vector<double> out;
   for (int k = 0; k < n; ++k) out.push_back(n == 1 ? lo : lo + (hi - lo) * k / (n - 1));
   return out;
