@@ -1,5 +1,6 @@
 #include "server/cli/inspect_command.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <numbers>
 
@@ -31,6 +32,17 @@ Eigen::VectorXd joint_vector(const Options& options, const std::string& name, in
   return scale * Eigen::Map<const Eigen::VectorXd>(values.data(), n);
 }
 
+// A summary with a non-finite number is refused naming what made it: M, g, the pose and V_g depend on q alone, h also
+// on q' (whose square overflows first).
+void check_finite(const RobotSummary& summary, const Options& options) {
+  const std::string q_option = options.has("q") ? "--q" : "--q-deg";
+  if (!(summary.M.allFinite() && summary.g.allFinite() && summary.p_WTcp.allFinite() && summary.R_WTcp.allFinite() &&
+        std::isfinite(summary.gravity_potential_J)))
+    throw InputError(q_option, "M(q), g(q) or the TCP pose is not finite at this configuration");
+  if (!summary.h.allFinite())
+    throw InputError("--qd", "h = C(q, q') q' + g(q) overflows at these velocities (not finite)");
+}
+
 }  // namespace
 
 int run_inspect_command(const std::vector<std::string>& args) {
@@ -51,7 +63,9 @@ int run_inspect_command(const std::vector<std::string>& args) {
   if (options->has("qd")) qd = joint_vector(*options, "qd", n, 1.0, false);
   const Eigen::VectorXd sigma =
       options->has("sigma-deg") ? joint_vector(*options, "sigma-deg", n, kRadPerDeg, true) : robot.sigma_default_rad;
-  std::cout << api::robot_summary_to_json(robot, summarize_robot(robot, q, qd, sigma)).dump(2) << "\n";
+  const RobotSummary summary = summarize_robot(robot, q, qd, sigma);
+  check_finite(summary, *options);
+  std::cout << api::robot_summary_to_json(robot, summary).dump(2) << "\n";
   return 0;
 }
 

@@ -3,6 +3,9 @@
 // that is not a design result for that model is refused naming --result.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -55,6 +58,36 @@ TEST(DesignImport, AResultComputedElsewhereOpensAsADoneJob) {
   const auto [refused, message] = run(import + (dir / "other.json").string() + " 2>&1");
   EXPECT_NE(refused, 0);
   EXPECT_NE(message.find("--result"), std::string::npos) << message;
+  // A result that does not answer --spec, or whose candidates are not a design's, is refused naming the field, as
+  // is a --data that is a file: each with one line and exit status 2 (an input error).
+  const nlohmann::json result = read_json(dir / "result.json");
+  ASSERT_FALSE(result["candidates"].empty()) << "the checks of a candidate need one";
+  const auto refusal = [&](const std::string& command) {
+    const auto [code, text] = run(command + " 2>&1");
+    EXPECT_EQ(WEXITSTATUS(code), 2) << text;
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+    return text;
+  };
+  const auto refused_result = [&](const std::string& pointer, const nlohmann::json& value) {
+    nlohmann::json changed = result;
+    changed[nlohmann::json::json_pointer(pointer)] = value;
+    std::ofstream(dir / "changed.json") << changed.dump();
+    return refusal(import + (dir / "changed.json").string());
+  };
+  nlohmann::json other_spec = small_spec();
+  other_spec["samples"] = 3;
+  std::ofstream(dir / "other_spec.json") << other_spec.dump();
+  const std::string other_import = nnm + " import --data " + data.string() + " --model david_arm --spec " +
+                                   (dir / "other_spec.json").string() + " --result " + (dir / "result.json").string();
+  EXPECT_NE(refusal(other_import).find("spec"), std::string::npos);
+  EXPECT_NE(refused_result("/spec/samples", 3).find("--result: spec"), std::string::npos);
+  EXPECT_NE(refused_result("/candidates/0/score", nullptr).find("candidates[0].score"), std::string::npos);
+  EXPECT_NE(refused_result("/candidates/0/q_eq_deg", {-26, 9, 7.5}).find("candidates[0].q_eq_deg"), std::string::npos);
+  EXPECT_NE(refused_result("/found", "yes").find("found"), std::string::npos);
+  std::ofstream(dir / "afile") << "not a store";
+  const std::string to_file = nnm + " import --data " + (dir / "afile").string() + " --model david_arm --spec " +
+                              (dir / "spec.json").string() + " --result " + (dir / "result.json").string();
+  EXPECT_NE(refusal(to_file).find("--data"), std::string::npos);
 
   ServerProcess server(data, {"--workers", "1"});
   HttpClient http(server.port());

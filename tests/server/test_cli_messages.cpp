@@ -1,0 +1,66 @@
+// The CLI's refusals name its own options, with one stderr line and exit status 2: compare's duration (which must
+// leave a power window after the settle time), its energy beyond the generator's reach, its frame limit; inspect's
+// non-finite h; sweep-plate's one height between two ends.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+namespace nnm::test {
+namespace {
+
+const std::string kModel = std::string(NNM_SOURCE_DIR) + "/meshes/david_arm/david_arm.json";
+
+struct Refusal {
+  int exit_status = -1;
+  std::string stderr_text;
+};
+
+// Runs `nnm <arguments>` with stdout discarded.
+Refusal run_nnm(const std::string& arguments) {
+  const std::string command = std::string(NNM_BINARY) + " " + arguments + " 2>&1 >/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return {};
+  Refusal out;
+  char buffer[256];
+  while (fgets(buffer, sizeof buffer, pipe)) out.stderr_text += buffer;
+  out.exit_status = WEXITSTATUS(pclose(pipe));
+  return out;
+}
+
+void expect_refusal_naming(const std::string& arguments, const std::string& option) {
+  const Refusal r = run_nnm(arguments);
+  EXPECT_EQ(r.exit_status, 2) << arguments << ": " << r.stderr_text;
+  EXPECT_EQ(std::count(r.stderr_text.begin(), r.stderr_text.end(), '\n'), 1) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("error: " + option + ":"), std::string::npos) << arguments << ": " << r.stderr_text;
+}
+
+const std::string kCompare = "compare --model " + kModel + " --preset \"candidate 2\" --generator 1";
+
+TEST(CliMessages, CompareRefusesADurationWithoutAPowerWindowNamingDuration) {
+  expect_refusal_naming(kCompare + " --energy 0.5 --duration 3", "--duration");      // before the 5 s settle time
+  expect_refusal_naming(kCompare + " --energy 0.5 --duration 5.001", "--duration");  // 1 ms of power
+  expect_refusal_naming(kCompare + " --energy 0.5 --duration 1e5", "--duration");    // 1e8 frames at 1000 Hz
+}
+
+TEST(CliMessages, CompareNamesEnergyForAnEnergyBeyondTheGeneratorsReach) {
+  // Generator 1 of candidate 2 ends at a deflection bound near 9 J: found while computing the modes, not by a check.
+  expect_refusal_naming(kCompare + " --energy 50 --duration 6", "--energy");
+}
+
+TEST(CliMessages, InspectRefusesVelocitiesWhoseHOverflowsNamingQd) {
+  expect_refusal_naming("inspect --model " + kModel + " --qd 1e160,0,0,0", "--qd");
+  EXPECT_EQ(run_nnm("inspect --model " + kModel + " --qd 1,0,0,0").exit_status, 0);
+}
+
+TEST(CliMessages, SweepPlateRefusesOneHeightBetweenTwoEnds) {
+  const std::string sweep = "sweep-plate --model " + kModel + " --scenario " + NNM_SOURCE_DIR +
+                            "/meshes/david_arm/scenarios/impacts.json --heights ";
+  expect_refusal_naming(sweep + "-0.52:-0.44:1", "--heights");
+}
+
+}  // namespace
+}  // namespace nnm::test
