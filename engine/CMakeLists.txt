@@ -44,7 +44,7 @@ set_source_files_properties(sundials/nvector_ops.cpp common/dense_lu.cpp sundial
                             PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>)
 nnm_engine_layer(ode LINKS nnm_common)
 nnm_engine_layer(metrics LINKS nnm_common)
-nnm_engine_layer(model LINKS nnm_elastic nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
+nnm_engine_layer(model LINKS nnm_elastic nlohmann_json::nlohmann_json PkgConfig::URDFDOM PkgConfig::TINYXML)
 nnm_engine_layer(dynamics LINKS nnm_model)
 nnm_engine_layer(inspect LINKS nnm_dynamics)
 nnm_engine_layer(plant LINKS nnm_dynamics)

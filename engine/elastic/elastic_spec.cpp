@@ -30,9 +30,38 @@ void require_finite(double value, const std::string& field) {
   require(std::isfinite(value), field, "must be a finite number");
 }
 
+// Physical ranges of the parameters (README "Model files"): beyond them the modes' numbers overflow or vanish in
+// rounding (k = 1e-300 gave theta ~ 3e300 rad), so they are refused as typing errors.
+struct ParameterRange {
+  double lowest, highest;
+  const char* unit;
+};
+constexpr ParameterRange kStiffnessRange{1e-3, 1e8, "N m/rad"};
+constexpr ParameterRange kFsjStiffnessRange{0.0, kStiffnessRange.highest, "N m/rad"};  // R a x0 at phi = 0: 0 is a pure cubic
+constexpr ParameterRange kSpringRateRange{1.0, 1e9, "N/m"};
+constexpr ParameterRange kCamRange{1e-4, 10.0, "m/rad^2"};
+constexpr ParameterRange kCompressionRange{0.0, 1.0, "m"};
+constexpr ParameterRange kAdjusterRange{0.0, 360.0, "deg"};
+
+void require_within(double value, const ParameterRange& range, const std::string& field, const std::string& what) {
+  require(value >= range.lowest && value <= range.highest, field,
+          what + " " + number_text(value) + " " + range.unit + " is outside the physical range " +
+              number_text(range.lowest) + " .. " + number_text(range.highest) + " " + range.unit);
+}
+
 void validate(const LinearSpring& spring, const std::string& prefix) {
   require_finite(spring.k, join(prefix, "k"));
   require(spring.k > 0.0, join(prefix, "k"), "stiffness must be positive (got " + number_text(spring.k) + ")");
+  require_within(spring.k, kStiffnessRange, join(prefix, "k"), "stiffness");
+}
+
+void require_fsj_ranges(const FloatingSpringJoint& fsj, const std::string& prefix) {
+  require_within(fsj.R, kSpringRateRange, join(prefix, "R"), "spring rate");
+  require_within(fsj.a, kCamRange, join(prefix, "a"), "cam coefficient");
+  require_within(fsj.x_max, kCompressionRange, join(prefix, "x_max"), "saturation compression");
+  require_within(fsj.sigma_max_deg, kAdjusterRange, join(prefix, "sigma_max_deg"), "stiffness adjuster range");
+  require_within(fsj.R * fsj.a * fsj.x0_max, kFsjStiffnessRange, join(prefix, "R"),
+                 "the stiffness at sigma_max, R a x0_max,");
 }
 
 void validate(const FloatingSpringJoint& fsj, const std::string& prefix) {
@@ -48,6 +77,7 @@ void validate(const FloatingSpringJoint& fsj, const std::string& prefix) {
           "saturation compression (" + number_text(fsj.x_max) + ") must exceed x0_max (" + number_text(fsj.x0_max) + ")");
   require(fsj.sigma_max_deg > 0.0, join(prefix, "sigma_max_deg"),
           "stiffness adjuster range must be positive (got " + number_text(fsj.sigma_max_deg) + ")");
+  require_fsj_ranges(fsj, prefix);
 }
 
 void validate(const TableSpring& table, const std::string& prefix) {

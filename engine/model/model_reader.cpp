@@ -2,8 +2,6 @@
 // sections that do not depend on it.
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -14,6 +12,7 @@
 #include "engine/model/model_defaults.hpp"
 #include "engine/model/per_joint.hpp"
 #include "engine/model/robot.hpp"
+#include "engine/model/text_file.hpp"
 #include "engine/model/urdf_loader.hpp"
 
 namespace nnm {
@@ -28,10 +27,7 @@ constexpr const char* kTopLevelKeys[] = {"name",     "urdf",     "package_paths"
 std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 json read_json_file(const std::filesystem::path& path) {
-  std::ifstream file(path);
-  if (!file) throw InputError("model", "cannot read model file '" + path.string() + "'");
-  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  return jf::parse_document(text, "model", "'" + path.string() + "'");
+  return jf::parse_document(read_text_file(path, "model", kMaxModelFileBytes), "model", "'" + path.string() + "'");
 }
 
 // ROS_PACKAGE_PATH's directories (colon-separated), in order.
@@ -262,7 +258,7 @@ class ModelReader {
       preset_names_.push_back(preset.name);
     });
     if (!named) return;
-    const bool sigma_ok = attempt([&] { preset.sigma_rad = sigma_at(entry, path + "."); });
+    const bool sigma_ok = read_preset_sigma(entry, path, preset);
     const bool q_ok = attempt([&] {
       preset.q_eq_rad = kRadPerDeg * jf::number_array(jf::member(entry, path, "q_eq_deg"), path + ".q_eq_deg",
                                                       static_cast<int>(joints_.size()));
@@ -270,6 +266,13 @@ class ModelReader {
     const bool in_range = sigma_ok && elastic_ok_ && (!rigid_ok || attempt([&] { check_preset_sigma(preset, path); }));
     const bool within = q_ok && (!rigid_ok || check_within_joint_limits(preset, path + ".q_eq_deg"));
     if (in_range && within) robot_.presets.push_back(std::move(preset));
+  }
+
+  // A preset's own sigma_deg, or the file's (README "Model files"); false when neither could be read.
+  bool read_preset_sigma(const json& entry, const std::string& path, Preset& preset) {
+    if (entry.contains("sigma_deg")) return attempt([&] { preset.sigma_rad = sigma_at(entry, path + "."); });
+    preset.sigma_rad = robot_.sigma_default_rad;
+    return preset.sigma_rad.size() == static_cast<Eigen::Index>(joints_.size());
   }
 
   void check_preset_sigma(const Preset& preset, const std::string& path) const {

@@ -4,16 +4,16 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <set>
-#include <sstream>
 
 #include "engine/common/errors.hpp"
 #include "engine/elastic/number_text.hpp"
 #include "engine/model/inertia_merge.hpp"
 #include "engine/model/placeholder_box.hpp"
+#include "engine/model/text_file.hpp"
+#include "engine/model/urdf_numbers.hpp"
 #include "engine/model/xacro_check.hpp"
 
 namespace nnm {
@@ -64,9 +64,9 @@ bool is_movable(const urdf::Joint& joint) {
 // The unit axis of a movable joint; InputError naming the joint for a zero or non-finite one.
 Eigen::Vector3d joint_axis(const urdf::Joint& joint) {
   const Eigen::Vector3d axis = to_vector(joint.axis);
-  if (!axis.allFinite() || !(axis.norm() > 0.0))
+  if (!axis.allFinite() || !(axis.stableNorm() > 0.0))
     throw InputError("joint '" + joint.name + "' axis", "axis must be a non-zero finite vector");
-  return axis.normalized();
+  return axis.stableNormalized();  // norm() overflows for 1e300 and normalized() then gives 0
 }
 
 // Rigid motion of a 1-DOF joint at position value, in its joint frame.
@@ -199,7 +199,18 @@ class ModelBuilder {
       if (!is_movable(*joint)) throw InputError("locked." + name, "joint '" + name + "' is not movable");
       if (dynamic_.count(name)) throw InputError("locked." + name, "joint '" + name + "' is also an elastic joint");
       if (!std::isfinite(value)) throw InputError("locked." + name, "value must be finite");
+      check_locked_within_limits(*joint, value);
     }
+  }
+
+  // A locked joint's value lies within its URDF limits, as a preset's equilibrium must.
+  static void check_locked_within_limits(const urdf::Joint& joint, double value) {
+    if (joint.type == urdf::Joint::CONTINUOUS || !joint.limits) return;
+    const double lower = joint.limits->lower, upper = joint.limits->upper;
+    if (value >= lower && value <= upper) return;
+    const std::string unit = joint.type == urdf::Joint::PRISMATIC ? " m" : " rad";
+    throw InputError("locked." + joint.name, number_text(value) + unit + " is outside joint '" + joint.name +
+                                                 "''s limits " + number_text(lower) + " .. " + number_text(upper) + unit);
   }
 
   // Every link and listed joint was reached from the root: urdfdom leaves a cycle or a second tree unconnected.
@@ -352,6 +363,7 @@ class ModelBuilder {
 Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir, const UrdfOptions& options,
                         std::vector<InputWarning>& warnings) {
   refuse_xacro(urdf_xml, "");
+  check_urdf_numbers(urdf_xml);
   const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(urdf_xml);
   return ModelBuilder(*urdf, base_dir, options, warnings).build();
 }
@@ -363,12 +375,9 @@ Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path&
 
 Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options,
                      std::vector<InputWarning>& warnings) {
-  std::ifstream file(urdf_path);
-  if (!file) throw InputError("urdf", "cannot read '" + urdf_path.string() + "'");
-  std::stringstream text;
-  text << file.rdbuf();
-  refuse_xacro(text.str(), urdf_path.string());
-  return load_urdf_string(text.str(), urdf_path.parent_path(), options, warnings);
+  const std::string text = read_text_file(urdf_path, "urdf", kMaxUrdfFileBytes);
+  refuse_xacro(text, urdf_path.string());
+  return load_urdf_string(text, urdf_path.parent_path(), options, warnings);
 }
 
 Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options) {

@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
+#include "engine/model/text_file.hpp"
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
 #include "server/cli/options.hpp"
@@ -34,10 +34,7 @@ void write_file(const std::string& option, const std::string& path, const std::s
 }  // namespace
 
 nlohmann::json read_scenario(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw InputError("--scenario", "cannot read '" + path + "'");
-  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  return json_fields::parse_document(text, "--scenario", "'" + path + "'");
+  return json_fields::parse_document(read_text_file(path, "--scenario", kMaxScenarioFileBytes), "--scenario", "'" + path + "'");
 }
 
 int run_simulate_command(const std::vector<std::string>& args) {

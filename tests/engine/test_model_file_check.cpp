@@ -152,7 +152,8 @@ TEST(ModelFileCheck, SigmaIsOptionalOnlyWhereNoElementDependsOnIt) {
   fsj.erase("sigma_deg");
   fsj["presets"][1].erase("sigma_deg");
   const ModelCheck check = check_model_file(write_model("fsj_no_sigma", fsj));
-  EXPECT_EQ(error_fields(check), (std::vector<std::string>{"sigma_deg", "presets[1].sigma_deg"}));
+  // The preset without sigma_deg takes the file's, whose absence is the one error.
+  EXPECT_EQ(error_fields(check), (std::vector<std::string>{"sigma_deg"}));
   EXPECT_EQ(check.errors[0].reason(), "missing: joint 'shoulder_1' has a fsj element whose stiffness depends on it");
 }
 

@@ -240,14 +240,15 @@ TEST(ModelLoading, BadUrdfValuesNameTheirJointOrLink) {
             "no error");
   EXPECT_EQ(InputErrorField([] { load_urdf_string(one_link_urdf(""), "."); }),
             "joint 'j' | moves no mass (its link and every link after it have no inertial): a singular mass matrix");
-  // urdfdom refuses non-finite numbers in the text itself.
-  EXPECT_EQ(with("<limit lower=\"-1.50098315672\"", "<limit lower=\"-inf\"").substr(0, 7), "urdf | ");
+  // Non-finite numbers in the text are refused naming the attribute (test_model_file_hardening has the other cases).
+  EXPECT_EQ(with("<limit lower=\"-1.50098315672\"", "<limit lower=\"-inf\""),
+            "joint 'shoulder_1' limit.lower | '-inf' is not a finite number");
   EXPECT_EQ(with("<limit lower=\"-1.50098315672\"", "<limit lower=\"3\""),
             "joint 'shoulder_1' limit | lower limit must be below the upper limit");
   EXPECT_EQ(with("<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"0 0 0\"/>"),
             "joint 'shoulder_1' axis | axis must be a non-zero finite vector");
-  EXPECT_EQ(with("<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"nan 0 0\" rpy=\"0 0 0\"/>").substr(0, 7),
-            "urdf | ");
+  EXPECT_EQ(with("<origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"nan 0 0\" rpy=\"0 0 0\"/>"),
+            "joint 'shoulder_1' origin.xyz | 'nan' in 'nan 0 0' is not a finite number");
 }
 
 // Byte-wise mutations of the URDF and the model file (seeded, so every run tries the same inputs): each loads or throws
