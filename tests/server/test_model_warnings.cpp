@@ -100,6 +100,20 @@ TEST(ValidateCommand, APresetTheSpringsCannotHoldIsNamedByThePreset) {
   EXPECT_NE(run.output.find("error: presets[1].q_eq_deg: preset 'candidate 2': "), std::string::npos) << run.output;
 }
 
+TEST(ValidateCommand, ADeviceOrADirectoryAsModelOrScenarioExitsTwoNamingIt) {
+  const fs::path dir = scratch_dir("validate_cli_device");
+  // /dev/zero used to be read until memory ran out; a directory gave rc 1 and a basic_filebuf error.
+  for (const std::string& model : {std::string("/dev/zero"), dir.string()}) {
+    const CliRun run = run_nnm("inspect --model " + model);
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("model: '" + model + "' is not a regular file"), std::string::npos) << run.output;
+  }
+  const fs::path model = write_david_variant(dir, [](nlohmann::json&) {});
+  const CliRun run = run_nnm("simulate --model " + model.string() + " --scenario " + dir.string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("--scenario: '" + dir.string() + "' is not a regular file"), std::string::npos) << run.output;
+}
+
 TEST(ModelRegistryWarnings, MissingMeshesAreWarnedOncePerFileAndDrawnAsPlaceholders) {
   const fs::path models = scratch_dir("registry_warnings");
   nlohmann::json model = read_json(source("tests/fixtures/iiwa14_elastic.json"));
