@@ -11,7 +11,8 @@ std::string read_text_file(const std::filesystem::path& path, const std::string&
   const std::string name = "'" + path.string() + "'";
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
-  if (!std::filesystem::exists(status)) throw InputError(field, "cannot read " + name + ": no such file");
+  if (!std::filesystem::exists(status))  // not found, or a directory on the way not searchable
+    throw InputError(field, "cannot read " + name + ": " + (error ? error.message() : std::string("no such file")));
   if (!std::filesystem::is_regular_file(status))
     throw InputError(field, name + " is not a regular file (a directory, device or pipe)");
   const std::uintmax_t size = std::filesystem::file_size(path, error);
