@@ -41,20 +41,24 @@ FrameOutput::FrameOutput(const SimulationRequest& request, const SimulationCallb
       stream_dt_(streaming_ ? 1.0 / callbacks.frame_rate_Hz : 0.0),
       sample_count_(static_cast<long>(std::floor(request.duration_s / sample_dt_ + 1e-9))),
       stream_count_(streaming_ ? static_cast<long>(std::floor(request.duration_s / stream_dt_ + 1e-9)) : 0),
+      last_sample_s_(request.duration_s - sample_count_ * sample_dt_ > 1e-9 * sample_dt_ ? request.duration_s : kNever),
       frame_spacing_s_(streaming_ ? std::min(sample_dt_, stream_dt_) : sample_dt_),
       x_out_(loop.layout().size()),
       signals_out_(signal_count(loop.layout().n)),
       history_(loop.layout().size(), signal_count(loop.layout().n)) {}
 
 void FrameOutput::emit(SimulationFrame frame, std::vector<SimulationFrame>& frames) {
-  if (frames.empty()) frames.reserve(static_cast<std::size_t>(sample_count_ + 2));
+  if (frames.empty()) frames.reserve(static_cast<std::size_t>(sample_count_ + 3));
   frames.push_back(std::move(frame));
   if (streaming_) callbacks_.on_frame(frames.back());
 }
 
 void FrameOutput::restart(double t, const Eigen::Ref<const Eigen::VectorXd>& x) { history_.restart(t, x); }
 
-double FrameOutput::sample_time(long k) const { return k <= sample_count_ ? k * sample_dt_ : kNever; }
+double FrameOutput::sample_time(long k) const {
+  if (k <= sample_count_) return k * sample_dt_;
+  return k == sample_count_ + 1 ? last_sample_s_ : kNever;
+}
 
 double FrameOutput::stream_time(long k) const { return k <= stream_count_ ? k * stream_dt_ : kNever; }
 

@@ -35,7 +35,7 @@ class FrameOutput {
                   std::vector<SimulationFrame>& frames);
 
  private:
-  // The k-th sample or stream time; infinite past the grid.
+  // The k-th sample (the grid's, then duration) or stream time; infinite past them.
   double sample_time(long k) const;
   double stream_time(long k) const;
   // How many frames emit_until(t) writes.
@@ -46,6 +46,7 @@ class FrameOutput {
   FrameSignals signals_;
   double sample_dt_, stream_dt_;
   long sample_count_, stream_count_;
+  double last_sample_s_;          // duration when it is not on the sample grid (its final state), else infinite
   double frame_spacing_s_;        // the shorter of the two grids' spacings
   long next_sample_ = 1, next_stream_ = 1;
   Eigen::VectorXd x_out_, signals_out_;

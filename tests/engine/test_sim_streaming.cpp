@@ -40,6 +40,28 @@ TEST(Streaming, FramesAtTheChosenRate) {
   EXPECT_GT(result.frames.back().theta_rad(0) - result.setup.theta_0_rad(0), 0.09);
 }
 
+// Issue f-sim 4: a duration off the sample grid (0.25 s at 10 Hz) ends with a frame at t = duration, the integrated
+// final state: equal to the last frame of the same run at 4 Hz, where 0.25 s is on the grid (the frames do not change
+// the integrator's steps, and at a step's end the interpolated signals are the evaluated ones).
+TEST(Streaming, ADurationOffTheGridEndsWithAFrameAtTheDuration) {
+  SimulationRequest request = hold_request(0.25);
+  request.sample_rate_Hz = 10.0;
+  const SimulationResult off_grid = simulate(david_arm(), request, {});
+  request.sample_rate_Hz = 4.0;
+  const SimulationResult on_grid = simulate(david_arm(), request, {});
+  ASSERT_EQ(off_grid.frames.size(), 4u);  // 0, 0.1, 0.2, 0.25
+  ASSERT_EQ(on_grid.frames.size(), 2u);   // 0, 0.25
+  EXPECT_EQ(off_grid.frames.back().t_s, 0.25);
+  EXPECT_EQ(off_grid.end_time_s, 0.25);
+  EXPECT_EQ(off_grid.stop_reason, SimulationStopReason::completed);
+  // Both are the integrator's state at its stop time; only the rounding of the interpolation at its end differs.
+  EXPECT_NEAR((off_grid.frames.back().q_rad - on_grid.frames.back().q_rad).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(off_grid.metrics.final_energy_J, on_grid.metrics.final_energy_J, 1e-12);
+  EXPECT_EQ(off_grid.metrics.final_energy_J, off_grid.frames.back().energy_J);
+  // The arm moves: the frame at 0.2 s is not the final state (the old last frame).
+  EXPECT_GT(std::abs(off_grid.frames[2].energy_J - off_grid.frames.back().energy_J), 1e-6);
+}
+
 TEST(Streaming, CancelStopsTheRun) {
   double last_t = 0.0;
   SimulationCallbacks callbacks;
