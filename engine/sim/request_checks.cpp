@@ -45,8 +45,18 @@ void check_timing(double duration_s, double sample_rate_Hz) {
   check_positive_up_to(duration_s, B::max_duration_s, "duration", " s");
   check_within(sample_rate_Hz, B::min_sample_rate_Hz, B::max_sample_rate_Hz, "sample_rate", " Hz");
   if (duration_s * sample_rate_Hz > B::max_frames)
-    throw InputError("sample_rate", "more than " + number_text(B::max_frames) +
-                                        " frames (duration times sample_rate): lower the rate or the duration");
+    throw InputError("sample_rate", number_text(duration_s * sample_rate_Hz) + " frames (duration times sample_rate) " +
+                                        "are more than the " + number_text(B::max_frames) +
+                                        " a result may hold: lower the rate or the duration");
+}
+
+// The integrator takes at least duration / max_step steps.
+void check_step_budget(double duration_s, const IntegratorSettings& integrator) {
+  const double steps = duration_s / integrator.max_step_s;
+  if (steps > B::max_steps)
+    throw InputError("integrator.max_step", "duration / max_step = " + number_text(steps) + " steps, more than the " +
+                                                number_text(B::max_steps) +
+                                                " a run may take: raise max_step or shorten the duration");
 }
 
 void check_esp_gains(const EspGains& gains, const std::string& path) {
@@ -86,6 +96,10 @@ struct ControllerParameterChecks {
 
 void check_controller(const ControllerSpec& spec, int n) {
   std::visit(ControllerParameterChecks{}, spec.params);
+  const bool needs_target = std::visit([](const auto& p) { return p.kNeedsTarget; }, spec.params);
+  if (needs_target && !spec.target)
+    throw InputError("controller.target", "missing: controller type '" + std::string(controller_type_name(spec.params)) +
+                                              "' needs a target mode {\"generator\": k, \"energy\": J}");
   check_joint_values(spec.motor_kp_Nm_rad, n, B::max_stiffness_gain_Nm_rad, "controller.kp", " N m/rad");
   check_joint_values(spec.motor_kd_Nms_rad, n, B::max_damping_gain_Nms_rad, "controller.kd", " N m s/rad");
 }
@@ -98,9 +112,16 @@ void check_torque_limits(const Eigen::VectorXd& limits_Nm, int n) {
     if (!(limits_Nm(i) > 0.0)) throw InputError("torque_limit_Nm", "must be positive, not " + number_text(limits_Nm(i)));
 }
 
-void check_startup(const StartupParams& startup) {
+void check_startup(const StartupParams& startup, const ControllerSpec& controller) {
   check_positive_up_to(startup.ramp_time_s, B::max_duration_s, "startup.ramp_time", " s");
   check_positive_up_to(startup.switch_time_s, B::max_duration_s, "startup.switch_time", " s");
+  if (startup.switch_time_s < startup.ramp_time_s)
+    throw InputError("startup.switch_time", "must not come before the end of the ramp: switch_time " +
+                                                number_text(startup.switch_time_s) + " s < ramp_time " +
+                                                number_text(startup.ramp_time_s) + " s");
+  if (!startup.target && !controller.target)
+    throw InputError("startup.target", "missing: the start-up runs to a mode's orbit: give startup.target or "
+                                       "controller.target");
   check_esp_gains(startup.gains, "startup");
 }
 
@@ -155,7 +176,7 @@ void check_plate(const Robot& robot, const ImpactParams& plate) {
   if (plate.oriented) {
     if (!plate.plane.point_W.allFinite()) throw InputError("impacts.point", "must be finite");
     if (!plate.plane.normal_W.allFinite()) throw InputError("impacts.normal", "must be finite");
-    if (!(plate.plane.normal_W.norm() > 0.0)) throw InputError("impacts.normal", "must not be zero");
+    if (!(plate.plane.normal_W.stableNorm() > 0.0)) throw InputError("impacts.normal", "must not be zero");
   } else if (!std::isfinite(plate.plate_height_m)) {
     throw InputError("impacts.z", "must be finite");
   }
@@ -195,7 +216,7 @@ void check_simulation_request(const Robot& robot, const SimulationRequest& reque
   for (const NamedModeTarget& named : named_mode_targets(robot, request))
     check_within(named.target.energy_J, B::min_energy_J, B::max_energy_J, named.energy_field, " J");
   check_controller(request.controller, n);
-  if (request.startup) check_startup(*request.startup);
+  if (request.startup) check_startup(*request.startup, request.controller);
   check_joint_values(request.friction.motor_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.motor", " N m s/rad");
   check_joint_values(request.friction.link_Nms_rad, n, B::max_damping_gain_Nms_rad, "friction.link", " N m s/rad");
   check_torque_limits(request.torque_limit_Nm, n);
@@ -203,6 +224,7 @@ void check_simulation_request(const Robot& robot, const SimulationRequest& reque
   check_strike_learning(robot, request);
   check_metric_windows(request.metric_windows);
   check_integrator(request.integrator);
+  check_step_budget(request.duration_s, request.integrator);
 }
 
 void check_comparison_request(const Robot& robot, const ComparisonRequest& request) {

@@ -13,9 +13,10 @@ namespace nnm {
 
 // Bounds on request numbers (README "Scenario files" lists them with their reasons).
 struct ScenarioBounds {
-  static constexpr double max_duration_s = 1e6;
+  static constexpr double max_duration_s = 1e4;                   // also bounds the palm marks (a few per period)
   static constexpr double min_sample_rate_Hz = 1e-3, max_sample_rate_Hz = 1e5;
-  static constexpr double max_frames = 1e7;                       // duration times sample rate
+  static constexpr double max_frames = 5e5;                       // duration times sample rate: 1.5 GB at the cap
+  static constexpr double max_steps = 1e7;                        // duration / integrator.max_step: minutes of CPU
   static constexpr double min_rtol = 1e-12, max_rtol = 1e-2;
   static constexpr double min_atol = 1e-14, max_atol = 1e-2;
   static constexpr double min_max_step_s = 1e-6, max_max_step_s = 1.0;

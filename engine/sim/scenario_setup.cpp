@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 #include "engine/control/motor_pd.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "engine/sim/strike_setup.hpp"
@@ -215,8 +216,6 @@ EspModel esp_model(const PreparedScenario& s) {
 void add_startup_phase(const SimulationRequest& request, const std::optional<GeneratorPoint>& startup_orbit,
                        PreparedScenario& s) {
   const StartupParams& startup = *request.startup;
-  if (startup.switch_time_s < startup.ramp_time_s)
-    throw InputError("startup.switch_time", "must not come before the end of the ramp (startup.ramp_time)");
   if (request.initial.kind != InitialState::Kind::equilibrium)
     throw InputError("initial", "a start-up begins at rest at the equilibrium: use {\"at\": \"equilibrium\"}");
   const GeneratorPoint& start = startup_orbit ? *startup_orbit : required_target(s, "startup");
@@ -338,6 +337,20 @@ void set_initial_state(const SimulationRequest& request, const std::optional<Gen
   s.setup.q_minus_rad = s.reference_mode->q_minus_rad;
 }
 
+// A palm that starts inside the plate meets a push from t = 0 that no impact caused.
+void check_palm_starts_outside_plate(const PreparedScenario& s, const ImpactParams& plate) {
+  const int n = s.arm->dof();
+  const StateLayout layout{n};
+  Data data(s.arm->model());
+  PlateContact<double> contact;
+  plate_contact(s.arm->model(), data, s.arm->robot.tcp_frame, plate, s.x0.segment(layout.q(), n), Eigen::VectorXd::Zero(n),
+                false, contact);
+  if (contact.distance_m < 0.0)
+    throw InputError(plate.oriented ? "impacts.point" : "impacts.z",
+                     "the palm starts " + number_text(-contact.distance_m) +
+                         " m inside the plate (its initial state at t = 0): place the plate beyond the palm");
+}
+
 }  // namespace
 
 PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& request, const ModesResult& modes) {
@@ -357,6 +370,7 @@ PreparedScenario prepare_scenario(const Robot& robot, const SimulationRequest& r
   s.phases.push_back({std::move(controller), has_startup ? request.startup->switch_time_s : 0.0,
                       controller_type_name(spec.params)});
   set_initial_state(request, orbits.initial, s);
+  if (s.plant.plate) check_palm_starts_outside_plate(s, *s.plant.plate);
   return s;
 }
 

@@ -27,7 +27,7 @@ SimulationResult simulate(const Robot& robot, const SimulationRequest& request, 
 
 PlatePlane plate_plane(const ImpactParams& plate) {
   if (!plate.oriented) return {Eigen::Vector3d(0.0, 0.0, plate.plate_height_m), Eigen::Vector3d::UnitZ()};
-  return {plate.plane.point_W, plate.plane.normal_W.normalized()};
+  return {plate.plane.point_W, plate.plane.normal_W.stableNormalized()};  // no overflow at 1e160
 }
 
 const char* stop_reason_name(SimulationStopReason reason) {

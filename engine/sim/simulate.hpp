@@ -37,6 +37,7 @@ enum class MotorHoldKind { locked, pd };
 // 1. Free release with link-side damping D_l = d I (study 3.3): d > 0 dissipates, d < 0 injects energy.
 struct FreeReleaseParams {
   static constexpr const char* kType = "free";
+  static constexpr bool kNeedsTarget = false;  // whether it needs controller.target (checked before the run)
   double link_damping_Nms_rad = 0.0;
   MotorHoldKind motor_hold = MotorHoldKind::locked;
 };
@@ -45,6 +46,7 @@ struct FreeReleaseParams {
 // device: no real actuator can set the link damping.
 struct LinkDampingRegulationParams {
   static constexpr const char* kType = "link_damping_regulation";
+  static constexpr bool kNeedsTarget = true;
   double gain_K_E_Nms_rad = 0.2;
   MotorHoldKind motor_hold = MotorHoldKind::locked;
 };
@@ -53,6 +55,7 @@ struct LinkDampingRegulationParams {
 // (ControllerSpec::hold_theta_d_rad, default theta_0).
 struct PdHoldParams {
   static constexpr const char* kType = "pd_hold";
+  static constexpr bool kNeedsTarget = false;
 };
 
 // Iterative learning of the strike point (engine/control/strike_learning.hpp): with impacts, the palm's hits are driven
@@ -66,6 +69,7 @@ struct StrikeLearningParams {
 // 5. Energy Pumping (study 4.1.2): theta_d = theta_0 - eps tanh(2 (E - E_d)) tanh(Dq^T q' / v_s) Dq, by the PD (3).
 struct EnergyPumpingParams {
   static constexpr const char* kType = "energy_pumping";
+  static constexpr bool kNeedsTarget = true;
   // Motor offset per unit Dq = (q+ - q-)/2 at full energy error. Unset: 0.2 from E_d = 1 J up, 0.2 J / E_d below.
   // The pumped power goes as eps tanh(2 (E - E_d)) E against a loss that goes as E, so a fixed eps leaves the same
   // gap in joules at every energy, a large one relative to a small E_d; a large eps at high energy makes the band swing.
@@ -83,6 +87,7 @@ enum class EspReferenceKind { fourier, seamed };
 // 6. ESP tracking of the target mode's periodic reference, starting at its rest point q+ at t = 0.
 struct EspTrackingParams {
   static constexpr const char* kType = "esp_tracking";
+  static constexpr bool kNeedsTarget = true;
   EspGains gains;
   EspReferenceKind reference = EspReferenceKind::fourier;
   double reference_step_s = 1e-3;                     // h of the seamed reference (a 1 kHz control loop's samples)
@@ -100,18 +105,20 @@ inline const char* esp_reference_name(EspReferenceKind kind) {
 // through psi^-1 as motor feed-forward, tracked by the motor PD.
 struct NonModalParams {
   static constexpr const char* kType = "non_modal";
+  static constexpr bool kNeedsTarget = true;
 };
 
 // 8. ESP with energy-regulating damping (the study's 5.2): ESP regulation at q_eq whose link damping D follows
 // D = K_E tanh(2 (E - E_d)); gains.link_damping_Nms_rad is unused (D is set online).
 struct EspDampingRegulationParams {
   static constexpr const char* kType = "esp_damping_regulation";
+  static constexpr bool kNeedsTarget = true;
   double gain_K_E_Nms_rad = 20.0;
   EspGains gains;
 };
 
 // Every alternative holds plain numbers only (per-joint values live in ControllerSpec), so that requests copy and
-// reassign without allocation. Each names its scenario "type" (kType); the API reads and writes, and the simulation
+// reassign without allocation. Each names its scenario "type" (kType) and whether it needs a target; the API reads and writes, and the simulation
 // builds, each alternative by an overload of its own, so that a new one fails to compile until all three exist.
 using ControllerParams = std::variant<FreeReleaseParams, LinkDampingRegulationParams, PdHoldParams,
                                       EnergyPumpingParams, EspTrackingParams, NonModalParams,

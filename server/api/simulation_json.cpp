@@ -295,8 +295,11 @@ ImpactParams impacts(const json& value) {
     plate.oriented = true;
     plate.plane = PlatePlane{vector3(jf::member(value, path, "point"), "impacts.point"),
                              vector3(jf::member(value, path, "normal"), "impacts.normal")};
+  } else {
+    // No default height: one the user never set may already hold the palm inside the plate.
+    if (!value.contains("z")) throw InputError("impacts.z", "missing: give the plate's height z [m] or point and normal");
+    plate.plate_height_m = jf::number(value["z"], "impacts.z");
   }
-  plate.plate_height_m = number_or(value, path, "z", plate.plate_height_m);
   const std::string law = value.contains("law") ? jf::text(value["law"], "impacts.law") : "linear";
   if (law == "linear") {
     if (value.contains("lambda") || value.contains("n"))
@@ -476,6 +479,7 @@ const char* palm_mark_name(PalmMark::Kind kind) {
 }  // namespace
 
 SimulationRequest simulation_request_from_json(const json& scenario, const Robot& robot) {
+  if (!scenario.is_object()) throw InputError("scenario", "must be a JSON object");
   jf::require_keys_within(scenario, "",
                           {"model", "sigma_deg", "q_eq_deg", "theta_deg", "preset", "initial", "controller", "startup",
                            "friction", "impacts", "torque_limit_Nm", "duration", "sample_rate", "metrics", "integrator"});
@@ -595,6 +599,10 @@ PlateSweepRequest plate_sweep_request_from_json(const json& body, const Robot& r
   json scenario = body;
   const json heights = jf::member(body, "", "heights");
   scenario.erase("heights");
+  // Each run's plate height comes from heights: a horizontal plate needs no z of its own here.
+  if (const auto plate = scenario.find("impacts");
+      plate != scenario.end() && plate->is_object() && !plate->contains("point") && !plate->contains("normal"))
+    (*plate)["z"] = 0.0;
   if (!heights.is_array() || heights.empty() || heights.size() > kMaxHeights)
     throw InputError("heights", "must be an array of 1 .. " + std::to_string(kMaxHeights) + " plate heights [m]");
   PlateSweepRequest request;

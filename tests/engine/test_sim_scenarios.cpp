@@ -114,6 +114,27 @@ TEST(Scenario, BadScenariosNameTheirField) {
   s = good_scenario();
   s["initial"] = {{"at", "home"}};
   EXPECT_EQ(failing_field(s), "initial.at");
+
+  // Issue f-sim 5 and 8: a plate needs its height (no default one the palm may already be inside), and a scenario
+  // that is not an object names the scenario.
+  s = good_scenario();
+  s["impacts"] = json::object();
+  EXPECT_EQ(failing_field(s), "impacts.z");
+  EXPECT_EQ(failing_field(json::array()), "scenario");
+  EXPECT_EQ(failing_field(json("candidate 1")), "scenario");
+}
+
+// Issue f-sim 6: a normal's length is no part of the canonical request (the cache key), however large or small.
+TEST(Scenario, PlateNormalsOfAnyLengthShareTheirCanonicalPlate) {
+  const auto canonical_plate = [](const json& normal) {
+    json s = good_scenario();
+    s["impacts"] = {{"point", {0.0, 0.0, -0.6}}, {"normal", normal}};
+    return api::canonical_simulation_json(api::simulation_request_from_json(s, david_arm()), "david_arm")["impacts"];
+  };
+  const json unit = canonical_plate({0.0, 0.0, 1.0});
+  EXPECT_EQ(canonical_plate({0.0, 0.0, 1e160}), unit);
+  EXPECT_EQ(canonical_plate({0.0, 0.0, 1e-300}), unit);
+  EXPECT_NE(canonical_plate({-1e308, -1e308, 0.0}), canonical_plate({0.0, 0.0, 1e160}));
 }
 
 TEST(Scenario, EnergyBelowTheModesLowestLimitIsAnInputError) {

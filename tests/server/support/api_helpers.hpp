@@ -31,7 +31,12 @@ inline nlohmann::json small_modes(int max_points = 6) {
 // hundreds of thousands of simulated seconds take minutes (the own BDF runs this free swing at RTF 3 500: 28 000 s
 // ended within a 10 s shutdown grace). Frames every 20 s keep the result small. The server needs a --max-duration that
 // allows it.
-inline nlohmann::json long_simulation(double duration_s = 400000.0) { return moving_simulation(duration_s, 0.05); }
+// Steps of 10 us (duration / max_step within the 1e7-step budget): 40 s takes millions of steps, many seconds of CPU.
+inline nlohmann::json long_simulation(double duration_s = 40.0) {
+  nlohmann::json request = moving_simulation(duration_s, 0.05);
+  request["integrator"] = {{"max_step", 1e-5}};
+  return request;
+}
 
 inline bool is_final_state(const std::string& state) {
   return state == "done" || state == "failed" || state == "cancelled" || state == "interrupted";
