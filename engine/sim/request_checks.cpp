@@ -177,6 +177,8 @@ void check_plate(const Robot& robot, const ImpactParams& plate) {
     if (!plate.plane.point_W.allFinite()) throw InputError("impacts.point", "must be finite");
     if (!plate.plane.normal_W.allFinite()) throw InputError("impacts.normal", "must be finite");
     if (!(plate.plane.normal_W.stableNorm() > 0.0)) throw InputError("impacts.normal", "must not be zero");
+  } else if (std::isnan(plate.plate_height_m)) {
+    throw InputError("impacts.z", "missing: give the plate's height z [m], or point and normal");
   } else if (!std::isfinite(plate.plate_height_m)) {
     throw InputError("impacts.z", "must be finite");
   }

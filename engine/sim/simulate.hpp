@@ -3,6 +3,7 @@
 // Plain structs; JSON lives in server/api/simulation_json.
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <variant>
@@ -160,6 +161,10 @@ struct PlatePlane {
 
 // How the plate pushes: the linear spring-damper of physics.md 4 or Hunt-Crossley.
 enum class ContactLaw { linear, hunt_crossley };
+
+// ImpactParams::plate_height_m of a scenario without impacts.z: refused by check_simulation_request unless a plate
+// sweep sets each run's height.
+inline constexpr double kPlateHeightNotGiven = std::numeric_limits<double>::quiet_NaN();
 
 // A plate (physics.md 4): horizontal at z = plate_height_m in the base frame unless oriented in `plane`. The TCP's
 // penetration delta = -n^T (p - p0) and its rate delta' give the push along n: linear K delta + d delta', or

@@ -295,11 +295,9 @@ ImpactParams impacts(const json& value) {
     plate.oriented = true;
     plate.plane = PlatePlane{vector3(jf::member(value, path, "point"), "impacts.point"),
                              vector3(jf::member(value, path, "normal"), "impacts.normal")};
-  } else {
-    // No default height: one the user never set may already hold the palm inside the plate.
-    if (!value.contains("z")) throw InputError("impacts.z", "missing: give the plate's height z [m] or point and normal");
-    plate.plate_height_m = jf::number(value["z"], "impacts.z");
   }
+  // No default height (one the user never set may hold the palm inside the plate): NaN until a sweep sets it.
+  plate.plate_height_m = number_or(value, path, "z", kPlateHeightNotGiven);
   const std::string law = value.contains("law") ? jf::text(value["law"], "impacts.law") : "linear";
   if (law == "linear") {
     if (value.contains("lambda") || value.contains("n"))
@@ -599,10 +597,6 @@ PlateSweepRequest plate_sweep_request_from_json(const json& body, const Robot& r
   json scenario = body;
   const json heights = jf::member(body, "", "heights");
   scenario.erase("heights");
-  // Each run's plate height comes from heights: a horizontal plate needs no z of its own here.
-  if (const auto plate = scenario.find("impacts");
-      plate != scenario.end() && plate->is_object() && !plate->contains("point") && !plate->contains("normal"))
-    (*plate)["z"] = 0.0;
   if (!heights.is_array() || heights.empty() || heights.size() > kMaxHeights)
     throw InputError("heights", "must be an array of 1 .. " + std::to_string(kMaxHeights) + " plate heights [m]");
   PlateSweepRequest request;

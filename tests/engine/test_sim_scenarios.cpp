@@ -119,7 +119,12 @@ TEST(Scenario, BadScenariosNameTheirField) {
   // that is not an object names the scenario.
   s = good_scenario();
   s["impacts"] = json::object();
-  EXPECT_EQ(failing_field(s), "impacts.z");
+  try {
+    check_simulation_request(david_arm(), api::simulation_request_from_json(s, david_arm()));
+    ADD_FAILURE() << "a plate without its height was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "impacts.z");
+  }
   EXPECT_EQ(failing_field(json::array()), "scenario");
   EXPECT_EQ(failing_field(json("candidate 1")), "scenario");
 }
