@@ -296,7 +296,8 @@ ImpactParams impacts(const json& value) {
     plate.plane = PlatePlane{vector3(jf::member(value, path, "point"), "impacts.point"),
                              vector3(jf::member(value, path, "normal"), "impacts.normal")};
   }
-  plate.plate_height_m = number_or(value, path, "z", plate.plate_height_m);
+  // No default height (one the user never set may hold the palm inside the plate): NaN until a sweep sets it.
+  plate.plate_height_m = number_or(value, path, "z", kPlateHeightNotGiven);
   const std::string law = value.contains("law") ? jf::text(value["law"], "impacts.law") : "linear";
   if (law == "linear") {
     if (value.contains("lambda") || value.contains("n"))
@@ -476,6 +477,7 @@ const char* palm_mark_name(PalmMark::Kind kind) {
 }  // namespace
 
 SimulationRequest simulation_request_from_json(const json& scenario, const Robot& robot) {
+  if (!scenario.is_object()) throw InputError("scenario", "must be a JSON object");
   jf::require_keys_within(scenario, "",
                           {"model", "sigma_deg", "q_eq_deg", "theta_deg", "preset", "initial", "controller", "startup",
                            "friction", "impacts", "torque_limit_Nm", "duration", "sample_rate", "metrics", "integrator"});
