@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "engine/common/errors.hpp"
@@ -41,6 +42,17 @@ SimulationRequest run_at_height(const PlateSweepRequest& request, double height_
   return run;
 }
 
+// Runs f for the k-th height; an error of the plate's height is the height's (heights[k]).
+template <class F>
+void at_height(std::size_t k, const F& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    if (e.field() != "impacts.z") throw;
+    throw InputError("heights[" + std::to_string(k) + "]", e.reason());
+  }
+}
+
 }  // namespace
 
 void check_plate_sweep_request(const Robot& robot, const PlateSweepRequest& request) {
@@ -53,14 +65,8 @@ void check_plate_sweep_request(const Robot& robot, const PlateSweepRequest& requ
                                      " s): the sweep measures the hits after it");
   if (!request.scenario.controller.target)
     throw InputError("controller.target", "the sweep needs a target mode: it places the plate along it");
-  for (std::size_t k = 0; k < request.plate_heights_m.size(); ++k) {
-    try {
-      check_simulation_request(robot, run_at_height(request, request.plate_heights_m[k]));
-    } catch (const InputError& e) {
-      if (e.field() != "impacts.z") throw;
-      throw InputError("heights[" + std::to_string(k) + "]", e.reason());
-    }
-  }
+  for (std::size_t k = 0; k < request.plate_heights_m.size(); ++k)
+    at_height(k, [&] { check_simulation_request(robot, run_at_height(request, request.plate_heights_m[k])); });
 }
 
 PlateSweepResult sweep_plate(const Robot& robot, const PlateSweepRequest& request, const SimulationCallbacks& callbacks) {
@@ -71,7 +77,10 @@ PlateSweepResult sweep_plate(const Robot& robot, const PlateSweepRequest& reques
   const ModesResult modes = compute_needed_modes(robot, runs.front(), modes_needed(robot, runs.front()), callbacks.cancelled);
   result.cancelled = modes.cancelled;
   for (std::size_t k = 0; k < runs.size() && !result.cancelled; ++k) {
-    PreparedScenario scenario = prepare_scenario(robot, runs[k], modes);
+    // The start's depth under the plate is known once the mode is: refused there, by the height that caused it.
+    std::optional<PreparedScenario> prepared;
+    at_height(k, [&] { prepared.emplace(prepare_scenario(robot, runs[k], modes)); });
+    PreparedScenario& scenario = *prepared;
     if (k == 0) {
       result.setup = scenario.setup;
       const Eigen::MatrixXd& palm = scenario.target->orbit.p_WTcp_m;  // 0 rows without a TCP

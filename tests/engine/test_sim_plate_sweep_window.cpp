@@ -55,5 +55,18 @@ TEST(PlateSweepWindow, ThePeakForceIsThatOfTheCountedHits) {
   EXPECT_EQ(point.peak_force_N, peak_N);  // exact: the same numbers, maximised the same way
 }
 
+// A plate above the palm's start (known once the mode is) is refused by the height that puts it there.
+TEST(PlateSweepWindow, AHeightWhoseStartIsInsideThePlateIsRefusedNamingTheHeight) {
+  const Robot& robot = test::david_arm();
+  const double lowest_m = sweep_plate(robot, sweep({-0.75}, 1.5), {}).lowest_palm_z_m;
+  try {
+    sweep_plate(robot, sweep({lowest_m - 0.01, lowest_m + 0.3}, 1.5), {});
+    ADD_FAILURE() << "a start 0.3 m under the plate was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "heights[1]") << e.what();
+    EXPECT_NE(std::string(e.what()).find("inside the plate"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace nnm
