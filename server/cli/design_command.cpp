@@ -12,6 +12,7 @@
 #include "engine/common/errors.hpp"
 #include "engine/design/design.hpp"
 #include "engine/model/json_fields.hpp"
+#include "engine/model/text_file.hpp"
 #include "server/api/design_json.hpp"
 #include "server/cli/options.hpp"
 #include "server/cluster/mpi_design.hpp"
@@ -30,14 +31,6 @@ const CommandSpec kDesign{
     {{"model", "FILE", "model file (JSON next to its URDF)", true},
      {"spec", "FILE", "design spec JSON (README, \"Mode design\")", true},
      {"out", "FILE", "result JSON", true}}};
-
-std::string read_file(const std::string& path, const std::string& field) {
-  std::ifstream file(path);
-  if (!file) throw InputError(field, "cannot read '" + path + "'");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 void print_progress(const DesignProgress& p) {
   std::ostringstream line;
@@ -58,7 +51,8 @@ struct DesignInputs {
 DesignInputs read_inputs(const Options& options) {
   Robot robot = load_robot(options.value("model"));
   const std::string spec_path = options.value("spec");
-  const nlohmann::json body = json_fields::parse_document(read_file(spec_path, "--spec"), "--spec", "'" + spec_path + "'");
+  const std::string spec_text = read_text_file(spec_path, "--spec", kMaxScenarioFileBytes);
+  const nlohmann::json body = json_fields::parse_document(spec_text, "--spec", "'" + spec_path + "'");
   DesignSpec spec;
   try {
     spec = api::design_spec_from_json(body, robot);
@@ -66,7 +60,8 @@ DesignInputs read_inputs(const Options& options) {
     throw InputError(spec_path + ": " + e.field(), e.reason());
   }
   const std::string files =
-      body.dump() + read_file(robot.model_path.string(), "--model") + read_file(robot.urdf_path.string(), "--model");
+      body.dump() + read_text_file(robot.model_path, "--model", kMaxModelFileBytes) +
+      read_text_file(robot.urdf_path, "--model", kMaxUrdfFileBytes);
   return {std::move(robot), std::move(spec), body, std::hash<std::string>{}(files)};
 }
 
