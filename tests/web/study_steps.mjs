@@ -24,18 +24,21 @@ export async function studySteps(page, { check, shot, text, points }) {
   check('Hunt-Crossley shows lambda and n instead of d', hunt);
   await page.selectOption('#impact-law', 'linear');
 
-  // The sweep: Energy Pumping on the mode, two plate heights, 2 s each
+  // The sweep: Energy Pumping on the mode, two plate heights, 7 s each (the hits count after the 5 s settle time)
   await page.selectOption('#controller', 'energy_pumping');
   await page.selectOption('#sim-initial', 'on_generator');
-  await page.fill('#duration', '2');
-  await page.fill('#sweep-lo', '-0.51');
-  await page.fill('#sweep-hi', '-0.47');
+  await page.fill('#duration', '7');
+  await page.fill('#sweep-lo', '-0.52');
+  await page.fill('#sweep-hi', '-0.495');  // the run's start leaves the palm at -0.488 m: a plate above it is refused
   await page.fill('#sweep-n', '2');
   await page.click('#sweep-plate');
+  // Ends on the result, or on a refusal: in the form's error line or beside the sweep's own fields.
   await page.waitForFunction(() => /heights; lowest palm point/.test(document.querySelector('#sweep-status').textContent)
-    || document.querySelector('#sim-error').textContent !== '', null, { timeout: 600000 });
+    || document.querySelector('#sim-error').textContent !== ''
+    || document.querySelector('#sweep-n').closest('.param-grid').querySelector('.field-error') !== null, null, { timeout: 600000 });
+  const refusal = await page.$eval('#sweep-n', (el) => el.closest('.param-grid').querySelector('.field-error')?.textContent ?? '');
   const swept = { status: await text(page, '#sweep-status'), bar: await page.$eval('#sweep-progress', (el) => el.value),
-    plotted: await points(page, 'sweep-peak_force') };
+    plotted: await points(page, 'sweep-peak_force'), refusal, error: await text(page, '#sim-error') };
   check('the plate sweep ends with its progress bar full and the three plots drawn', swept.bar === 1 && swept.plotted >= 2,
     JSON.stringify(swept));
   await shot(page, '6_plate_sweep');
