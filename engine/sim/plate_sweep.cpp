@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <string>
 
 #include "engine/common/errors.hpp"
@@ -76,11 +75,15 @@ PlateSweepResult sweep_plate(const Robot& robot, const PlateSweepRequest& reques
   PlateSweepResult result;
   const ModesResult modes = compute_needed_modes(robot, runs.front(), modes_needed(robot, runs.front()), callbacks.cancelled);
   result.cancelled = modes.cancelled;
+  if (result.cancelled) return result;
+  // Every height prepared before any runs: the start's depth under a plate is known once the mode is, and a height
+  // that puts the palm inside is refused (heights[k]) before the others' runs are spent.
+  std::vector<PreparedScenario> scenarios;
+  scenarios.reserve(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    at_height(k, [&] { scenarios.push_back(prepare_scenario(robot, runs[k], modes)); });
   for (std::size_t k = 0; k < runs.size() && !result.cancelled; ++k) {
-    // The start's depth under the plate is known once the mode is: refused there, by the height that caused it.
-    std::optional<PreparedScenario> prepared;
-    at_height(k, [&] { prepared.emplace(prepare_scenario(robot, runs[k], modes)); });
-    PreparedScenario& scenario = *prepared;
+    PreparedScenario& scenario = scenarios[k];
     if (k == 0) {
       result.setup = scenario.setup;
       const Eigen::MatrixXd& palm = scenario.target->orbit.p_WTcp_m;  // 0 rows without a TCP

@@ -15,7 +15,7 @@ JobKind comparison_job_kind() {
     const ComparisonRequest request = api::comparison_request_from_json(body, *model.robot);
     check_energy(request.target.energy_J, "energy", limits);
     // Three simulations of this duration: each within the limit.
-    check_duration(request.duration_s, request.sample_rate_Hz, limits);
+    check_duration(request.duration_s, limits);
     check_comparison(*model.robot, request);  // 422 now rather than a failed job later
     std::shared_ptr<const Robot> robot = model.robot;
     return jobs::JobSpec{"comparison", cache_key(api::canonical_comparison_json(request, model.id), model),

@@ -1,12 +1,11 @@
 #include "server/app/import_command.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
+#include "engine/model/text_file.hpp"
 #include "server/app/job_kind.hpp"
 #include "server/cli/options.hpp"
 #include "server/store/content_hash.hpp"
@@ -26,12 +25,12 @@ const cli::CommandSpec kSpec{
      {"spec", "FILE", "the design spec the result was computed from", true},
      {"result", "FILE", "the result JSON of `nnm design --out`", true}}};
 
-nlohmann::json read_json(const std::string& path, const std::string& option) {
-  std::ifstream file(path);
-  if (!file) throw InputError(option, "cannot read '" + path + "'");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return json_fields::parse_document(text.str(), option, "'" + path + "'");
+// A design result holds every evaluated setup: 800 bytes each on the David-like arm (measured, 68 samples), more with
+// more joints, so 1e5 samples (design_json's maximum) in well under this.
+constexpr std::uintmax_t kMaxResultFileBytes = std::uintmax_t{512} << 20;
+
+nlohmann::json read_json(const std::string& path, const std::string& option, std::uintmax_t max_bytes) {
+  return json_fields::parse_document(read_text_file(path, option, max_bytes), option, "'" + path + "'");
 }
 
 const JobKind& design_kind() {
@@ -74,7 +73,7 @@ void check_result(const nlohmann::json& result, const ModelEntry& model) {
     for (std::size_t k = 0; k < candidates.size(); ++k)
       check_candidate(candidates[k], "candidates[" + std::to_string(k) + "]", static_cast<int>(joints.size()));
   } catch (const InputError& e) {
-    throw InputError("--result", e.what());
+    throw InputError("--result", e.message());
   }
 }
 
@@ -84,7 +83,7 @@ jobs::JobSpec design_job(nlohmann::json body, const ModelEntry& model, const std
   try {
     return design_kind().prepare(body, model, RequestLimits{});
   } catch (const InputError& e) {
-    throw InputError(option, e.what());
+    throw InputError(option, e.message());
   }
 }
 
@@ -114,9 +113,9 @@ int run_import_command(const std::vector<std::string>& args) {
       ModelRegistry::scan(options->optional_value("models").value_or((repo / "meshes").string()), problems);
   const ModelEntry* model = models.find(options->value("model"));
   if (!model) throw InputError("--model", "no model '" + options->value("model") + "' in the models directory");
-  const nlohmann::json result = read_json(options->value("result"), "--result");
+  const nlohmann::json result = read_json(options->value("result"), "--result", kMaxResultFileBytes);
   check_result(result, *model);
-  const jobs::JobSpec job = design_job(read_json(options->value("spec"), "--spec"), *model, "--spec");
+  const jobs::JobSpec job = design_job(read_json(options->value("spec"), "--spec", kMaxScenarioFileBytes), *model, "--spec");
   // The result answers exactly this spec: a later POST of the spec is served from it.
   if (design_job(result["spec"], *model, "--result: spec").canonical_json != job.canonical_json)
     throw InputError("--result", "spec: is not --spec once canonical (the result was computed from another spec)");

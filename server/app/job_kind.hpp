@@ -14,8 +14,7 @@ namespace nnm::app {
 struct RequestLimits {
   double max_energy_J = 50.0;            // modes max_energy, simulation and comparison target energies
   int max_points = 200;                  // modes max_points per generator
-  double max_duration_s = 120.0;         // simulation and comparison duration
-  double max_frames = 2e6;               // duration times sample rate
+  double max_duration_s = 120.0;         // simulation and comparison duration (frames: the engine's ScenarioBounds)
   int threads_per_job = 1;               // engine threads of one job: the cores shared by nnm serve --workers
 };
 

@@ -18,17 +18,14 @@ void check_energy(double energy_J, const std::string& field, const RequestLimits
     throw InputError(field, "is above this server's maximum of " + number_text(limits.max_energy_J) + " J (nnm serve --max-energy)");
 }
 
-void check_duration(double duration_s, double sample_rate_Hz, const RequestLimits& limits) {
+void check_duration(double duration_s, const RequestLimits& limits) {
   if (!(duration_s > 0.0)) throw InputError("duration", "must be positive");
   if (duration_s > limits.max_duration_s)
     throw InputError("duration", "is above this server's maximum of " + number_text(limits.max_duration_s) + " s (nnm serve --max-duration)");
-  if (duration_s * sample_rate_Hz > limits.max_frames)
-    throw InputError("sample_rate", "duration times sample_rate is above this server's maximum of " +
-                                        number_text(limits.max_frames) + " frames");
 }
 
 void check_simulation_limits(const SimulationRequest& request, const RequestLimits& limits) {
-  check_duration(request.duration_s, request.sample_rate_Hz, limits);
+  check_duration(request.duration_s, limits);
   if (request.initial.kind == InitialState::Kind::on_generator) check_energy(request.initial.mode.energy_J, "initial.energy", limits);
   if (request.controller.target) check_energy(request.controller.target->energy_J, "controller.target.energy", limits);
   if (request.startup && request.startup->target) check_energy(request.startup->target->energy_J, "startup.target.energy", limits);

@@ -9,8 +9,8 @@ namespace nnm::app {
 
 // 0 <= energy_J <= limits.max_energy_J.
 void check_energy(double energy_J, const std::string& field, const RequestLimits& limits);
-// 0 < duration_s <= limits.max_duration_s and duration_s * sample_rate_Hz <= limits.max_frames.
-void check_duration(double duration_s, double sample_rate_Hz, const RequestLimits& limits);
+// 0 < duration_s <= limits.max_duration_s.
+void check_duration(double duration_s, const RequestLimits& limits);
 
 // The duration and every mode energy of a simulation (initial, controller target, start-up target) within the limits;
 // simulations and plate sweeps alike.

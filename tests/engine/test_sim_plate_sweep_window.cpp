@@ -55,17 +55,22 @@ TEST(PlateSweepWindow, ThePeakForceIsThatOfTheCountedHits) {
   EXPECT_EQ(point.peak_force_N, peak_N);  // exact: the same numbers, maximised the same way
 }
 
-// A plate above the palm's start (known once the mode is) is refused by the height that puts it there.
+// A plate above the palm's start (known once the mode is) is refused by the height that puts it there, before any
+// height's run (none reports progress).
 TEST(PlateSweepWindow, AHeightWhoseStartIsInsideThePlateIsRefusedNamingTheHeight) {
   const Robot& robot = test::david_arm();
   const double lowest_m = sweep_plate(robot, sweep({-0.75}, 1.5), {}).lowest_palm_z_m;
+  int runs_done = 0;
+  SimulationCallbacks callbacks;
+  callbacks.on_progress = [&](double, const std::string&) { ++runs_done; };
   try {
-    sweep_plate(robot, sweep({lowest_m - 0.01, lowest_m + 0.3}, 1.5), {});
+    sweep_plate(robot, sweep({lowest_m - 0.01, lowest_m + 0.3}, 1.5), callbacks);
     ADD_FAILURE() << "a start 0.3 m under the plate was accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "heights[1]") << e.what();
     EXPECT_NE(std::string(e.what()).find("inside the plate"), std::string::npos) << e.what();
   }
+  EXPECT_EQ(runs_done, 0);
 }
 
 }  // namespace
