@@ -350,7 +350,7 @@ TEST_F(Api, SimulationJobResultCsvAndCacheHit) {
 
 TEST_F(Api, CancelAnswersAtOnceAndFreesTheWorker) {
   HttpClient http(port());
-  const HttpAnswer posted = http.post("/api/simulations", long_simulation(50.0));
+  const HttpAnswer posted = http.post("/api/simulations", long_simulation(90.0));
   ASSERT_EQ(posted.status, 202) << posted.body;
   const std::int64_t job = posted.json()["job"];
   ASSERT_EQ(wait_for_job(http, job, "running")["state"], "running");
@@ -549,15 +549,15 @@ TEST(ApiLimits, FullQueueIs429WithRetryAfterAndTheTimeLimitFailsAJob) {
   ServerProcess server(scratch_dir("api_limits"),
                        {"--workers", "1", "--queue", "1", "--max-duration", "2000000", "--job-timeout", "1.5"});
   HttpClient http(server.port());
-  const std::int64_t first = http.post("/api/simulations", long_simulation(60.0)).json()["job"];
+  const std::int64_t first = http.post("/api/simulations", long_simulation(90.0)).json()["job"];
   ASSERT_EQ(wait_for_job(http, first, "running")["state"], "running");
-  const HttpAnswer second = http.post("/api/simulations", long_simulation(60.0001));
+  const HttpAnswer second = http.post("/api/simulations", long_simulation(90.0001));
   ASSERT_EQ(second.status, 202);
-  const HttpAnswer third = http.post("/api/simulations", long_simulation(60.0002));
+  const HttpAnswer third = http.post("/api/simulations", long_simulation(90.0002));
   expect_error(third, 429, "queue_full", nullptr);
   EXPECT_EQ(third.header("retry-after"), "5");
   // The same request as the running one is that job, not a new one, even with the queue full.
-  const HttpAnswer same = http.post("/api/simulations", long_simulation(60.0));
+  const HttpAnswer same = http.post("/api/simulations", long_simulation(90.0));
   EXPECT_EQ(same.status, 202);
   EXPECT_EQ(same.json()["job"], first);
   const nlohmann::json failed = wait_for_job(http, first, "", std::chrono::seconds(30));

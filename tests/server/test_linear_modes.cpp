@@ -150,7 +150,7 @@ TEST_F(LinearModesApi, RefusesWhatTheModesRequestRefusesNamingTheSameField) {
 TEST_F(LinearModesApi, IsAnsweredWhileTheJobWorkerIsBusyAndTheQueueWaits) {
   HttpClient http(port());
   const std::int64_t running = http.post("/api/simulations", long_simulation()).json()["job"];
-  const std::int64_t queued = http.post("/api/simulations", long_simulation(40.0001)).json()["job"];
+  const std::int64_t queued = http.post("/api/simulations", long_simulation(95.0001)).json()["job"];
   ASSERT_EQ(wait_for_job(http, running, "running")["state"], "running");
   ASSERT_EQ(http.get("/api/jobs/" + std::to_string(queued)).json()["state"], "queued");
   const HttpAnswer answer = http.post("/api/linear_modes", {{"model", "david_arm"}, {"preset", "candidate 2"}});

@@ -23,7 +23,7 @@ TEST(Restart, KillNineKeepsResultsAndTheKilledJobReadsInterrupted) {
     HttpClient http(server.port());
     done = run_simulation(http, quick_simulation(0.5, 50.0));
     ASSERT_EQ(done.state, "done");
-    killed_job = http.post("/api/simulations", long_simulation(54.0)).json()["job"];
+    killed_job = http.post("/api/simulations", long_simulation(94.0)).json()["job"];
     ASSERT_EQ(wait_for_job(http, killed_job, "running")["state"], "running");
     EXPECT_EQ(server.stop(SIGKILL), 128 + SIGKILL);
   }
@@ -39,7 +39,7 @@ TEST(Restart, KillNineKeepsResultsAndTheKilledJobReadsInterrupted) {
   ASSERT_EQ(cached.status, 200);
   EXPECT_EQ(cached.json()["job"], done.job);
   // The interrupted one runs again, as a new job.
-  const HttpAnswer again = http.post("/api/simulations", long_simulation(54.0));
+  const HttpAnswer again = http.post("/api/simulations", long_simulation(94.0));
   ASSERT_EQ(again.status, 202);
   const std::int64_t rerun = again.json()["job"];
   EXPECT_GT(rerun, killed_job);
@@ -55,7 +55,7 @@ TEST(Restart, SigtermFinishesShortJobsInterruptsLongOnesAndExitsZero) {
     args.insert(args.end(), {"--shutdown-grace", "10", "--workers", "2"});
     ServerProcess server(data, args);
     HttpClient http(server.port());
-    long_job = http.post("/api/simulations", long_simulation(56.0)).json()["job"];
+    long_job = http.post("/api/simulations", long_simulation(96.0)).json()["job"];
     ASSERT_EQ(wait_for_job(http, long_job, "running")["state"], "running");
     // A quarter of a second of computing (a few seconds with sanitizers): finishes within the grace time.
     short_job = http.post("/api/simulations", moving_simulation(20.0, 10.0)).json()["job"];

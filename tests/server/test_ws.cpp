@@ -156,7 +156,7 @@ TEST_F(Ws, SimulationStreamsPoseFramesAtMostAtTheRequestedRateAndNeverAheadOfRea
 TEST_F(Ws, CancelEndsTheStream) {
   HttpClient http(port());
   WsClient client(port());
-  const std::int64_t job = http.post("/api/simulations", long_simulation(52.0)).json()["job"];
+  const std::int64_t job = http.post("/api/simulations", long_simulation(92.0)).json()["job"];
   client.send({{"type", "subscribe"}, {"job", job}});
   ASSERT_EQ(wait_for_job(http, job, "running")["state"], "running");
   EXPECT_EQ(http.del("/api/jobs/" + std::to_string(job)).json()["state"], "cancelled");

@@ -26,14 +26,13 @@ inline nlohmann::json small_modes(int max_points = 6) {
   return {{"model", "david_arm"}, {"preset", "candidate 1"}, {"max_points", max_points}};
 }
 
-// A simulation long enough to be cancelled, killed or timed out mid-way on any machine: the arm keeps moving, so the
-// integrator's steps stay short (an arm at rest let CVODE take steps so long that a fast machine finished it), and
-// hundreds of thousands of simulated seconds take minutes (the own BDF runs this free swing at RTF 3 500: 28 000 s
-// ended within a 10 s shutdown grace). Frames every 20 s keep the result small. The server needs a --max-duration that
-// allows it.
-// Steps of 10 us (duration / max_step within the 1e7-step budget): 40 s takes millions of steps, many seconds of CPU.
-inline nlohmann::json long_simulation(double duration_s = 40.0) {
+// A simulation long enough to be cancelled, killed or timed out mid-way on any machine (28 000 s of free swing once
+// ended within a 10 s shutdown grace): steps bounded to 10 us, so 90 s or more are 9e6 steps, near the 1e7-step
+// budget (duration / max_step), of ESP tracking, whose law in time jets makes a step cost 3.7 us (measured, idle VM:
+// 0.42 s of CPU a simulated second, twice the free swing's): over 30 s of CPU. Frames every 20 s keep the result small.
+inline nlohmann::json long_simulation(double duration_s = 95.0) {
   nlohmann::json request = moving_simulation(duration_s, 0.05);
+  request["controller"] = {{"type", "esp_tracking"}, {"target", {{"generator", 1}, {"energy", 0.5}}}};
   request["integrator"] = {{"max_step", 1e-5}};
   return request;
 }
