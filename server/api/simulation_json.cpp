@@ -594,22 +594,42 @@ json simulation_result_to_json(const SimulationResult& result, const Robot& robo
 
 PlateSweepRequest plate_sweep_request_from_json(const json& body, const Robot& robot) {
   constexpr std::size_t kMaxHeights = 200;
-  json scenario = body;
-  const json heights = jf::member(body, "", "heights");
-  scenario.erase("heights");
-  if (!heights.is_array() || heights.empty() || heights.size() > kMaxHeights)
-    throw InputError("heights", "must be an array of 1 .. " + std::to_string(kMaxHeights) + " plate heights [m]");
   PlateSweepRequest request;
+  std::vector<PlateHeightOrigin> given;
+  for (PlateHeightOrigin origin :
+       {PlateHeightOrigin::base_frame, PlateHeightOrigin::lowest_palm_point, PlateHeightOrigin::across_swing})
+    if (body.is_object() && body.contains(plate_heights_field(origin))) given.push_back(origin);
+  if (given.size() > 1)
+    throw InputError(plate_heights_field(given.back()),
+                     "give one of heights (base frame), heights_above_lowest or heights_across_swing");
+  request.origin = given.empty() ? PlateHeightOrigin::base_frame : given.front();
+  const std::string field = plate_heights_field(request.origin);
+  json scenario = body;
+  const json heights = jf::member(body, "", field);
+  scenario.erase(field);
+  if (request.origin == PlateHeightOrigin::across_swing) {
+    request.swing_height_count = jf::integer(heights, field);
+    if (request.swing_height_count < 1 || request.swing_height_count > static_cast<int>(kMaxHeights))
+      throw InputError(field, "must be a count of 1 .. " + std::to_string(kMaxHeights) + " plate heights");
+    request.scenario = simulation_request_from_json(scenario, robot);
+    return request;
+  }
+  if (!heights.is_array() || heights.empty() || heights.size() > kMaxHeights)
+    throw InputError(field, "must be an array of 1 .. " + std::to_string(kMaxHeights) + " plate heights [m]");
   request.plate_heights_m = std::vector<double>(heights.size());
   for (std::size_t k = 0; k < heights.size(); ++k)
-    request.plate_heights_m[k] = jf::number(heights[k], "heights[" + std::to_string(k) + "]");
+    request.plate_heights_m[k] = jf::number(heights[k], field + "[" + std::to_string(k) + "]");
   request.scenario = simulation_request_from_json(scenario, robot);
   return request;
 }
 
 json canonical_plate_sweep_json(const PlateSweepRequest& request, const std::string& model_id) {
   json canonical = canonical_simulation_json(request.scenario, model_id);
-  canonical["heights"] = request.plate_heights_m;
+  const char* field = plate_heights_field(request.origin);
+  if (request.origin == PlateHeightOrigin::across_swing)
+    canonical[field] = request.swing_height_count;
+  else
+    canonical[field] = request.plate_heights_m;
   return canonical;
 }
 

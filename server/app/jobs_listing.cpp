@@ -10,6 +10,7 @@
 #include <string_view>
 #include <utility>
 
+#include "server/http/safe_path.hpp"
 #include "server/jobs/job_messages.hpp"
 #include "server/jobs/job_state.hpp"
 
@@ -46,6 +47,14 @@ std::int64_t parameter_value(std::string_view name, std::string_view text, std::
   return value;
 }
 
+// One query parameter (decoded) into the page.
+void page_parameter(Page& page, std::string_view key, std::string_view value) {
+  if (key == "offset") page.offset = parameter_value(key, value, 0, kMaxOffset);
+  else if (key == "limit") page.limit = static_cast<int>(parameter_value(key, value, 1, kMaxLimit));
+  else if (key == "job") page.job = parameter_value(key, value, 1, std::numeric_limits<std::int64_t>::max());
+  else throw bad_parameter(400, "unknown_field", std::string(key), "unknown parameter (offset, limit, job)");
+}
+
 // offset and limit from the query string; any other key is an error, as in request bodies.
 Page page_of(std::string_view target) {
   Page page;
@@ -57,11 +66,12 @@ Page page_of(std::string_view target) {
     query = amp == std::string_view::npos ? std::string_view() : query.substr(amp + 1);
     if (pair.empty()) continue;
     const std::size_t eq = pair.find('=');
-    const std::string_view key = pair.substr(0, eq), value = eq == std::string_view::npos ? std::string_view() : pair.substr(eq + 1);
-    if (key == "offset") page.offset = parameter_value(key, value, 0, kMaxOffset);
-    else if (key == "limit") page.limit = static_cast<int>(parameter_value(key, value, 1, kMaxLimit));
-    else if (key == "job") page.job = parameter_value(key, value, 1, std::numeric_limits<std::int64_t>::max());
-    else throw bad_parameter(400, "unknown_field", std::string(key), "unknown parameter (offset, limit, job)");
+    const std::optional<std::string> key = http::percent_decode(pair.substr(0, eq));
+    const std::optional<std::string> value =
+        http::percent_decode(eq == std::string_view::npos ? std::string_view() : pair.substr(eq + 1));
+    if (!key || !value)
+      throw bad_parameter(400, "wrong_type", std::string(pair.substr(0, eq)), "holds a malformed %-escape");
+    page_parameter(page, *key, *value);
   }
   return page;
 }

@@ -1,7 +1,6 @@
 #include "server/cli/compare_command.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <iostream>
 
 #include "engine/common/errors.hpp"
@@ -10,6 +9,7 @@
 #include "engine/sim/request_checks.hpp"
 #include "server/api/comparison_json.hpp"
 #include "server/cli/options.hpp"
+#include "server/cli/output_file.hpp"
 
 namespace nnm::cli {
 namespace {
@@ -29,8 +29,8 @@ const CommandSpec kCompare{
                                "simulated period, finite-difference derivatives, repeated)"},
      {"esp-reference-step", "S", "sample step h of the seamed reference [s] (default 0.001)"},
      {"duration", "S", "simulated time [s] (default 10; at least 6: the metrics start at 5 s and need 1 s)"},
-     {"out", "FILE", "result JSON"},
-     {"csv", "FILE", "the table as CSV"}}};
+     {"out", "FILE", "result JSON", false, Writes::file},
+     {"csv", "FILE", "the table as CSV", false, Writes::file}}};
 
 // An error of the comparison request named by the option a user gives: the body's keys are the options' names with _
 // for -, and the frame count the CLI's fixed sample rate makes is --duration's.
@@ -71,16 +71,8 @@ int run_compare_command(const std::vector<std::string>& args) {
       throw option_error(e, defaults.sample_rate_Hz);  // also an energy beyond the generator's reach, found running
     }
   }();
-  if (options->has("out")) {
-    std::ofstream file(options->value("out"));
-    if (!file) throw InputError("--out", "cannot write '" + options->value("out") + "'");
-    file << json.dump(2) << "\n";
-  }
-  if (options->has("csv")) {
-    std::ofstream file(options->value("csv"));
-    if (!file) throw InputError("--csv", "cannot write '" + options->value("csv") + "'");
-    file << api::comparison_csv(json);
-  }
+  if (options->has("out")) write_text_file("--out", options->value("out"), json.dump(2) + "\n");
+  if (options->has("csv")) write_text_file("--csv", options->value("csv"), api::comparison_csv(json));
   std::cout << api::comparison_markdown(json);
   return 0;
 }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "engine/modes/modes.hpp"
 #include "server/api/modes_json.hpp"
 #include "server/cli/options.hpp"
+#include "server/cli/output_file.hpp"
 #include "server/cli/warnings_output.hpp"
 
 namespace nnm::cli {
@@ -34,8 +34,9 @@ const CommandSpec kModes{
       "largest continuation step in (q, omega tau) [rad], 1e-4 .. 0.3 (default: 0.3); smaller: denser generators"},
      {"at-branch-point", "continue|stop|switch",
       "at a branch point: flag it and continue (default), end the generator, or follow the bifurcating branch"},
-     {"out", "FILE", "result JSON (what GET /api/results/{id} answers)"},
-     {"csv", "DIR", "generators.csv (one row per point) and orbits_<k>.csv (eigenmanifold samples) in DIR"}}};
+     {"out", "FILE", "result JSON (what GET /api/results/{id} answers)", false, Writes::file},
+     {"csv", "DIR", "generators.csv (one row per point) and orbits_<k>.csv (eigenmanifold samples) in DIR", false,
+      Writes::directory}}};
 
 // The request body of POST /api/modes from the options, so that the CLI and the server validate alike.
 nlohmann::json request_body(const Options& options) {
@@ -65,12 +66,6 @@ std::string option_of(const std::string& field) {
       name == "q-eq-deg" || name == "theta-deg" || name == "max-step" || name == "at-branch-point")
     return "--" + name;
   return field;
-}
-
-void write_file(const std::string& option, const std::filesystem::path& path, const std::string& text) {
-  std::ofstream file(path);
-  if (!file) throw InputError("--" + option, "cannot write '" + path.string() + "'");
-  file << text;
 }
 
 nlohmann::json summary(const nlohmann::json& result) {
@@ -119,15 +114,16 @@ int run_modes_command(const std::vector<std::string>& args) {
   print_warnings("modes", equilibrium_margin_warnings(robot, result.deflection_bounds, result.equilibrium.q_rad,
                                                       result.equilibrium.theta_rad, "equilibrium"));
   const nlohmann::json json = api::modes_result_to_json(result, robot);
-  if (options->has("out")) write_file("out", options->value("out"), json.dump() + "\n");
+  if (options->has("out")) write_text_file("--out", options->value("out"), json.dump() + "\n");
   if (options->has("csv")) {
     const std::filesystem::path dir = options->value("csv");
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) throw InputError("--csv", "cannot create directory '" + dir.string() + "': " + error.message());
-    write_file("csv", dir / "generators.csv", api::modes_csv(json));
+    write_text_file("--csv", dir / "generators.csv", api::modes_csv(json));
     for (const GeneratorResult& g : result.generators)
-      write_file("csv", dir / ("orbits_" + std::to_string(g.index) + ".csv"), api::modes_orbits_csv(json, g.index));
+      write_text_file("--csv", dir / ("orbits_" + std::to_string(g.index) + ".csv"),
+                      api::modes_orbits_csv(json, g.index));
   }
   std::cout << summary(json).dump(2) << "\n";
   return 0;

@@ -1,9 +1,12 @@
 #include "server/cli/options.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "server/cli/output_file.hpp"
 
 namespace nnm::cli {
 
@@ -13,31 +16,32 @@ std::optional<std::string> Options::optional_value(const std::string& name) cons
   return found->second;
 }
 
+// A decimal number with an optional sign, as JSON writes them (no hex, no surrounding spaces), finite.
 double Options::number(const std::string& name) const {
   const std::string& text = value(name);
-  std::size_t used = 0;
+  const char* first = text.data() + (text.starts_with('+') && text.size() > 1 && text[1] != '-' ? 1 : 0);
+  const char* last = text.data() + text.size();
   double x = 0.0;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(x))
+  const auto [end, error] = std::from_chars(first, last, x, std::chars_format::general);
+  if (error != std::errc() || end != last || !std::isfinite(x))
     throw InputError("--" + name, "'" + text + "' is not a finite number");
   return x;
 }
 
 std::vector<double> Options::numbers(const std::string& name) const {
+  const std::string& text = value(name);
   std::vector<double> out;
-  std::stringstream stream(value(name));
-  std::string item;
-  while (std::getline(stream, item, ',')) {
+  for (std::size_t begin = 0;;) {
+    const std::size_t comma = std::min(text.find(',', begin), text.size());
     Options single;
-    single.values_[name] = item;
+    single.values_[name] = text.substr(begin, comma - begin);
+    if (single.values_[name].empty())
+      throw InputError("--" + name, "item " + std::to_string(out.size() + 1) + " of '" + text +
+                                        "' is empty (a comma-separated list of numbers)");
     out.push_back(single.number(name));
+    if (comma == text.size()) return out;
+    begin = comma + 1;
   }
-  if (out.empty()) throw InputError("--" + name, "needs a comma-separated list of numbers");
-  return out;
 }
 
 std::optional<Options> parse_options(const CommandSpec& spec, const std::vector<std::string>& args, std::string& help_out) {
@@ -69,6 +73,9 @@ std::optional<Options> parse_options(const CommandSpec& spec, const std::vector<
   }
   for (const OptionSpec& option : spec.options)
     if (option.required && !options.has(option.name)) throw InputError("--" + option.name, "is required");
+  for (const OptionSpec& option : spec.options)
+    if (option.writes != Writes::nothing && options.has(option.name))
+      check_writable("--" + option.name, options.value(option.name), option.writes == Writes::directory);
   return options;
 }
 

@@ -7,11 +7,16 @@
 
 namespace nnm::cli {
 
+// What an option's value names that the command will write: checked when the options are parsed, so that a path that
+// cannot be written is refused before the computation, not after it.
+enum class Writes { nothing, file, directory };
+
 struct OptionSpec {
   std::string name;        // without the leading "--"
   std::string value_name;  // empty for a flag
   std::string help;        // meaning and unit
   bool required = false;
+  Writes writes = Writes::nothing;
 };
 
 struct CommandSpec {
@@ -29,12 +34,13 @@ class Options {
   std::optional<std::string> optional_value(const std::string& name) const;
   // The value as a finite number; InputError("--name") otherwise.
   double number(const std::string& name) const;
-  // A comma-separated list of finite numbers; InputError("--name") otherwise.
+  // A comma-separated list of finite numbers, none empty; InputError("--name") otherwise.
   std::vector<double> numbers(const std::string& name) const;
   std::map<std::string, std::string> values_;
 };
 
-// Parses args (after the subcommand); throws InputError("--x") for unknown, repeated, valueless or missing options.
+// Parses args (after the subcommand); throws InputError("--x") for unknown, repeated, valueless or missing options, and
+// for an output path that cannot be written.
 // Returns nullopt when --help was asked for (the help text is then in help_out).
 std::optional<Options> parse_options(const CommandSpec& spec, const std::vector<std::string>& args, std::string& help_out);
 

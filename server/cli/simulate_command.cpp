@@ -1,7 +1,6 @@
 #include "server/cli/simulate_command.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "engine/common/errors.hpp"
@@ -10,6 +9,7 @@
 #include "engine/sim/simulate.hpp"
 #include "server/api/simulation_json.hpp"
 #include "server/cli/options.hpp"
+#include "server/cli/output_file.hpp"
 #include "server/cli/warnings_output.hpp"
 
 namespace nnm::cli {
@@ -22,14 +22,8 @@ const CommandSpec kSimulate{
     "timing as JSON; --out writes the whole result (frames as columns), --csv one row per frame.",
     {{"model", "FILE", "model file (JSON next to its URDF)", true},
      {"scenario", "FILE", "scenario JSON", true},
-     {"out", "FILE", "result JSON (what GET /api/results/{id} answers)"},
-     {"csv", "FILE", "frames as CSV"}}};
-
-void write_file(const std::string& option, const std::string& path, const std::string& text) {
-  std::ofstream file(path);
-  if (!file) throw InputError("--" + option, "cannot write '" + path + "'");
-  file << text;
-}
+     {"out", "FILE", "result JSON (what GET /api/results/{id} answers)", false, Writes::file},
+     {"csv", "FILE", "frames as CSV", false, Writes::file}}};
 
 }  // namespace
 
@@ -50,8 +44,8 @@ int run_simulate_command(const std::vector<std::string>& args) {
   const SimulationRequest request = api::simulation_request_from_json(read_scenario(options->value("scenario")), robot);
   const SimulationResult result = simulate(robot, request, {});
   const nlohmann::json json = api::simulation_result_to_json(result, robot);
-  if (options->has("out")) write_file("out", options->value("out"), json.dump() + "\n");
-  if (options->has("csv")) write_file("csv", options->value("csv"), api::simulation_csv(json));
+  if (options->has("out")) write_text_file("--out", options->value("out"), json.dump() + "\n");
+  if (options->has("csv")) write_text_file("--csv", options->value("csv"), api::simulation_csv(json));
   nlohmann::json summary;
   for (const char* key : {"setup", "metrics", "events", "stop", "timing", "solver"}) summary[key] = json[key];
   summary["frames"] = result.frames.size();

@@ -1,7 +1,6 @@
 #include "server/cli/sweep_plate_command.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -9,6 +8,7 @@
 #include "engine/sim/plate_sweep.hpp"
 #include "server/api/simulation_json.hpp"
 #include "server/cli/options.hpp"
+#include "server/cli/output_file.hpp"
 #include "server/cli/simulate_command.hpp"
 #include "server/cli/warnings_output.hpp"
 
@@ -25,23 +25,42 @@ const CommandSpec kSweepPlate{
     "parameters (default: the linear 6000 N/m, 2000 N s/m plate). Progress on stderr.",
     {{"model", "FILE", "model file (JSON next to its URDF)", true},
      {"scenario", "FILE", "scenario JSON", true},
-     {"heights", "LO:HI:N", "plate heights z* [m, base frame]: N evenly from LO to HI (N <= 200; N = 1 needs LO = HI)", true},
-     {"out", "FILE", "result JSON"}}};
+     {"heights", "LO:HI:N", "plate heights z* [m, base frame]: N evenly from LO to HI (N <= 200; N = 1 needs LO = HI)"},
+     {"above-lowest", "LO:HI:N",
+      "instead of --heights: the plate's heights [m] above the palm's lowest point on the "
+      "target orbit (e.g. -0.005:0.01:4)"},
+     {"across-swing", "N",
+      "instead of --heights: N heights from 5 mm below the palm's lowest point on the target orbit "
+      "to just below the palm's start"},
+     {"out", "FILE", "result JSON", false, Writes::file}}};
 
-// "lo:hi:n" -> n heights from lo to hi.
-std::vector<double> heights(const std::string& text) {
+// "lo:hi:n" of --option -> n heights from lo to hi.
+std::vector<double> heights(const std::string& option, const std::string& text) {
   std::istringstream in(text);
   double lo = 0.0, hi = 0.0;
   int n = 0;
   char colon1 = 0, colon2 = 0;
   if (!(in >> lo >> colon1 >> hi >> colon2 >> n) || colon1 != ':' || colon2 != ':' || !in.eof())
-    throw InputError("--heights", "must be LO:HI:N, e.g. -0.52:-0.48:9, not '" + text + "'");
-  if (!std::isfinite(lo) || !std::isfinite(hi) || hi < lo) throw InputError("--heights", "needs finite LO <= HI");
-  if (n < 1 || n > kMaxHeights) throw InputError("--heights", "N must be within 1 .. " + std::to_string(kMaxHeights));
-  if (n == 1 && hi != lo) throw InputError("--heights", "one height (N = 1) needs LO = HI, e.g. -0.5:-0.5:1");
+    throw InputError(option, "must be LO:HI:N, e.g. -0.52:-0.48:9, not '" + text + "'");
+  if (!std::isfinite(lo) || !std::isfinite(hi) || hi < lo) throw InputError(option, "needs finite LO <= HI");
+  if (n < 1 || n > kMaxHeights) throw InputError(option, "N must be within 1 .. " + std::to_string(kMaxHeights));
+  if (n == 1 && hi != lo) throw InputError(option, "one height (N = 1) needs LO = HI, e.g. -0.5:-0.5:1");
   std::vector<double> out;
   for (int k = 0; k < n; ++k) out.push_back(n == 1 ? lo : lo + (hi - lo) * k / (n - 1));
   return out;
+}
+
+// An error of the k-th height ("heights[k]", "heights_above_lowest[k]") as the option's, naming the height by number.
+InputError option_error(const InputError& e) {
+  if (e.field() == "heights_across_swing") return InputError("--across-swing", e.reason());
+  for (const auto& [field, option] :
+       {std::pair{"heights_above_lowest[", "--above-lowest"}, std::pair{"heights[", "--heights"}}) {
+    const std::string prefix = field;
+    if (e.field().starts_with(prefix))
+      return InputError(option,
+                        "height " + std::to_string(std::stoi(e.field().substr(prefix.size())) + 1) + ": " + e.reason());
+  }
+  return e;
 }
 
 }  // namespace
@@ -56,18 +75,33 @@ int run_sweep_plate_command(const std::vector<std::string>& args) {
   const Robot robot = load_robot(options->value("model"));
   print_warnings("sweep-plate", robot.warnings);
   PlateSweepRequest request;
-  request.plate_heights_m = heights(options->value("heights"));
+  const int given = options->has("heights") + options->has("above-lowest") + options->has("across-swing");
+  if (given != 1) throw InputError("--heights", "give one of --heights (base frame), --above-lowest or --across-swing");
+  if (options->has("heights")) request.plate_heights_m = heights("--heights", options->value("heights"));
+  if (options->has("above-lowest")) {
+    request.origin = PlateHeightOrigin::lowest_palm_point;
+    request.plate_heights_m = heights("--above-lowest", options->value("above-lowest"));
+  }
+  if (options->has("across-swing")) {
+    request.origin = PlateHeightOrigin::across_swing;
+    const double count = options->number("across-swing");
+    if (!(count >= 1 && count <= kMaxHeights && count == std::floor(count)))
+      throw InputError("--across-swing", "must be a whole number of heights, 1 .. " + std::to_string(kMaxHeights));
+    request.swing_height_count = static_cast<int>(count);
+  }
   request.scenario = api::simulation_request_from_json(read_scenario(options->value("scenario")), robot);
   SimulationCallbacks callbacks;
   callbacks.on_progress = [](double fraction, const std::string& message) {
     std::cerr << "sweep-plate: " << static_cast<int>(100 * fraction) << " % " << message << "\n";
   };
-  const nlohmann::json json = api::plate_sweep_to_json(sweep_plate(robot, request, callbacks));
-  if (options->has("out")) {
-    std::ofstream file(options->value("out"));
-    if (!file) throw InputError("--out", "cannot write '" + options->value("out") + "'");
-    file << json.dump(2) << "\n";
-  }
+  const nlohmann::json json = [&] {
+    try {
+      return api::plate_sweep_to_json(sweep_plate(robot, request, callbacks));
+    } catch (const InputError& e) {
+      throw option_error(e);
+    }
+  }();
+  if (options->has("out")) write_text_file("--out", options->value("out"), json.dump(2) + "\n");
   std::cout << "| z* [m] | above lowest [m] | hits | energy lost per hit [J] | peak force [N] | keeps the mode |\n"
                "|---|---|---|---|---|---|\n";
   for (const nlohmann::json& p : json["points"])

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "server/http/request_refusal.hpp"
+#include "server/http/safe_path.hpp"
 
 namespace nnm::http {
 namespace beast = boost::beast;
@@ -38,6 +39,8 @@ void HttpSession::read_request() {
 
 void HttpSession::on_header(beast::error_code error, std::size_t) {
   if (error) return refuse_or_close(error);
+  const auto target = parser_->get().target();  // routes, limits and the upgrade see the path alone
+  parser_->get().target(origin_form(std::string_view(target.data(), target.size())));
   // The route's own limit (POST /api/models takes a mesh zip), known from the request line before the body is read.
   body_limit_bytes_ = service_->router.body_limit(parser_->get()).value_or(service_->limits.body_limit_bytes);
   const auto content_length = parser_->content_length();

@@ -10,6 +10,8 @@ int hex_value(char c) {
   return -1;
 }
 
+}  // namespace
+
 std::optional<std::string> percent_decode(std::string_view text) {
   std::string out;
   out.reserve(text.size());
@@ -27,7 +29,19 @@ std::optional<std::string> percent_decode(std::string_view text) {
   return out;
 }
 
-}  // namespace
+std::string origin_form(std::string_view target) {
+  const std::size_t scheme_end = target.find("://");
+  if (target.empty() || target.front() == '/' || scheme_end == std::string_view::npos) return std::string(target);
+  const std::string_view scheme = target.substr(0, scheme_end);
+  const auto lower = [](char c) { return static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c); };
+  std::string scheme_lower;
+  for (const char c : scheme) scheme_lower.push_back(lower(c));
+  if (scheme_lower != "http" && scheme_lower != "https") return std::string(target);
+  const std::string_view rest = target.substr(scheme_end + 3);
+  const std::size_t path = rest.find_first_of("/?#");
+  if (path == std::string_view::npos) return "/";
+  return rest[path] == '/' ? std::string(rest.substr(path)) : "/" + std::string(rest.substr(path));
+}
 
 std::optional<std::vector<std::string>> decode_path_segments(std::string_view target) {
   const std::size_t query = target.find_first_of("?#");

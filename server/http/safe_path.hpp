@@ -8,6 +8,13 @@
 
 namespace nnm::http {
 
+// text with its %-escapes decoded; nullopt for a malformed escape (a '%' not followed by two hex digits).
+std::optional<std::string> percent_decode(std::string_view text);
+
+// The origin form ("/api/models?x") of an absolute-form request target ("http://host:8080/api/models?x", which HTTP/1.1
+// servers must accept, RFC 9112 3.2.2); any other target as it is.
+std::string origin_form(std::string_view target);
+
 // The decoded path segments of a request target's path (query dropped), or nullopt when a segment is unsafe:
 // "." or "..", or it decodes to '/', '\\' or NUL, or holds a malformed %-escape. Empty segments (a//b, a trailing '/')
 // are kept as "" so callers can tell "dir/" from "dir".

@@ -1,6 +1,7 @@
 // The CLI's refusals name its own options, with one stderr line and exit status 2: compare's duration (which must
 // leave a power window after the settle time), its energy beyond the generator's reach, its frame limit; inspect's
-// non-finite h; sweep-plate's one height between two ends.
+// non-finite h; sweep-plate's one height between two ends; an output path that cannot be written, before anything is
+// computed; a number list with an empty item, a hexadecimal or a padded number.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -60,6 +61,37 @@ TEST(CliMessages, SweepPlateRefusesOneHeightBetweenTwoEnds) {
   const std::string sweep = "sweep-plate --model " + kModel + " --scenario " + NNM_SOURCE_DIR +
                             "/meshes/david_arm/scenarios/impacts.json --heights ";
   expect_refusal_naming(sweep + "-0.52:-0.44:1", "--heights");
+}
+
+// A refusal of an output path comes from the option parser: no progress line (modes prints one per point), nothing run.
+void expect_output_refused(const std::string& arguments, const std::string& option, const std::string& reason) {
+  expect_refusal_naming(arguments, option);
+  const Refusal r = run_nnm(arguments);
+  EXPECT_NE(r.stderr_text.find(reason), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text.find("points"), std::string::npos) << "computed before the refusal: " << r.stderr_text;
+}
+
+TEST(CliMessages, AnOutputPathThatCannotBeWrittenIsRefusedBeforeTheComputation) {
+  const std::string modes = "modes --model " + kModel + " --preset \"candidate 1\" --generators 1";
+  expect_output_refused(modes + " --out /nonexistent-nnm-dir/result.json", "--out", "does not exist");
+  expect_output_refused(modes + " --out /tmp", "--out", "it is a directory");
+  expect_output_refused(modes + " --csv /etc/passwd/csv", "--csv", "is not a directory");  // below a regular file
+  const std::string simulate =
+      "simulate --model " + kModel + " --scenario " + NNM_SOURCE_DIR + "/meshes/david_arm/scenarios/impacts.json";
+  expect_output_refused(simulate + " --csv /nonexistent-nnm-dir/frames.csv", "--csv", "does not exist");
+  expect_output_refused(kCompare + " --energy 0.5 --out /etc/passwd/out.json", "--out", "is not a directory");
+}
+
+TEST(CliMessages, NumberListsRefuseAnEmptyItemAHexadecimalAndPadding) {
+  const std::string modes = "modes --model " + kModel + " --q-eq-deg ";
+  expect_refusal_naming(modes + "10,20,30,40,", "--q-eq-deg");  // getline once dropped the trailing empty item
+  expect_refusal_naming(modes + "10,,30,40", "--q-eq-deg");
+  expect_refusal_naming(modes + "0x10,20,30,40", "--q-eq-deg");  // strtod reads 16
+  expect_refusal_naming(modes + "\" 10,20,30,40\"", "--q-eq-deg");
+  expect_refusal_naming("modes --model " + kModel + " --max-energy 0x1", "--max-energy");
+  const Refusal accepted =
+      run_nnm("modes --model " + kModel + " --preset \"candidate 1\" --generators 1 --max-energy +1e-2");
+  EXPECT_EQ(accepted.exit_status, 0) << accepted.stderr_text;  // a leading + and an exponent are numbers
 }
 
 }  // namespace

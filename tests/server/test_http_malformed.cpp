@@ -124,5 +124,14 @@ TEST_F(HttpMalformed, HeadOfAStaticFileIsItsHeaderWithoutTheBody) {
   EXPECT_TRUE(answer.closed);
 }
 
+// An absolute-form target (what a proxy sends; RFC 9112 3.2.2: servers must accept it) is routed by its path.
+TEST_F(HttpMalformed, AnAbsoluteFormTargetIsRoutedByItsPath) {
+  const test::HttpAnswer answer = exchange(
+      port(),
+      "POST http://127.0.0.1:8080/api/echo HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nConnection: close\r\n\r\nhi");
+  EXPECT_EQ(answer.status, 200) << answer.body;
+  EXPECT_EQ(answer.body, "hi");
+}
+
 }  // namespace
 }  // namespace nnm::http

@@ -92,6 +92,11 @@ TEST_F(JobsListing, RejectsBadPagingNamingTheParameter) {
   EXPECT_EQ(error_of("/api/jobs?limit=ten", 400)["code"], "wrong_type");
   EXPECT_EQ(error_of("/api/jobs?limit=", 400)["field"], "limit");
   EXPECT_EQ(error_of("/api/jobs?page=2", 400)["code"], "unknown_field");
+  EXPECT_EQ(error_of("/api/jobs?limit=%2", 400)["field"], "limit");         // a malformed escape
+  EXPECT_EQ(error_of("/api/jobs?limit=%31%30%31", 422)["field"], "limit");  // "101", decoded before it is read
+  const HttpAnswer escaped = http.get("/api/jobs?%6Cimit=%32");             // "limit=2"
+  EXPECT_EQ(escaped.status, 200) << escaped.body;
+  EXPECT_EQ(escaped.json()["limit"], 2);
 }
 
 }  // namespace

@@ -80,6 +80,39 @@ TEST_F(PlateSweepApi, RefusesMissingOrEmptyHeightsByName) {
   EXPECT_EQ(missing.json()["error"]["field"], "heights");
 }
 
+// heights_above_lowest: measured from the palm's lowest point on the target orbit, never with heights; a count across
+// the swing (the page's default) is a whole number of 1 .. 200.
+TEST_F(PlateSweepApi, HeightsAboveTheLowestPalmPointAreRunAndNeverMixedWithHeights) {
+  HttpClient http(port());
+  nlohmann::json both = sweep({-0.5});
+  both["heights_above_lowest"] = {0.005};
+  const HttpAnswer mixed = http.post("/api/plate_sweeps", both);
+  EXPECT_EQ(mixed.status, 422) << mixed.body;
+  EXPECT_EQ(mixed.json()["error"]["field"], "heights_above_lowest");
+  nlohmann::json counted = sweep({});
+  counted.erase("heights");
+  counted["heights_across_swing"] = 0;
+  const HttpAnswer none = http.post("/api/plate_sweeps", counted);
+  EXPECT_EQ(none.status, 422) << none.body;
+  EXPECT_EQ(none.json()["error"]["field"], "heights_across_swing");
+  counted["heights_across_swing"] = 2.5;
+  const HttpAnswer fraction = http.post("/api/plate_sweeps", counted);
+  EXPECT_EQ(fraction.status, 400) << fraction.body;
+  EXPECT_EQ(fraction.json()["error"]["field"], "heights_across_swing");
+  nlohmann::json relative = sweep({});
+  relative.erase("heights");
+  relative["heights_above_lowest"] = {0.005};
+  const HttpAnswer posted = http.post("/api/plate_sweeps", relative);
+  ASSERT_EQ(posted.status, 202) << posted.body;
+  const nlohmann::json status = wait_for_job(http, posted.json()["job"], "", std::chrono::seconds(300));
+  ASSERT_EQ(status["state"], "done") << status.dump();
+  const nlohmann::json result = http.get("/api/results/" + std::to_string(posted.json()["job"].get<int>())).json();
+  const nlohmann::json& point = result["points"][0];
+  EXPECT_NEAR(point["above_lowest"].get<double>(), 0.005, 1e-12);  // z* - lowest, rounded once
+  EXPECT_NEAR(point["plate_z"].get<double>(), result["lowest_palm_z"].get<double>() + 0.005, 1e-12);
+  EXPECT_GE(point["hits"].get<int>(), 5);  // as the same plate given in the base frame (the test above)
+}
+
 // Checked when posted, before a job exists: every height within the arm's reach, a horizontal plate, and the server's
 // limits on every mode energy (as for simulations: the initial orbit's too).
 TEST_F(PlateSweepApi, RefusesABadSweepWhenPosted) {

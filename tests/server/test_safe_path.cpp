@@ -52,5 +52,24 @@ TEST(PercentEncodeSegment, RoundTripsThroughDecode) {
   EXPECT_EQ(*decode_path_segments(std::string("/").append(percent_encode_segment(safe))), (std::vector<std::string>{safe}));
 }
 
+TEST(OriginForm, AnAbsoluteTargetBecomesItsPathAndQuery) {
+  EXPECT_EQ(origin_form("http://127.0.0.1:8080/api/jobs?limit=2"), "/api/jobs?limit=2");
+  EXPECT_EQ(origin_form("HTTPS://host/"), "/");
+  EXPECT_EQ(origin_form("http://host"), "/");
+  EXPECT_EQ(origin_form("http://host?x=1"), "/?x=1");
+  EXPECT_EQ(origin_form("/api/models"), "/api/models");                // origin form already
+  EXPECT_EQ(origin_form("/a?next=http://b/c"), "/a?next=http://b/c");  // a URL inside the query stays
+  EXPECT_EQ(origin_form("ftp://host/x"), "ftp://host/x");              // not HTTP: left to be refused as no path
+}
+
+TEST(PercentDecode, DecodesEscapesAndRefusesMalformedOnes) {
+  EXPECT_EQ(*percent_decode("%32%30"), "20");
+  EXPECT_EQ(*percent_decode("a%2Fb"), "a/b");
+  EXPECT_EQ(*percent_decode(""), "");
+  EXPECT_FALSE(percent_decode("%2"));
+  EXPECT_FALSE(percent_decode("%zz"));
+  EXPECT_FALSE(percent_decode("5%"));
+}
+
 }  // namespace
 }  // namespace nnm::http

@@ -28,8 +28,9 @@ export async function studySteps(page, { check, shot, text, points }) {
   await page.selectOption('#controller', 'energy_pumping');
   await page.selectOption('#sim-initial', 'on_generator');
   await page.fill('#duration', '7');
-  await page.fill('#sweep-lo', '-0.52');
-  await page.fill('#sweep-hi', '-0.495');  // the run's start leaves the palm at -0.488 m: a plate above it is refused
+  // The default row, across the swing (5 mm below the palm's lowest point to just below its start, here at rest at q+),
+  // in two heights: it suits every setup and start, so it is run, not refused
+  const defaults = { span: await page.inputValue('#sweep-span'), loDisabled: await page.isDisabled('#sweep-lo') };
   await page.fill('#sweep-n', '2');
   await page.click('#sweep-plate');
   // Ends on the result, or on a refusal: in the form's error line or beside the sweep's own fields.
@@ -41,6 +42,8 @@ export async function studySteps(page, { check, shot, text, points }) {
     plotted: await points(page, 'sweep-peak_force'), refusal, error: await text(page, '#sim-error') };
   check('the plate sweep ends with its progress bar full and the three plots drawn', swept.bar === 1 && swept.plotted >= 2,
     JSON.stringify(swept));
+  check('the sweep\'s default row across the swing is run, not refused',
+    defaults.span === 'swing' && defaults.loDisabled && swept.refusal === '' && swept.error === '', JSON.stringify({ defaults, swept }));
   await shot(page, '6_plate_sweep');
   await page.uncheck('#impacts');
 
