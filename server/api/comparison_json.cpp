@@ -48,8 +48,11 @@ ComparisonRequest comparison_request_from_json(const json& body, const Robot& ro
     else if (level != "baseline") throw InputError("friction", "must be \"baseline\" or \"doubled\", not \"" + level + "\"");
   }
   if (body.contains("esp_reference")) request.esp_reference = esp_reference_kind(body["esp_reference"], "esp_reference");
-  if (body.contains("esp_reference_step"))
+  if (body.contains("esp_reference_step")) {
     request.esp_reference_step_s = jf::positive_number(body["esp_reference_step"], "esp_reference_step");
+    if (request.esp_reference != EspReferenceKind::seamed)  // would be ignored: the Fourier reference is not sampled
+      throw InputError("esp_reference_step", "is the seamed reference's sample step: give it with esp_reference \"seamed\"");
+  }
   if (body.contains("duration")) request.duration_s = jf::positive_number(body["duration"], "duration");
   if (body.contains("sample_rate")) request.sample_rate_Hz = jf::positive_number(body["sample_rate"], "sample_rate");
   return request;

@@ -176,6 +176,8 @@ EspTrackingParams read_params(std::type_identity<EspTrackingParams>, const json&
   params.gains = esp_gains(c, path);
   params.reference = esp_reference_or(c, path, params.reference);
   params.reference_step_s = positive_or(c, path, "reference_step", params.reference_step_s);
+  if (c.contains("reference_step") && params.reference != EspReferenceKind::seamed)  // would be ignored
+    throw InputError(path + ".reference_step", "is the seamed reference's sample step: give it with reference \"seamed\"");
   return params;
 }
 

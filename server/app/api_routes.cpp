@@ -56,6 +56,14 @@ const ModelEntry& model(const ApiContext& context, const std::string& id) {
   return *entry;
 }
 
+// A message about a file with the file's directory left out: a client learns nothing of the server's file system.
+std::string without_directory(std::string message, const std::filesystem::path& file) {
+  const std::string directory = file.parent_path().string() + "/";
+  for (std::size_t at = message.find(directory); at != std::string::npos; at = message.find(directory, at))
+    message.erase(at, directory.size());
+  return message;
+}
+
 Response mesh(const ApiContext& context, const PathParams& params) {
   const ModelEntry& entry = model(context, params[0]);
   const std::string& file = params[1];
@@ -69,7 +77,7 @@ Response mesh(const ApiContext& context, const PathParams& params) {
   try {
     glb = context.meshes->glb(found->second, &was_cached);
   } catch (const assets::UnreadableMesh& e) {
-    throw api::ApiException({422, "unreadable_mesh", e.what(), ""});
+    throw api::ApiException({422, "unreadable_mesh", without_directory(e.what(), found->second), ""});
   }
   Response response = http::body_response(Status::ok, *glb, "model/gltf-binary");
   response.set("X-Nnm-Cache", was_cached ? "hit" : "miss");

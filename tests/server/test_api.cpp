@@ -613,7 +613,7 @@ TEST(ApiSymlinks, LinksOutOfTheModelsAndWebDirectoriesAre404) {
   expect_error(http.get("/out/secret.txt"), 404, "not_found", nullptr);
 }
 
-// A model whose mesh file is not a mesh: the model's fault (422 naming the file), not a server bug (500).
+// A model whose mesh file is not a mesh: the model's fault (422 naming the file, not where it lies), not a server bug.
 TEST(ApiMeshes, AnUnreadableMeshIs422NamingItsFile) {
   const std::filesystem::path dir = scratch_dir("api_unreadable_mesh");
   const std::filesystem::path models = dir / "models" / "arm";
@@ -625,6 +625,8 @@ TEST(ApiMeshes, AnUnreadableMeshIs422NamingItsFile) {
   HttpClient http(server.port());
   const nlohmann::json body = expect_error(http.get("/api/models/david_arm/meshes/upper_arm.glb"), 422, "unreadable_mesh", nullptr);
   EXPECT_NE(body["error"]["message"].get<std::string>().find("upper_arm.obj"), std::string::npos) << body.dump();
+  // without the server's directories (the scratch path is absolute)
+  EXPECT_EQ(body["error"]["message"].get<std::string>().find(models.string()), std::string::npos) << body.dump();
   EXPECT_EQ(http.get("/api/models/david_arm/meshes/forearm.glb").status, 200);  // the others still convert
 }
 

@@ -47,6 +47,12 @@ TEST(CliMessages, CompareRefusesADurationWithoutAPowerWindowNamingDuration) {
   expect_refusal_naming(kCompare + " --energy 0.5 --duration 1e5", "--duration");    // 1e8 frames at 1000 Hz
 }
 
+TEST(CliMessages, CompareRefusesAReferenceStepWithoutTheSeamedReference) {
+  // The Fourier reference has no sample step: the option would change nothing, so it is refused, not ignored.
+  expect_refusal_naming(kCompare + " --energy 0.5 --esp-reference-step 0.002", "--esp-reference-step");
+  expect_refusal_naming(kCompare + " --energy 0.5 --esp-reference fourier --esp-reference-step 0.002", "--esp-reference-step");
+}
+
 TEST(CliMessages, CompareNamesEnergyForAnEnergyBeyondTheGeneratorsReach) {
   // Generator 1 of candidate 2 ends at a deflection bound near 9 J: found while computing the modes, not by a check.
   expect_refusal_naming(kCompare + " --energy 50 --duration 6", "--energy");
