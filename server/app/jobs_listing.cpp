@@ -151,7 +151,7 @@ json listing_entry(const store::JobRecord& record) {
           {"state", record.state},
           {"created_unix_s", record.created_unix_s},
           {"finished_unix_s", record.finished_unix_s > 0.0 ? json(record.finished_unix_s) : json(nullptr)},
-          {"result", record.state == jobs::to_string(jobs::JobState::done) ? json(jobs::result_url(record.id)) : json(nullptr)}};
+          {"result", record.has_result ? json(jobs::result_url(record.id)) : json(nullptr)}};
 }
 
 Response list_jobs(const ApiContext& context, const Request& request) {

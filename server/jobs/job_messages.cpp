@@ -11,7 +11,7 @@ nlohmann::json job_status_json(const JobView& job) {
           {"progress", job.progress},
           {"message", job.message},
           {"error", job.error},
-          {"result", job.state == JobState::done ? nlohmann::json(result_url(job.id)) : nlohmann::json(nullptr)}};
+          {"result", job.has_result ? nlohmann::json(result_url(job.id)) : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json state_message(const JobView& job) {
@@ -37,7 +37,7 @@ nlohmann::json end_message(const JobView& job, const nlohmann::json& metrics) {
           {"state", to_string(job.state)},
           {"error", job.error},
           {"metrics", metrics},
-          {"result", job.state == JobState::done ? nlohmann::json(result_url(job.id)) : nlohmann::json(nullptr)}};
+          {"result", job.has_result ? nlohmann::json(result_url(job.id)) : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json error_message(const api::ApiError& error) { return {{"type", "error"}, {"error", api::error_json(error)}}; }

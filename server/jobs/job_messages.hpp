@@ -17,6 +17,7 @@ struct JobView {
   double progress = 0.0;
   std::string message;
   nlohmann::json error;  // {"code", "message", "field"} or null
+  bool has_result = false;  // done, or interrupted by a shutdown with what it computed until then
 };
 
 // GET /api/jobs/{id}.

@@ -30,9 +30,14 @@ struct LiveJob {
   std::optional<FrameClock> first_frame;  // when the first pose frame was computed, and its simulated time
   std::atomic<bool> stop{false};       // cancel, shutdown, time limit: read by the worker without the lock
   std::atomic<bool> timed_out{false};  // set with `stop` by the deadline watchdog
+  bool has_result = false;             // done, or stopped by a shutdown with its partial result stored
 };
 
 namespace {
+
+constexpr const char* kInterrupted = "the server stopped before this job finished";
+constexpr const char* kInterruptedWithResult =
+    "the server stopped before this job finished: its result holds what it computed";
 
 std::shared_ptr<const std::string> shared_text(const nlohmann::json& message) {
   return std::make_shared<const std::string>(message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
@@ -116,7 +121,7 @@ void JobService::watch_deadlines() {
 }
 
 JobView JobService::view_locked(const LiveJob& job) const {
-  return {job.id, job.kind, job.state, job.progress, job.message, job.error};
+  return {job.id, job.kind, job.state, job.progress, job.message, job.error, job.has_result};
 }
 
 void JobService::publish_locked(const LiveJob& job, StreamEvent::Kind kind, const nlohmann::json& message) {
@@ -179,7 +184,7 @@ std::optional<JobView> JobService::view(std::int64_t job) {
   const std::optional<store::JobRecord> record = store_.job(job);
   if (!record) return std::nullopt;
   JobView view{record->id, record->kind, job_state_from_string(record->state).value_or(JobState::failed), record->progress,
-               record->message, nullptr};
+               record->message, nullptr, record->has_result};
   if (!record->error_json.empty()) view.error = nlohmann::json::parse(record->error_json, nullptr, false);
   return view;
 }
@@ -237,7 +242,9 @@ void JobService::finalize_locked(LiveJob& job, JobState state, const nlohmann::j
   switch (state) {
     case JobState::done: job.message = "done"; break;
     case JobState::cancelled: job.message = "cancelled"; break;
-    case JobState::interrupted: job.message = "the server stopped before this job finished"; break;
+    case JobState::interrupted:
+      job.message = job.has_result ? kInterruptedWithResult : kInterrupted;
+      break;
     default: job.message = error.is_object() ? error.value("message", std::string("failed")) : std::string("failed"); break;
   }
   // A stream that stops early ends now, not after the frames computed before the stop have played.
@@ -297,6 +304,7 @@ void JobService::execute(const std::shared_ptr<LiveJob>& job) {
   }
   const bool ok = error.is_null() && !job->stop.load();
   std::shared_ptr<const std::string> result;
+  if (error.is_null() && !ok && !output.result_json.empty() && stopped_by_shutdown(*job)) keep_partial(*job, output);
   if (ok) {
     result = std::make_shared<const std::string>(std::move(output.result_json));
     try {
@@ -307,7 +315,10 @@ void JobService::execute(const std::shared_ptr<LiveJob>& job) {
   }
   {
     std::unique_lock lock(mutex_);
-    if (error.is_null() && ok) results_.insert(job->id, result);
+    if (error.is_null() && ok) {
+      job->has_result = true;
+      results_.insert(job->id, result);
+    }
     std::vector<StateWrite> writes;
     finish_locked(*job, error.is_null() && ok, error, output.metrics, writes);
     persist(lock, writes);
@@ -317,6 +328,30 @@ void JobService::execute(const std::shared_ptr<LiveJob>& job) {
   --running_;
   live_.erase(job->id);
   idle_.notify_all();
+}
+
+bool JobService::stopped_by_shutdown(const LiveJob& job) {
+  std::lock_guard lock(mutex_);
+  return stopping_ && !job.timed_out.load() && !is_final(job.state);  // not a cancel (final) nor the time limit
+}
+
+// What a job stopped by a shutdown computed until then (the runners return it as for a cancel) is kept: nothing a
+// user computed is lost to a restart. Its request still runs again when posted again (find_done takes done jobs only).
+void JobService::keep_partial(LiveJob& job, JobOutput& output) {
+  double progress = 0.0;
+  {
+    std::lock_guard lock(mutex_);
+    progress = job.progress;
+  }
+  try {
+    store_.keep_partial(job.id, output.result_json, progress, kInterruptedWithResult);
+  } catch (const std::exception& e) {
+    std::cerr << "nnm serve: error: cannot store the partial result of job " << job.id << ": " << e.what() << std::endl;
+    return;
+  }
+  std::lock_guard lock(mutex_);
+  job.has_result = true;
+  results_.insert(job.id, std::make_shared<const std::string>(std::move(output.result_json)));
 }
 
 void JobService::finish_locked(LiveJob& job, bool ok, const nlohmann::json& error, const nlohmann::json& metrics,

@@ -136,6 +136,8 @@ class JobService {
   bool queue_full_locked() const;
   void execute(const std::shared_ptr<LiveJob>& job);
   // The job's final state once its computation returned.
+  bool stopped_by_shutdown(const LiveJob& job);
+  void keep_partial(LiveJob& job, JobOutput& output);
   void finish_locked(LiveJob& job, bool ok, const nlohmann::json& error, const nlohmann::json& metrics, std::vector<StateWrite>& writes);
   // Stops running jobs that are over the time limit (its own thread).
   void watch_deadlines();

@@ -148,11 +148,24 @@ void JobStore::finish(std::int64_t job, const std::string& result_json, const st
   transaction.commit();
 }
 
+void JobStore::keep_partial(std::int64_t job, const std::string& result_json, double progress,
+                            const std::string& message) {
+  std::lock_guard lock(mutex_);
+  Transaction transaction(db_);
+  Statement insert(db_, "INSERT OR REPLACE INTO results (job, json) VALUES (?, ?)");
+  insert.bind(1, job).bind(2, result_json).step();
+  Statement update(db_, "UPDATE jobs SET state = 'interrupted', progress = ?, message = ?, error = NULL, finished_s = ? "
+                        "WHERE id = ?");
+  update.bind(1, progress).bind(2, message).bind(3, unix_now_s()).bind(4, job).step();
+  transaction.commit();
+}
+
 namespace {
 
 constexpr const char* kJobRecordSelect =
     "SELECT jobs.id, requests.kind, jobs.state, jobs.progress, jobs.message, jobs.error, requests.canonical, "
-    "jobs.created_s, jobs.finished_s FROM jobs JOIN requests ON jobs.request = requests.id ";
+    "jobs.created_s, jobs.finished_s, EXISTS (SELECT 1 FROM results WHERE results.job = jobs.id) "
+    "FROM jobs JOIN requests ON jobs.request = requests.id ";
 
 // The current row of a kJobRecordSelect query.
 JobRecord job_record(const Statement& query) {
@@ -166,6 +179,7 @@ JobRecord job_record(const Statement& query) {
   record.request_json = query.column_text(6);
   record.created_unix_s = query.column_double(7);
   record.finished_unix_s = query.column_is_null(8) ? 0.0 : query.column_double(8);
+  record.has_result = query.column_int(9) != 0;
   return record;
 }
 

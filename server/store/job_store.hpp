@@ -25,6 +25,7 @@ struct JobRecord {
   std::string request_json;   // canonical request
   double created_unix_s = 0.0;
   double finished_unix_s = 0.0;  // 0 while unfinished
+  bool has_result = false;       // done, or interrupted with what it computed until then
 };
 
 class JobStore {
@@ -43,6 +44,8 @@ class JobStore {
                  const std::string& error_json);
   // Stores the result and marks the job done, atomically.
   void finish(std::int64_t job, const std::string& result_json, const std::string& message);
+  // Stores what a job stopped by a shutdown computed and marks it interrupted, atomically: never found by find_done.
+  void keep_partial(std::int64_t job, const std::string& result_json, double progress, const std::string& message);
   // A job whose stored error is not valid JSON reads failed with code "damaged" (see result()).
   std::optional<JobRecord> job(std::int64_t job);
   // The result, when stored and valid JSON (UTF-8). A damaged one is dropped: the job becomes failed with error code

@@ -42,6 +42,32 @@ TEST(JobStore, ResultsSurviveReopeningAndUnfinishedJobsBecomeInterrupted) {
   EXPECT_GT(reopened.create_job("modes", content_hash(request), request), queued_job);
 }
 
+// A shutdown's partial result: stored with the job interrupted, listed as a result, never a cache hit of its request.
+TEST(JobStore, APartialResultIsKeptButNeverFoundAsDone) {
+  const std::filesystem::path dir = test::scratch_dir("job_store_partial");
+  const std::string request = R"({"model":"m","sigma_deg":7})";
+  std::int64_t job = 0;
+  {
+    JobStore store(dir);
+    job = store.create_job("modes", content_hash(request), request);
+    store.set_state(job, "running", 0.4, "running", "");
+    store.keep_partial(job, R"({"cancelled":true})", 0.4, "stopped");
+  }
+  JobStore reopened(dir);
+  EXPECT_EQ(reopened.interrupt_unfinished(), 0);  // already final
+  const std::optional<JobRecord> record = reopened.job(job);
+  ASSERT_TRUE(record);
+  EXPECT_EQ(record->state, "interrupted");
+  EXPECT_TRUE(record->has_result);
+  EXPECT_DOUBLE_EQ(record->progress, 0.4);
+  EXPECT_GT(record->finished_unix_s, 0.0);
+  EXPECT_EQ(reopened.result(job), R"({"cancelled":true})");
+  EXPECT_FALSE(reopened.find_done("modes", content_hash(request), request));
+  EXPECT_TRUE(reopened.recent_jobs(0, 1).at(0).has_result);
+  const std::int64_t unfinished = reopened.create_job("modes", content_hash(request + " "), request + " ");
+  EXPECT_FALSE(reopened.job(unfinished)->has_result);
+}
+
 TEST(JobStore, StoresErrorsAndFinishTimes) {
   JobStore store(test::scratch_dir("job_store_errors"));
   const std::int64_t job = store.create_job("modes", "h", "{}");

@@ -1,6 +1,6 @@
 // Persistence across processes: kill -9 mid-job keeps every finished result and leaves the killed job interrupted (it
-// runs again when asked again); SIGTERM lets a short job finish, interrupts a long one and exits 0; a stored result
-// damaged between runs is never served.
+// runs again when asked again); SIGTERM lets a short job finish, interrupts a long one, keeping what it computed as its
+// result, and exits 0; a stored result damaged between runs is never served.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -70,7 +70,22 @@ TEST(Restart, SigtermFinishesShortJobsInterruptsLongOnesAndExitsZero) {
   ServerProcess server(data, kArgs);
   HttpClient http(server.port());
   EXPECT_EQ(http.get("/api/jobs/" + std::to_string(short_job)).json()["state"], "done");
-  EXPECT_EQ(http.get("/api/jobs/" + std::to_string(long_job)).json()["state"], "interrupted");
+  const nlohmann::json interrupted = http.get("/api/jobs/" + std::to_string(long_job)).json();
+  EXPECT_EQ(interrupted["state"], "interrupted");
+  // What it computed in the grace time is its result (stopped as a cancel stops it), never a cached one.
+  ASSERT_TRUE(interrupted["result"].is_string()) << interrupted.dump();
+  const nlohmann::json partial = http.get(interrupted["result"].get<std::string>()).json();
+  EXPECT_EQ(partial["stop"]["reason"], "cancelled") << partial["stop"].dump();
+  // simulated until the grace ended (0 s when a loaded machine was still computing the target mode)
+  EXPECT_GE(partial["stop"]["end_time"].get<double>(), 0.0);
+  EXPECT_LT(partial["stop"]["end_time"].get<double>(), 96.0);
+  EXPECT_GE(partial["frames"]["t"].size(), 1u);  // frames every 20 s: t = 0 at least
+  const nlohmann::json listed = http.get("/api/jobs?job=" + std::to_string(long_job)).json()["jobs"][0];
+  EXPECT_EQ(listed["result"], interrupted["result"]);
+  const nlohmann::json again = http.post("/api/simulations", long_simulation(96.0)).json();
+  EXPECT_EQ(again["cached"], false) << again.dump();  // the request runs again
+  EXPECT_NE(again["job"], long_job);
+  http.del("/api/jobs/" + std::to_string(again["job"].get<std::int64_t>()));
 }
 
 // Flips 50 bytes of the text in the file, in 150 bytes of it that lie there in one piece (all payload, no page pointer).

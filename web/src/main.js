@@ -214,7 +214,8 @@ async function openRoute() {
   const { kind, job } = target;
   const entry = await api.jobEntry(job);
   if (!entry || entry.kind !== kind.kind) throw new Error(`no ${kind.route} job ${job} on this server`);
-  if (entry.state !== 'done') throw new Error(`job ${job} is ${entry.state}: it has no result to show`);
+  // done, or interrupted by a server restart with what it computed until then
+  if (!entry.result) throw new Error(`job ${job} is ${entry.state}: it has no result to show`);
   if (entry.model !== $('model').value) await loadModel(entry.model);
   const result = await api.result(job);
   tabs.select(kind.tab);
