@@ -28,7 +28,8 @@ jobs::JobOutput run_design_job(const Robot& robot, const DesignSpec& spec, const
     new_best = false;
   };
   const DesignResult result = run_design(robot, spec, callbacks);
-  if (context.stop_requested()) return {};  // dropped anyway: a large sample's JSON held the worker for seconds
+  // A cancel drops it (a large sample's JSON held the worker for seconds); a shutdown keeps what was computed.
+  if (context.stop_requested() && !context.partial_result_kept()) return {};
   nlohmann::json json = api::design_result_to_json(result, robot);
   json["spec"] = body;
   return {json.dump(), {{"evaluations", result.evaluations}, {"seconds", result.seconds}, {"found", json["found"]}}};

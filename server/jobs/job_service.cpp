@@ -51,6 +51,8 @@ bool JobContext::stop_requested() const { return job_->stop.load(); }
 
 const std::atomic<bool>& JobContext::stop_flag() const { return job_->stop; }
 
+bool JobContext::partial_result_kept() const { return job_->stop.load() && service_.stopped_by_shutdown(*job_); }
+
 std::int64_t JobContext::job() const { return job_->id; }
 
 void JobContext::progress(double fraction, const std::string& message) {

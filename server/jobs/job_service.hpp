@@ -48,6 +48,8 @@ class JobContext {
   bool stop_requested() const;
   // The same as a flag an engine can poll itself.
   const std::atomic<bool>& stop_flag() const;
+  // Stopped by a shutdown (not a cancel or the time limit): what the job returns now is kept as its partial result.
+  bool partial_result_kept() const;
   // fraction 0..1 and a line for humans; sent at most every progress_interval.
   void progress(double fraction, const std::string& message);
   // A modes job's newly found generator point (the object that will appear in the result's points).
