@@ -93,7 +93,16 @@ TEST(HubLeave, ClientsLeavingMidStreamNeitherFreezeTheServerNorKeepItFromStoppin
   EXPECT_EQ(timed_out, 0) << "the server stopped answering WebSocket clients";
   const HttpAnswer health = http.request(beast::http::verb::get, "/api/health", "", 10s);
   EXPECT_EQ(health.status, 200);
-  EXPECT_EQ(http.request(beast::http::verb::get, "/api/jobs/" + std::to_string(job), "", 10s).json()["state"], "running");
+  // Unharmed: still computing, or done (a job does not hold its worker while its 60 s stream plays, so on a fast
+  // machine it is done within the rounds: asserting "running" failed there), and its stream still plays in real time.
+  const std::string state = http.request(beast::http::verb::get, "/api/jobs/" + std::to_string(job), "", 10s).json()["state"];
+  EXPECT_TRUE(state == "running" || state == "done") << state;
+  WsClient late(server.port());
+  late.send({{"type", "subscribe"}, {"job", job}, {"rate_hz", 100}});
+  bool still_streaming = false;
+  for (const auto deadline = Clock::now() + 10s; !still_streaming && Clock::now() < deadline;)
+    if (const std::optional<WsMessage> message = late.read(1000ms)) still_streaming = message->binary;
+  EXPECT_TRUE(still_streaming) << "a client subscribing after the rounds got no pose frame";
   EXPECT_EQ(server.stop(SIGTERM), 0) << server.output();
 }
 
