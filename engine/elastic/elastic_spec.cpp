@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "engine/common/errors.hpp"
+#include "engine/common/parameter_range.hpp"
 #include "engine/elastic/elastic.hpp"
 #include "engine/elastic/number_text.hpp"
 #include "engine/elastic/polynomial.hpp"
@@ -32,20 +33,21 @@ void require_finite(double value, const std::string& field) {
 
 // Physical ranges of the parameters (README "Model files"): beyond them the modes' numbers overflow or vanish in
 // rounding (k = 1e-300 gave theta ~ 3e300 rad), so they are refused as typing errors.
-struct ParameterRange {
-  double lowest, highest;
-  const char* unit;
-};
 constexpr ParameterRange kStiffnessRange{1e-3, 1e8, "N m/rad"};
 constexpr ParameterRange kFsjStiffnessRange{0.0, kStiffnessRange.highest, "N m/rad"};  // R a x0 at phi = 0: 0 is a pure cubic
 constexpr ParameterRange kSpringRateRange{1.0, 1e9, "N/m"};
 constexpr ParameterRange kCamRange{1e-4, 10.0, "m/rad^2"};
 constexpr ParameterRange kCompressionRange{0.0, 1.0, "m"};
 constexpr ParameterRange kAdjusterRange{0.0, 360.0, "deg"};
+// Tables and polynomials: a turn either way, a torque a linear spring at its stiffest gives at 1 rad, and that
+// stiffness for the curve's slope (a secant between table points, the derivative on a polynomial's range).
+constexpr ParameterRange kDeflectionRange{-2.0 * std::numbers::pi, 2.0 * std::numbers::pi, "rad"};
+constexpr ParameterRange kTorqueRange{-kStiffnessRange.highest, kStiffnessRange.highest, "N m"};
+constexpr ParameterRange kCurveStiffnessRange{0.0, kStiffnessRange.highest, "N m/rad"};
 
 void require_within(double value, const ParameterRange& range, const std::string& field, const std::string& what) {
-  require(value >= range.lowest && value <= range.highest, field,
-          what + " " + number_text(value) + " " + range.unit + " is outside the physical range " +
+  require(range.contains(value), field,
+          what + " " + given_number_text(value) + " " + range.unit + " is outside the physical range " +
               number_text(range.lowest) + " .. " + number_text(range.highest) + " " + range.unit);
 }
 
@@ -95,6 +97,8 @@ void validate(const TableSpring& table, const std::string& prefix) {
       const TablePoint& point = row.points[j];
       const std::string point_field = row_field + ".points[" + std::to_string(j) + "]";
       require(std::isfinite(point.phi_rad) && std::isfinite(point.tau_Nm), point_field, "must be finite numbers");
+      require_within(point.phi_rad, kDeflectionRange, point_field, "deflection");
+      require_within(point.tau_Nm, kTorqueRange, point_field, "torque");
       if (j == 0) continue;
       const TablePoint& previous = row.points[j - 1];
       require(point.phi_rad > previous.phi_rad, point_field,
@@ -102,6 +106,8 @@ void validate(const TableSpring& table, const std::string& prefix) {
       require(point.tau_Nm > previous.tau_Nm, point_field,
               "torque must be strictly increasing in phi (" + number_text(point.tau_Nm) + " after " + number_text(previous.tau_Nm) +
                   "): the table is not monotone");
+      require_within((point.tau_Nm - previous.tau_Nm) / (point.phi_rad - previous.phi_rad), kCurveStiffnessRange,
+                     point_field, "the secant stiffness from the point before,");
     }
     require(row.points.front().phi_rad <= 0.0 && row.points.back().phi_rad >= 0.0, row_field + ".points",
             "phi must span 0 (the energy is measured from phi = 0)");
@@ -119,6 +125,8 @@ void validate(const PolynomialSpring& polynomial, const std::string& prefix) {
   require(polynomial.phi_min < polynomial.phi_max, range_field, "needs phi_min < phi_max");
   require(polynomial.phi_min <= 0.0 && polynomial.phi_max >= 0.0, range_field,
           "must contain 0 (the energy is measured from phi = 0)");
+  require_within(polynomial.phi_min, kDeflectionRange, range_field, "phi_min");
+  require_within(polynomial.phi_max, kDeflectionRange, range_field, "phi_max");
   // Strictly increasing on the range <=> psi' >= 0 there and psi not constant; psi' may touch 0 at isolated points,
   // so its minimum is compared with its own rounding error.
   const std::vector<double> stiffness = polynomial_derivative(polynomial.coefficients);
@@ -129,6 +137,12 @@ void validate(const PolynomialSpring& polynomial, const std::string& prefix) {
           coefficients_field,
           "the torque must be strictly increasing on the range [" + number_text(a) + ", " + number_text(b) +
               "] (its derivative reaches " + number_text(min_stiffness) + ")");
+  std::vector<double> negated_stiffness = stiffness;
+  for (double& c : negated_stiffness) c = -c;
+  const double max_stiffness = stiffness.empty() ? 0.0 : -polynomial_min_on(negated_stiffness, a, b);
+  require_within(max_stiffness, kCurveStiffnessRange, coefficients_field, "the largest stiffness on the range,");
+  require_within(polynomial_value(polynomial.coefficients, a), kTorqueRange, coefficients_field, "the torque at phi_min");
+  require_within(polynomial_value(polynomial.coefficients, b), kTorqueRange, coefficients_field, "the torque at phi_max");
 }
 
 void validate(const NoSpring&, const std::string&) {}

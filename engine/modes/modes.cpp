@@ -44,7 +44,7 @@ const char* branch_point_action_name(BranchPointAction action) {
 void check_mode_energy(double energy_J, const std::string& field) {
   if (!(energy_J >= kMinModeEnergyJ) || !std::isfinite(energy_J))
     throw InputError(field, "must be positive, at least " + number_text(kMinModeEnergyJ) + " J, not " +
-                                number_text(energy_J));
+                                given_number_text(energy_J));
 }
 
 namespace {

@@ -17,14 +17,14 @@ void check_within(double value, double lowest, double highest, const std::string
   if (!std::isfinite(value)) throw InputError(field, "must be finite");
   if (!(value >= lowest && value <= highest))
     throw InputError(field, "must be within " + number_text(lowest) + " .. " + number_text(highest) + unit + ", not " +
-                                number_text(value));
+                                given_number_text(value));
 }
 
 // 0 < value <= highest.
 void check_positive_up_to(double value, double highest, const std::string& field, const std::string& unit) {
   if (!std::isfinite(value)) throw InputError(field, "must be finite");
   if (!(value > 0.0 && value <= highest))
-    throw InputError(field, "must be positive and at most " + number_text(highest) + unit + ", not " + number_text(value));
+    throw InputError(field, "must be positive and at most " + number_text(highest) + unit + ", not " + given_number_text(value));
 }
 
 // Empty (the model's values) or n entries within 0 .. highest.

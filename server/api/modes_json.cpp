@@ -99,7 +99,7 @@ ModesRequest modes_request_from_json(const json& body, const Robot& robot) {
     request.continuation.max_step_rad = jf::positive_number(body["max_step"], "max_step");
     if (request.continuation.max_step_rad < kMinModesStepRad || request.continuation.max_step_rad > kMaxModesStepRad)
       throw InputError("max_step", "must be " + number_text(kMinModesStepRad) + " .. " + number_text(kMaxModesStepRad) +
-                                       " rad");
+                                       " rad, not " + given_number_text(request.continuation.max_step_rad));
   }
   if (body.contains("at_branch_point"))
     request.continuation.at_branch_point = branch_point_action_from_json(body["at_branch_point"]);

@@ -1,16 +1,9 @@
 #include "server/app/request_limits.hpp"
 
 #include "engine/common/errors.hpp"
+#include "engine/elastic/number_text.hpp"
 
 namespace nnm::app {
-namespace {
-std::string number_text(double x) {
-  std::string text = std::to_string(x);
-  while (text.size() > 1 && text.back() == '0') text.pop_back();
-  if (!text.empty() && text.back() == '.') text.pop_back();
-  return text;
-}
-}  // namespace
 
 void check_energy(double energy_J, const std::string& field, const RequestLimits& limits) {
   if (energy_J < 0.0) throw InputError(field, "must not be negative");

@@ -16,10 +16,10 @@ const CommandSpec kPendulum{
     "Moment of inertia of a tool from its swing as a physical pendulum (study eqs. 2.8-2.9): "
     "J_o = m g d T^2 / (4 pi^2) about the pivot, J_cm = J_o - m d^2 about the parallel axis through the COM. "
     "Prints JSON {\"J_o\", \"J_cm\"} in kg m^2.",
-    {{"mass", "KG", "mass of the swinging body [kg]", true},
-     {"distance", "M", "pivot axis to centre of mass [m] (the study's d = d1 + 0.268 m)", true},
-     {"period", "S", "measured full period of small swings [s]", true},
-     {"gravity", "M_S2", "gravitational acceleration [m/s^2] (default 9.81, the study's)"}}};
+    {{"mass", "KG", "mass of the swinging body [kg], 1e-6 .. 1e4", true},
+     {"distance", "M", "pivot axis to centre of mass [m], 1e-4 .. 100 (the study's d = d1 + 0.268 m)", true},
+     {"period", "S", "measured full period of small swings [s], 1e-3 .. 1e4", true},
+     {"gravity", "M_S2", "gravitational acceleration [m/s^2], 0.01 .. 1000 (default 9.81, the study's)"}}};
 
 }  // namespace
 

@@ -157,6 +157,10 @@ TEST(ModelFileHardening, SpringMagnitudesBeyondThePhysicalRangesAreRefusedNaming
     EXPECT_EQ(error.field(), field) << element.dump();
     EXPECT_NE(error.reason().find("outside the physical range 0.001 .. 1e+08 N m/rad"), std::string::npos) << error.reason();
   }
+  // Just past the bound, the value is printed as given, not rounded to the bound's 6 digits.
+  json past = david_model("past");
+  past["elastic"]["default"] = {{"type", "linear"}, {"k", 1.0000001e8}};
+  EXPECT_NE(only_error("past", past).reason().find("stiffness 100000010 N m/rad"), std::string::npos);
   for (const char* key : {"R", "a", "x_max", "sigma_max_deg"}) {
     json model = david_model("fsj");
     model["elastic"]["default"][key] = 1e300;
@@ -167,6 +171,43 @@ TEST(ModelFileHardening, SpringMagnitudesBeyondThePhysicalRangesAreRefusedNaming
   json ends = david_model("ends");
   ends["elastic"]["default"] = {{"type", "linear"}, {"k", {1e-3, 1e8, 1e8, 1e-3}}};  // the range's ends are allowed
   EXPECT_TRUE(check_model_file(write_model("ends", ends)).errors.empty());
+}
+
+// Tables and polynomials are bounded by their own numbers, so each number is held to a range: deflections within a
+// turn, torques within 1e8 N m, slopes (secants, a polynomial's derivative) within the linear spring's 1e8 N m/rad.
+TEST(ModelFileHardening, TableAndPolynomialMagnitudesBeyondThePhysicalRangesAreRefusedNamingTheField) {
+  const auto table = [](json points) {
+    return json{{"type", "table"}, {"rows", {{{"sigma_deg", 0}, {"points", points}}}}};
+  };
+  const auto polynomial = [](json coefficients, json range) {
+    return json{{"type", "polynomial"}, {"coefficients", coefficients}, {"range", range}};
+  };
+  const struct {
+    json element;
+    const char* field;
+    const char* reason;
+  } cases[] = {
+      {table({{-7.0, -10}, {0, 0}, {0.1, 10}}), "elastic.default.rows[0].points[0]", "deflection -7 rad is outside"},
+      {table({{-0.1, -10}, {0, 0}, {1e300, 1e3}}), "elastic.default.rows[0].points[2]", "deflection 1e+300 rad"},
+      {table({{-0.1, -2e8}, {0, 0}, {0.1, 10}}), "elastic.default.rows[0].points[0]", "torque -2e+08 N m"},
+      {table({{-0.1, -10}, {0, 0}, {1e-300, 10}}), "elastic.default.rows[0].points[2]", "secant stiffness"},
+      {polynomial({0, 10}, {-7, 1}), "elastic.default.range", "phi_min -7 rad"},
+      {polynomial({0, 10}, {-1, 1e300}), "elastic.default.range", "phi_max 1e+300 rad"},
+      {polynomial({0, 1e300}, {-0.1, 0.1}), "elastic.default.coefficients", "largest stiffness on the range, 1e+300"},
+      {polynomial({0, 10, 0, 1e8}, {-1, 1}), "elastic.default.coefficients", "largest stiffness on the range, 300000010 N m/rad"},
+      {polynomial({1e9, 1}, {-0.1, 0.1}), "elastic.default.coefficients", "torque at phi_min 999999999.9 N m"},
+  };
+  for (const auto& c : cases) {
+    json model = david_model("curve");
+    model["elastic"]["default"] = c.element;
+    const InputError error = only_error("curve", model);
+    EXPECT_EQ(error.field(), c.field) << c.element.dump();
+    EXPECT_NE(error.reason().find(c.reason), std::string::npos) << error.reason();
+  }
+  // The ranges' ends are allowed: a turn, 1e8 N m and a secant of 1e8 N m/rad.
+  json ends = david_model("curve_ends");
+  ends["elastic"]["default"] = table({{-2.0 * std::numbers::pi, -1e8}, {0, 0}, {1, 1e8}});
+  EXPECT_TRUE(check_model_file(write_model("curve_ends", ends)).errors.empty());
 }
 
 TEST(ModelFileHardening, APresetWithoutSigmaTakesTheFilesAndOneWithoutNameIsNamed) {

@@ -66,10 +66,29 @@ TEST(PendulumInertia, RejectsNonPhysicalInputNamingTheField) {
   PendulumMeasurement too_fast = valid;
   too_fast.period_s = 2.0 * std::numbers::pi * std::sqrt(valid.d_m / valid.gravity_m_s2) * 0.999;
   expect_field(too_fast, "period_s");
-  // Finite inputs whose product overflows: J_o = inf used to pass the J_cm > 0 check and print as null.
+  // Finite inputs beyond the physical ranges: a period of 1e300 s overflowed J_o (it printed as null), a subnormal mass
+  // left J_o a few significant bits.
   PendulumMeasurement overflowing = valid;
   overflowing.period_s = 1e300;
   expect_field(overflowing, "period_s");
+  PendulumMeasurement subnormal = valid;
+  subnormal.mass_kg = 1e-320;
+  expect_field(subnormal, "mass_kg");
+  PendulumMeasurement huge_gravity = valid;
+  huge_gravity.gravity_m_s2 = 1e299;
+  expect_field(huge_gravity, "gravity_m_s2");
+}
+
+// The ranges' ends are accepted, and a value past one is printed as given.
+TEST(PendulumInertia, TheRangesEndsAreAcceptedAndAValuePastOneIsPrintedAsGiven) {
+  EXPECT_GT(pendulum_inertia({1e-6, 1e-4, 1.0, 9.81}).J_cm_kg_m2, 0.0);
+  EXPECT_GT(pendulum_inertia({1e4, 1e2, 1e4, 1e3}).J_cm_kg_m2, 0.0);
+  try {
+    pendulum_inertia({10000.0001, 0.662, 1.655, 9.81});
+    ADD_FAILURE() << "accepted a mass past 1e4 kg";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.reason(), "must be within 1e-06 .. 10000 kg, not 10000.0001");
+  }
 }
 
 }  // namespace

@@ -100,6 +100,10 @@ const broken = [
   ['linear k as a string', (m) => ({ ...m, elastic: { default: { type: 'linear', k: '1000' } } }), '/elastic/default/k', 'oneOf'],
   ['table point of three numbers', (m) => ({ ...m, elastic: { default: { type: 'table', rows: [{ sigma_deg: 0, points: [[-0.1, -10, 0], [0.1, 10]] }] } } }),
     '/elastic/default/rows/0/points/0', 'maxItems'],
+  ['table deflection beyond a turn', (m) => ({ ...m, elastic: { default: { type: 'table', rows: [{ sigma_deg: 0, points: [[-7, -10], [0.1, 10]] }] } } }),
+    '/elastic/default/rows/0/points/0/0', 'minimum'],
+  ['polynomial range beyond a turn', (m) => ({ ...m, elastic: { default: { type: 'polynomial', coefficients: [0, 10], range: [-1, 7] } } }),
+    '/elastic/default/range/1', 'maximum'],
   ['empty joints', (m) => ({ ...m, joints: [] }), '/joints', 'minItems'],
 ];
 for (const [name, change, instancePath, keyword] of broken) {
