@@ -209,7 +209,7 @@ class ModelBuilder {
     const double lower = joint.limits->lower, upper = joint.limits->upper;
     if (value >= lower && value <= upper) return;
     const std::string unit = joint.type == urdf::Joint::PRISMATIC ? " m" : " rad";
-    throw InputError("locked." + joint.name, number_text(value) + unit + " is outside joint '" + joint.name +
+    throw InputError("locked." + joint.name, given_number_text(value) + unit + " is outside joint '" + joint.name +
                                                  "''s limits " + number_text(lower) + " .. " + number_text(upper) + unit);
   }
 
@@ -358,14 +358,20 @@ class ModelBuilder {
   Model model_;
 };
 
+// source names the file in the xacro refusal; empty for a string.
+Model load_urdf_text(const std::string& urdf_xml, const std::string& source, const std::filesystem::path& base_dir,
+                     const UrdfOptions& options, std::vector<InputWarning>& warnings) {
+  refuse_xacro(urdf_xml, source);
+  check_urdf_numbers(urdf_xml);
+  const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(urdf_xml);
+  return ModelBuilder(*urdf, base_dir, options, warnings).build();
+}
+
 }  // namespace
 
 Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir, const UrdfOptions& options,
                         std::vector<InputWarning>& warnings) {
-  refuse_xacro(urdf_xml, "");
-  check_urdf_numbers(urdf_xml);
-  const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(urdf_xml);
-  return ModelBuilder(*urdf, base_dir, options, warnings).build();
+  return load_urdf_text(urdf_xml, "", base_dir, options, warnings);
 }
 
 Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path& base_dir, const UrdfOptions& options) {
@@ -376,8 +382,7 @@ Model load_urdf_string(const std::string& urdf_xml, const std::filesystem::path&
 Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options,
                      std::vector<InputWarning>& warnings) {
   const std::string text = read_text_file(urdf_path, "urdf", kMaxUrdfFileBytes);
-  refuse_xacro(text, urdf_path.string());
-  return load_urdf_string(text, urdf_path.parent_path(), options, warnings);
+  return load_urdf_text(text, urdf_path.string(), urdf_path.parent_path(), options, warnings);
 }
 
 Model load_urdf_file(const std::filesystem::path& urdf_path, const UrdfOptions& options) {

@@ -196,6 +196,9 @@ TEST_F(Ws, ProtocolErrorsAreAnsweredAndPingIsPonged) {
   const nlohmann::json extra = error_for(R"({"type": "subscribe", "job": 1, "colour": "red"})");
   EXPECT_EQ(extra["code"], "unknown_field");
   EXPECT_EQ(extra["field"], "colour");
+  const nlohmann::json ping_extra = error_for(R"({"type": "ping", "job": 1})");
+  EXPECT_EQ(ping_extra["code"], "unknown_field");
+  EXPECT_EQ(ping_extra["field"], "job");
   client.send_raw("binary", true);
   EXPECT_EQ(client.read_until_type("error", 5000ms).value_or(nlohmann::json())["error"]["code"], "wrong_type");
   // Still connected after all that.
