@@ -3,8 +3,8 @@
 #include <limits>
 
 #include "engine/common/errors.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/elastic/elastic.hpp"
-#include "engine/elastic/number_text.hpp"
 #include "engine/elastic/polynomial.hpp"
 
 namespace nnm {

@@ -4,9 +4,8 @@
 #include <numbers>
 
 #include "engine/common/errors.hpp"
-#include "engine/common/parameter_range.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/elastic/elastic.hpp"
-#include "engine/elastic/number_text.hpp"
 #include "engine/elastic/polynomial.hpp"
 
 namespace nnm {
@@ -33,6 +32,10 @@ void require_finite(double value, const std::string& field) {
 
 // Physical ranges of the parameters (README "Model files"): beyond them the modes' numbers overflow or vanish in
 // rounding (k = 1e-300 gave theta ~ 3e300 rad), so they are refused as typing errors.
+struct ParameterRange {
+  double lowest, highest;
+  const char* unit;
+};
 constexpr ParameterRange kStiffnessRange{1e-3, 1e8, "N m/rad"};
 constexpr ParameterRange kFsjStiffnessRange{0.0, kStiffnessRange.highest, "N m/rad"};  // R a x0 at phi = 0: 0 is a pure cubic
 constexpr ParameterRange kSpringRateRange{1.0, 1e9, "N/m"};
@@ -46,7 +49,7 @@ constexpr ParameterRange kTorqueRange{-kStiffnessRange.highest, kStiffnessRange.
 constexpr ParameterRange kCurveStiffnessRange{0.0, kStiffnessRange.highest, "N m/rad"};
 
 void require_within(double value, const ParameterRange& range, const std::string& field, const std::string& what) {
-  require(range.contains(value), field,
+  require(value >= range.lowest && value <= range.highest, field,
           what + " " + given_number_text(value) + " " + range.unit + " is outside the physical range " +
               number_text(range.lowest) + " .. " + number_text(range.highest) + " " + range.unit);
 }

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/model/robot.hpp"
 
 namespace nnm {

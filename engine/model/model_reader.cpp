@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/model/elastic_json.hpp"
 #include "engine/model/json_fields.hpp"
 #include "engine/model/model_defaults.hpp"

@@ -6,32 +6,25 @@
 #include <string>
 
 #include "engine/common/errors.hpp"
-#include "engine/common/parameter_range.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/range_check.hpp"
 
 namespace nnm {
 namespace {
 
 // Physical ranges of a swing measurement: beyond them an input is a typing error (a subnormal mass gave J_o with a
 // few significant bits, a period of 1e300 s an infinite J_o), and within them J_o is a normal, finite number.
-constexpr ParameterRange kMassRange{1e-6, 1e4, "kg"};
-constexpr ParameterRange kDistanceRange{1e-4, 1e2, "m"};
-constexpr ParameterRange kPeriodRange{1e-3, 1e4, "s"};
-constexpr ParameterRange kGravityRange{1e-2, 1e3, "m/s^2"};
-
-void require_within(double value, const ParameterRange& range, const char* field) {
-  if (!range.contains(value))
-    throw InputError(field, "must be within " + number_text(range.lowest) + " .. " + number_text(range.highest) + " " +
-                                range.unit + ", not " + given_number_text(value));
-}
+constexpr double kMinMass_kg = 1e-6, kMaxMass_kg = 1e4;
+constexpr double kMinDistance_m = 1e-4, kMaxDistance_m = 1e2;
+constexpr double kMinPeriod_s = 1e-3, kMaxPeriod_s = 1e4;
+constexpr double kMinGravity_m_s2 = 1e-2, kMaxGravity_m_s2 = 1e3;
 
 }  // namespace
 
 PendulumInertia pendulum_inertia(const PendulumMeasurement& measurement) {
-  require_within(measurement.mass_kg, kMassRange, "mass_kg");
-  require_within(measurement.d_m, kDistanceRange, "d_m");
-  require_within(measurement.period_s, kPeriodRange, "period_s");
-  require_within(measurement.gravity_m_s2, kGravityRange, "gravity_m_s2");
+  check_within(measurement.mass_kg, kMinMass_kg, kMaxMass_kg, "mass_kg", " kg");
+  check_within(measurement.d_m, kMinDistance_m, kMaxDistance_m, "d_m", " m");
+  check_within(measurement.period_s, kMinPeriod_s, kMaxPeriod_s, "period_s", " s");
+  check_within(measurement.gravity_m_s2, kMinGravity_m_s2, kMaxGravity_m_s2, "gravity_m_s2", " m/s^2");
   const double m = measurement.mass_kg, d = measurement.d_m, T = measurement.period_s;
   const double J_o = m * measurement.gravity_m_s2 * d * T * T / (4.0 * std::numbers::pi * std::numbers::pi);
   const double J_cm = J_o - m * d * d;

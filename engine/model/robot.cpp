@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 
 namespace nnm {
 namespace {

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/model/inertia_merge.hpp"
 #include "engine/model/placeholder_box.hpp"
 #include "engine/model/text_file.hpp"

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "engine/modes/generator.hpp"
 #include "engine/modes/linear_modes.hpp"

@@ -3,7 +3,8 @@
 #include <cmath>
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
+#include "engine/common/range_check.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "engine/sim/scenario_setup.hpp"
 
@@ -11,14 +12,6 @@ namespace nnm {
 namespace {
 
 using B = ScenarioBounds;
-
-// lowest <= value <= highest.
-void check_within(double value, double lowest, double highest, const std::string& field, const std::string& unit) {
-  if (!std::isfinite(value)) throw InputError(field, "must be finite");
-  if (!(value >= lowest && value <= highest))
-    throw InputError(field, "must be within " + number_text(lowest) + " .. " + number_text(highest) + unit + ", not " +
-                                given_number_text(value));
-}
 
 // 0 < value <= highest.
 void check_positive_up_to(double value, double highest, const std::string& field, const std::string& unit) {

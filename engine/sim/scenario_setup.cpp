@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/control/motor_pd.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "engine/sim/strike_setup.hpp"

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/model/equilibrium_margins.hpp"
 #include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"

@@ -1,7 +1,7 @@
 #include "server/app/request_limits.hpp"
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 
 namespace nnm::app {
 

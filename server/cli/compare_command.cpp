@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/sim/compare.hpp"
 #include "engine/sim/request_checks.hpp"
 #include "server/api/comparison_json.hpp"

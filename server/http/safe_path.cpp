@@ -1,5 +1,7 @@
 #include "server/http/safe_path.hpp"
 
+#include <boost/beast/core/string.hpp>
+
 namespace nnm::http {
 namespace {
 
@@ -32,11 +34,8 @@ std::optional<std::string> percent_decode(std::string_view text) {
 std::string origin_form(std::string_view target) {
   const std::size_t scheme_end = target.find("://");
   if (target.empty() || target.front() == '/' || scheme_end == std::string_view::npos) return std::string(target);
-  const std::string_view scheme = target.substr(0, scheme_end);
-  const auto lower = [](char c) { return static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c); };
-  std::string scheme_lower;
-  for (const char c : scheme) scheme_lower.push_back(lower(c));
-  if (scheme_lower != "http" && scheme_lower != "https") return std::string(target);
+  const boost::beast::string_view scheme(target.data(), scheme_end);
+  if (!boost::beast::iequals(scheme, "http") && !boost::beast::iequals(scheme, "https")) return std::string(target);
   const std::string_view rest = target.substr(scheme_end + 3);
   const std::size_t path = rest.find_first_of("/?#");
   if (path == std::string_view::npos) return "/";

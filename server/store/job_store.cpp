@@ -139,24 +139,22 @@ void JobStore::set_state(std::int64_t job, const std::string& state, double prog
 }
 
 void JobStore::finish(std::int64_t job, const std::string& result_json, const std::string& message) {
-  std::lock_guard lock(mutex_);
-  Transaction transaction(db_);
-  Statement insert(db_, "INSERT OR REPLACE INTO results (job, json) VALUES (?, ?)");
-  insert.bind(1, job).bind(2, result_json).step();
-  Statement update(db_, "UPDATE jobs SET state = 'done', progress = 1, message = ?, error = NULL, finished_s = ? WHERE id = ?");
-  update.bind(1, message).bind(2, unix_now_s()).bind(3, job).step();
-  transaction.commit();
+  store_result(job, result_json, "done", 1.0, message);
 }
 
 void JobStore::keep_partial(std::int64_t job, const std::string& result_json, double progress,
+                            const std::string& message) {
+  store_result(job, result_json, "interrupted", progress, message);
+}
+
+void JobStore::store_result(std::int64_t job, const std::string& result_json, const char* state, double progress,
                             const std::string& message) {
   std::lock_guard lock(mutex_);
   Transaction transaction(db_);
   Statement insert(db_, "INSERT OR REPLACE INTO results (job, json) VALUES (?, ?)");
   insert.bind(1, job).bind(2, result_json).step();
-  Statement update(db_, "UPDATE jobs SET state = 'interrupted', progress = ?, message = ?, error = NULL, finished_s = ? "
-                        "WHERE id = ?");
-  update.bind(1, progress).bind(2, message).bind(3, unix_now_s()).bind(4, job).step();
+  Statement update(db_, "UPDATE jobs SET state = ?, progress = ?, message = ?, error = NULL, finished_s = ? WHERE id = ?");
+  update.bind(1, std::string(state)).bind(2, progress).bind(3, message).bind(4, unix_now_s()).bind(5, job).step();
   transaction.commit();
 }
 

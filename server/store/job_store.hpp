@@ -55,6 +55,9 @@ class JobStore {
   std::vector<JobRecord> recent_jobs(std::int64_t offset, int limit);
 
  private:
+  // The result and the job's final state, atomically.
+  void store_result(std::int64_t job, const std::string& result_json, const char* state, double progress,
+                    const std::string& message);
   std::optional<JobRecord> job_locked(std::int64_t job);
   void drop_damaged_locked(std::int64_t job, const std::string& what);
 

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "engine/common/errors.hpp"
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/ode/bdf_integrator.hpp"
 #include "engine/sundials/context.hpp"
 #include "engine/sundials/cvode.hpp"

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "engine/sim/run_scenario.hpp"
 #include "engine/sim/scenario_setup.hpp"
 #include "support/fixtures.hpp"

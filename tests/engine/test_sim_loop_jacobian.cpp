@@ -3,7 +3,7 @@
 // loop away from and in contact with a plate.
 #include <gtest/gtest.h>
 
-#include "engine/elastic/number_text.hpp"
+#include "engine/common/number_text.hpp"
 #include "support/closed_loop_runs.hpp"
 
 namespace nnm {

@@ -58,6 +58,14 @@ bool subscribe_and_leave(unsigned short port, std::int64_t job, double rate_hz, 
   return run_until_done(io, done, 10s);
 }
 
+// Subscribes client to job; true once a pose frame arrives within `within`.
+bool subscribe_until_pose_frame(WsClient& client, std::int64_t job, double rate_hz, Clock::duration within) {
+  client.send({{"type", "subscribe"}, {"job", job}, {"rate_hz", rate_hz}});
+  for (const auto deadline = Clock::now() + within; Clock::now() < deadline;)
+    if (const std::optional<WsMessage> message = client.read(1000ms); message && message->binary) return true;
+  return false;
+}
+
 TEST(HubLeave, ClientsLeavingMidStreamNeitherFreezeTheServerNorKeepItFromStopping) {
   ServerProcess server(scratch_dir("hub_leave"), {"--shutdown-grace", "0"});
   HttpClient http(server.port());
@@ -70,11 +78,7 @@ TEST(HubLeave, ClientsLeavingMidStreamNeitherFreezeTheServerNorKeepItFromStoppin
   const std::int64_t job = posted.json()["job"];
   // Rounds start once frames stream (the mode is computed first).
   WsClient watcher(server.port());
-  watcher.send({{"type", "subscribe"}, {"job", job}, {"rate_hz", 1000}});
-  bool streaming = false;
-  for (const auto deadline = Clock::now() + 120s; !streaming && Clock::now() < deadline;)
-    if (const std::optional<WsMessage> message = watcher.read(1000ms)) streaming = message->binary;
-  ASSERT_TRUE(streaming) << "no pose frame within 120 s";
+  ASSERT_TRUE(subscribe_until_pose_frame(watcher, job, 1000.0, 120s)) << "no pose frame within 120 s";
 
   // Four clients at a time, each leaving kRounds times: the publisher must be mid-send to a session as its last
   // other owner lets go.
@@ -98,11 +102,7 @@ TEST(HubLeave, ClientsLeavingMidStreamNeitherFreezeTheServerNorKeepItFromStoppin
   const std::string state = http.request(beast::http::verb::get, "/api/jobs/" + std::to_string(job), "", 10s).json()["state"];
   EXPECT_TRUE(state == "running" || state == "done") << state;
   WsClient late(server.port());
-  late.send({{"type", "subscribe"}, {"job", job}, {"rate_hz", 100}});
-  bool still_streaming = false;
-  for (const auto deadline = Clock::now() + 10s; !still_streaming && Clock::now() < deadline;)
-    if (const std::optional<WsMessage> message = late.read(1000ms)) still_streaming = message->binary;
-  EXPECT_TRUE(still_streaming) << "a client subscribing after the rounds got no pose frame";
+  EXPECT_TRUE(subscribe_until_pose_frame(late, job, 100.0, 10s)) << "a client subscribing after the rounds got no pose frame";
   EXPECT_EQ(server.stop(SIGTERM), 0) << server.output();
 }
 
