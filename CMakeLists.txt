@@ -10,6 +10,14 @@ option(NNM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(NNM_SANITIZE_THREAD "Build with ThreadSanitizer (not together with NNM_SANITIZE)" OFF)
 option(NNM_BUILD_TESTS "Build tests and benchmarks" ON)
 option(NNM_FUZZ "Build only the engine, server/api and the libFuzzer targets of tests/fuzz (clang)" OFF)
+# Each target in unity batches of 8 files, which parse and instantiate Eigen, Beast and GoogleTest once a batch: a clean
+# `./nnmlab test` builds four configurations on two cores (file by file it took 2.5x as long for the tests). OFF builds
+# file by file, e.g. to find a file that misses an include.
+option(NNM_UNITY_BUILD "Compile each target in batches of 8 source files" ON)
+if(NNM_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 add_compile_options(-Wall -Wextra -Werror)
 if(NNM_SANITIZE)

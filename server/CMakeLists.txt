@@ -15,10 +15,15 @@ target_link_libraries(nnm_cluster PUBLIC nnm_engine nlohmann_json::nlohmann_json
 # The C API only: mpi.h would otherwise pull in the deprecated C++ bindings, which MPI::MPI_C does not link.
 target_compile_definitions(nnm_cluster PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 
+# The command line's option parser and output files, also `nnm serve`'s and `nnm import`'s (server/app).
+add_library(nnm_cli_options STATIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_file.cpp)
+target_link_libraries(nnm_cli_options PUBLIC nnm_engine)
+
 # The nnm command line: thin subcommands over server/api and the engine.
 file(GLOB NNM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+list(REMOVE_ITEM NNM_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/options.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_file.cpp)
 add_executable(nnm ${NNM_CLI_SOURCES})
-target_link_libraries(nnm PRIVATE nnm_api nnm_cluster)
+target_link_libraries(nnm PRIVATE nnm_api nnm_cluster nnm_cli_options)
 
 # The server of `nnm serve` (server/http, ws, jobs, store, assets, app): Boost.Beast, SQLite, assimp.
 find_package(Boost 1.74 REQUIRED COMPONENTS system)
@@ -37,8 +42,7 @@ file(GLOB NNM_SERVER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/assets/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 list(REMOVE_ITEM NNM_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/http/separate_compilation.cpp)
 add_library(nnm_server STATIC ${NNM_SERVER_SOURCES})
-# app/serve_command.cpp uses the CLI's option parser (server/cli/options.cpp, part of the nnm executable).
-target_link_libraries(nnm_server PUBLIC nnm_api nnm_net SQLite::SQLite3 assimp::assimp PkgConfig::MINIZIP)
+target_link_libraries(nnm_server PUBLIC nnm_api nnm_net nnm_cli_options SQLite::SQLite3 assimp::assimp PkgConfig::MINIZIP)
 target_compile_definitions(nnm_server PRIVATE NNM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # docs/openapi.json built in (GET /api/openapi.json): the served contract is the one in the repository, never a copy.
 set(NNM_OPENAPI_SOURCE ${PROJECT_SOURCE_DIR}/docs/openapi.json)

@@ -10,6 +10,7 @@
 #include "engine/design/design_evaluation.hpp"
 #include "engine/design/design_polish.hpp"
 #include "engine/design/design_space.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
@@ -167,7 +168,6 @@ std::string range_text(const DesignInterval& r, double unit) {
 
 // Each interval non-empty and inside [lower, upper] (the joint limits or the element's sigma range), in degrees.
 void check_interval(const DesignInterval& r, double lower, double upper, const std::string& field, const std::string& what) {
-  constexpr double kDegPerRad = 57.29577951308232;
   if (!std::isfinite(r.lower) || !std::isfinite(r.upper)) throw InputError(field, "must be finite");
   if (r.lower > r.upper) throw InputError(field, "empty range " + range_text(r, kDegPerRad) + " (lower above upper)");
   if (r.lower < lower || r.upper > upper)

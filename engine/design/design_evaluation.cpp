@@ -10,11 +10,11 @@
 #include "engine/modes/equilibrium.hpp"
 #include "engine/modes/linear_modes.hpp"
 #include "engine/modes/locked_motor_arm.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 std::vector<int> considered_generators(const DesignTarget& target, int dof) {
   if (!target.generators.empty()) return target.generators;

@@ -7,11 +7,11 @@
 #include "engine/common/number_text.hpp"
 #include "engine/elastic/elastic.hpp"
 #include "engine/elastic/polynomial.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 // Rounding allowed on sigma at the ends of its range (deg -> rad conversions done in another order).
 constexpr double kSigmaSlack_rad = 1e-12;
 

@@ -13,7 +13,6 @@ namespace jf = json_fields;
 using nlohmann::json;
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 const json& array(const json& value, const std::string& path) {
   if (!value.is_array()) throw InputError(path, "must be an array");
@@ -45,7 +44,7 @@ TableRow parse_row(const json& j, const std::string& path) {
   const std::string points_path = join(path, "points");
   const json& points = array(jf::member(j, path, "points"), points_path);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::VectorXd point = jf::number_array(points[i], indexed(points_path, i), 2);
+    const Eigen::VectorXd point = jf::number_array(points[i], jf::indexed(points_path, i), 2);
     row.points.push_back({point[0], point[1]});
   }
   return row;
@@ -66,7 +65,7 @@ ElasticSpec parse_parameters(const json& j, const std::string& path, const std::
     const std::string rows_path = join(path, "rows");
     const json& rows = array(jf::member(j, path, "rows"), rows_path);
     TableSpring table;
-    for (std::size_t i = 0; i < rows.size(); ++i) table.rows.push_back(parse_row(rows[i], indexed(rows_path, i)));
+    for (std::size_t i = 0; i < rows.size(); ++i) table.rows.push_back(parse_row(rows[i], jf::indexed(rows_path, i)));
     return table;
   }
   if (type == "polynomial") {

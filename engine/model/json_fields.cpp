@@ -81,4 +81,6 @@ Eigen::VectorXd scalar_or_array(const nlohmann::json& value, const std::string& 
   throw InputError(path, "must be a number or an array of " + std::to_string(n) + " numbers");
 }
 
+std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
 }  // namespace nnm::json_fields

@@ -19,6 +19,9 @@ void require_keys_within(const nlohmann::json& object, const std::string& path, 
 // The member `key`, or InputError(path.key, "missing").
 const nlohmann::json& member(const nlohmann::json& object, const std::string& path, const std::string& key);
 
+// The path of an array's i-th entry: path[i].
+std::string indexed(const std::string& path, std::size_t i);
+
 // A finite number.
 double number(const nlohmann::json& value, const std::string& path);
 // A whole number within int's range (3 and 3.0 alike); "must be an integer" otherwise.

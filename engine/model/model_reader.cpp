@@ -14,17 +14,16 @@
 #include "engine/model/robot.hpp"
 #include "engine/model/text_file.hpp"
 #include "engine/model/urdf_loader.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
 namespace jf = json_fields;
 using nlohmann::json;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr const char* kTopLevelKeys[] = {"name",     "urdf",     "package_paths", "joints",        "locked",
                                          "gravity",  "elastic",  "sigma_deg",     "motor_inertia", "motor_torque_limit",
                                          "friction", "motor_pd", "tcp",           "presets"};
 
-std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 json read_json_file(const std::filesystem::path& path) {
   return jf::parse_document(read_text_file(path, "model", kMaxModelFileBytes), "model", "'" + path.string() + "'");
@@ -90,7 +89,7 @@ class ModelReader {
   void read_joints() {
     const json& joints = jf::member(file_, "", "joints");
     if (!joints.is_array() || joints.empty()) throw InputError("joints", "must be a non-empty array of joint names");
-    for (std::size_t i = 0; i < joints.size(); ++i) joints_.push_back(jf::text(joints[i], indexed("joints", i)));
+    for (std::size_t i = 0; i < joints.size(); ++i) joints_.push_back(jf::text(joints[i], jf::indexed("joints", i)));
   }
 
   bool read_urdf_options() {
@@ -118,7 +117,7 @@ class ModelReader {
       const json& paths = file_["package_paths"];
       if (!paths.is_array()) throw InputError("package_paths", "must be an array of directories");
       for (std::size_t i = 0; i < paths.size(); ++i) {
-        const std::filesystem::path dir = jf::text(paths[i], indexed("package_paths", i));
+        const std::filesystem::path dir = jf::text(paths[i], jf::indexed("package_paths", i));
         options_.package_paths.push_back(dir.is_relative() ? model_dir_ / dir : dir);
       }
     }
@@ -245,7 +244,7 @@ class ModelReader {
     if (!file_.contains("presets")) return;
     const json& list = file_["presets"];
     if (!attempt([&] { if (!list.is_array()) throw InputError("presets", "must be an array"); })) return;
-    for (std::size_t i = 0; i < list.size(); ++i) read_preset(list[i], indexed("presets", i), rigid_ok);
+    for (std::size_t i = 0; i < list.size(); ++i) read_preset(list[i], jf::indexed("presets", i), rigid_ok);
   }
 
   void read_preset(const json& entry, const std::string& path, bool rigid_ok) {
@@ -290,7 +289,7 @@ class ModelReader {
       const double q_deg = preset.q_eq_rad[i] / kRadPerDeg;
       if (preset.q_eq_rad[i] < body.lower || preset.q_eq_rad[i] > body.upper)
         ok = attempt([&] {
-          throw InputError(indexed(path, i), number_text(q_deg) + " deg is outside joint '" + body.joint_name +
+          throw InputError(jf::indexed(path, i), number_text(q_deg) + " deg is outside joint '" + body.joint_name +
                                                  "''s limits " + number_text(body.lower / kRadPerDeg) + " .. " +
                                                  number_text(body.upper / kRadPerDeg) + " deg");
         }) && ok;

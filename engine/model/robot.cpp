@@ -4,10 +4,10 @@
 #include <numbers>
 
 #include "engine/common/number_text.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 }  // namespace
 
 const Preset& Robot::preset(const std::string& preset_name) const {

@@ -11,11 +11,11 @@
 #include "engine/common/errors.hpp"
 #include "engine/dynamics/rnea.hpp"
 #include "engine/modes/locked_motor_arm.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 std::string degrees(double rad) {
   std::ostringstream out;

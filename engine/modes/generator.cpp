@@ -12,13 +12,13 @@
 #include "engine/modes/branch_switch.hpp"
 #include "engine/modes/brake_orbit_shooter.hpp"
 #include "engine/modes/floquet.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 // Newton's shots are coarse while the residual they should show is above this many times its tolerance: the coarse
 // shots' integration error (rtol 1e-9) is then far below it (candidate 1: 12 % fewer instructions, periods within 4e-10).
 constexpr double kCoarseShotsAbove = 1e3;

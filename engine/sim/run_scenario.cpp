@@ -18,7 +18,7 @@ namespace nnm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kNever = std::numeric_limits<double>::infinity();
+constexpr double kNotSaturated = std::numeric_limits<double>::infinity();
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -225,12 +225,12 @@ bool learn_from_hits(StrikeLearning* learning, const std::vector<PalmMark>& mark
 // The intervals between each joint's saturation_begin and saturation_end events; one still open ends at end_s.
 std::vector<SaturationInterval> saturation_intervals(const std::vector<SimulationEvent>& events, int n, double end_s) {
   std::vector<SaturationInterval> intervals;
-  std::vector<double> open_since(n, kNever);
+  std::vector<double> open_since(n, kNotSaturated);
   for (const SimulationEvent& e : events) {
     if (e.kind == SimulationEventKind::saturation_begin) open_since[e.joint] = e.t_s;
     if (e.kind == SimulationEventKind::saturation_end && std::isfinite(open_since[e.joint])) {
       intervals.push_back({e.joint, open_since[e.joint], e.t_s});
-      open_since[e.joint] = kNever;
+      open_since[e.joint] = kNotSaturated;
     }
   }
   for (int i = 0; i < n; ++i)

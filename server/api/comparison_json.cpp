@@ -8,6 +8,7 @@
 #include "engine/model/json_fields.hpp"
 #include "server/api/setup_json.hpp"
 #include "server/api/simulation_json.hpp"
+#include "server/api/vector_json.hpp"
 
 namespace nnm::api {
 namespace {
@@ -15,7 +16,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 const char* row_title(const std::string& controller) {
   if (controller == "energy_pumping") return "Energy Pumping";

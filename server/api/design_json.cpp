@@ -9,6 +9,7 @@
 #include "engine/model/json_fields.hpp"
 #include "server/api/setup_json.hpp"
 #include "server/api/simulation_json.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm::api {
 namespace {
@@ -16,7 +17,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 std::string at(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }

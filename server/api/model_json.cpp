@@ -1,4 +1,6 @@
 #include "server/api/model_json.hpp"
+#include "engine/common/angles.hpp"
+#include "server/api/vector_json.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -6,13 +8,6 @@
 namespace nnm::api {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-
-nlohmann::json vector_json(const Eigen::VectorXd& v, double scale = 1.0) {
-  nlohmann::json out = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(scale * v[i]);
-  return out;
-}
 
 const char* shape_name(Visual::Shape shape) {
   switch (shape) {

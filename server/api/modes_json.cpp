@@ -11,6 +11,7 @@
 #include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"
 #include "server/api/setup_json.hpp"
+#include "server/api/vector_json.hpp"
 
 namespace nnm::api {
 namespace {
@@ -18,7 +19,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 // Columns of a matrix as a list of vectors (one per sample).
 json columns_json(const Eigen::MatrixXd& m) {

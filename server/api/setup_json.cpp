@@ -5,6 +5,7 @@
 
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm::api {
 namespace {
@@ -12,8 +13,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 const char* unit_suffix(AngleUnit unit) {
   switch (unit) {

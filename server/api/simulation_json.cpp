@@ -14,12 +14,13 @@
 #include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"
 #include "server/api/setup_json.hpp"
+#include "engine/common/angles.hpp"
+#include "server/api/vector_json.hpp"
 
 namespace nnm::api {
 namespace {
 
 namespace jf = json_fields;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 using json = nlohmann::json;
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
@@ -280,8 +281,6 @@ FrictionOverride friction(const json& value, const Robot& robot) {
   if ((out.link_Nms_rad.array() < 0.0).any()) throw InputError("friction.link", "must not be negative");
   return out;
 }
-
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 Eigen::Vector3d vector3(const json& value, const std::string& path) {
   return jf::number_array(value, path, 3);

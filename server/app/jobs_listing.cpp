@@ -13,6 +13,7 @@
 #include "server/http/safe_path.hpp"
 #include "server/jobs/job_messages.hpp"
 #include "server/jobs/job_state.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm::app {
 namespace {
@@ -24,7 +25,6 @@ using nlohmann::json;
 constexpr int kDefaultLimit = 20;
 constexpr int kMaxLimit = 100;  // bounds the store query of one request (on the blocking pool)
 constexpr std::int64_t kMaxOffset = std::numeric_limits<std::int64_t>::max() / 2;  // offset + limit cannot overflow
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 struct Page {
   std::int64_t offset = 0;

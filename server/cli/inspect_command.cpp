@@ -9,6 +9,7 @@
 #include "server/api/inspect_json.hpp"
 #include "server/cli/options.hpp"
 #include "server/cli/warnings_output.hpp"
+#include "engine/common/angles.hpp"
 
 namespace nnm::cli {
 namespace {
@@ -56,7 +57,6 @@ int run_inspect_command(const std::vector<std::string>& args) {
   const Robot robot = load_robot(options->value("model"));
   print_warnings("inspect", robot.warnings);
   const int n = robot.dof();
-  constexpr double kRadPerDeg = std::numbers::pi / 180.0;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n), qd = Eigen::VectorXd::Zero(n);
   if (options->has("q-deg")) q = joint_vector(*options, "q-deg", n, kRadPerDeg, false);
   if (options->has("q")) q = joint_vector(*options, "q", n, 1.0, false);

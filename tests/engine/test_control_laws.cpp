@@ -17,11 +17,12 @@
 #include "engine/control/startup.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "support/fixtures.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 
 Robot linear_spring_pendulum() {
   const std::filesystem::path dir = test::process_scratch_dir("control_laws");

@@ -13,6 +13,7 @@
 #include "engine/model/urdf_loader.hpp"
 #include "support/dynamics_case_test.hpp"
 #include "support/dynamics_cases.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
@@ -21,8 +22,8 @@ using test::random_configuration;
 using test::random_vector;
 using test::relative_error;
 
-constexpr int kStates = 12;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr int kCheckedStates = 12;
+using test::kEps;
 
 double condition_number(const Eigen::MatrixXd& M) {
   const Eigen::VectorXd eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues();
@@ -41,7 +42,7 @@ TEST_P(AnalyticDerivatives, MatchAdDerivatives) {
   Data data(model_);
   ForwardDynamicsDerivativesData work(model_);
   ForwardDynamicsDerivativesAdData ad_work(model_);
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = random_vector(n, 20.0, rng_);
@@ -65,7 +66,7 @@ TEST_P(AnalyticDerivatives, MatchCentralDifferences) {
   Data data(model_);
   ForwardDynamicsDerivativesData work(model_);
   const double h = 1e-6;
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = rnea(model_, data, q, v, random_vector(n, 5.0, rng_));
@@ -97,7 +98,7 @@ TEST_P(AnalyticDerivatives, VelocityJacobianIsTwiceCoriolisAndMassMatrixIsCrba) 
   const int n = model_.dof();
   Data data(model_);
   ForwardDynamicsDerivativesData work(model_);
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = random_vector(n, 20.0, rng_);
@@ -113,7 +114,7 @@ TEST_P(AnalyticDerivatives, VelocityJacobianIsTwiceCoriolisAndMassMatrixIsCrba) 
 TEST_P(AnalyticDerivatives, AbaMatchesCrbaAndRnea) {
   const int n = model_.dof();
   Data data(model_);
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = random_vector(n, 20.0, rng_);

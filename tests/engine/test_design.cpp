@@ -15,11 +15,12 @@
 #include "server/api/design_json.hpp"
 #include "server/api/modes_json.hpp"
 #include "support/david_arm.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using test::kRad;
 
 // The palm stroke direction of a generator's last point (from q+ to q-) and its frequency.
 struct PalmMode {

@@ -20,7 +20,7 @@ using test::random_configuration;
 using test::random_vector;
 using test::relative_error;
 
-constexpr int kStates = 20;
+constexpr int kAdCheckedStates = 20;
 
 // AD values as doubles; each AdScalar's derivative vector as a row.
 Eigen::VectorXd values(const AdVector& x) {
@@ -57,7 +57,7 @@ TEST_P(AdDynamics, ForwardDynamicsDerivativesMatchCentralDifferences) {
   Data data(model_);
   ForwardDynamicsDerivativesData work(model_);
   const double h = 1e-3;
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kAdCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = rnea(model_, data, q, v, random_vector(n, 5.0, rng_));
@@ -92,7 +92,7 @@ TEST_P(AdDynamics, ForwardDynamicsDerivativesMatchAdThroughAba) {
   DataTpl<AdScalar> ad_data(model_);
   ForwardDynamicsDerivativesData work(model_);
   AdVector q_ad, v_ad, tau_ad;
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kAdCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = random_vector(n, 20.0, rng_);
@@ -113,7 +113,7 @@ TEST_P(AdDynamics, GravityTorqueIsGradientOfPotential) {
   Data data(model_);
   DataTpl<AdScalar> ad_data(model_);
   AdVector q_ad;
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kAdCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     seed_ad_vector(q, n, 0, q_ad);
     const AdScalar V = gravity_potential_energy(model_, ad_data, q_ad);
@@ -130,7 +130,7 @@ TEST_P(AdDynamics, EnergyRateEqualsJointPower) {
   const int n = model_.dof();
   Data data(model_);
   DataTpl<AdScalar> ad_data(model_);
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kAdCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::VectorXd tau = k % 2 == 0 ? random_vector(n, 20.0, rng_) : Eigen::VectorXd::Zero(n);
@@ -147,7 +147,7 @@ TEST_P(AdDynamics, MassMatrixRateIsCoriolisPlusTranspose) {
   const int n = model_.dof();
   Data data(model_);
   DataTpl<AdScalar> ad_data(model_);
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kAdCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     const Eigen::MatrixX<AdScalar>& M_t = crba(model_, ad_data, along(q, v));
@@ -166,7 +166,7 @@ TEST_P(AdDynamics, NonlinearEffectsVelocityJacobianIsTwiceCoriolis) {
   Data data(model_);
   DataTpl<AdScalar> ad_data(model_);
   AdVector q_ad(n), v_ad;
-  for (int k = 0; k < kStates; ++k) {
+  for (int k = 0; k < kAdCheckedStates; ++k) {
     const Eigen::VectorXd q = random_configuration(model_, rng_);
     const Eigen::VectorXd v = random_vector(n, 2.0, rng_);
     for (int i = 0; i < n; ++i) q_ad(i) = AdScalar(q(i), AdDerivatives::Zero(n));

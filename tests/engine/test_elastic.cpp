@@ -15,11 +15,12 @@
 #include "engine/common/errors.hpp"
 #include "engine/elastic/elastic.hpp"
 #include "engine/model/elastic_json.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using test::kEps;
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;

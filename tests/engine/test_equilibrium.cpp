@@ -11,11 +11,12 @@
 #include "engine/modes/equilibrium.hpp"
 #include "engine/modes/locked_motor_arm.hpp"
 #include "support/fixtures.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using test::kRad;
 
 // The field and the message of the InputError that f throws.
 template <class F>

@@ -9,11 +9,12 @@
 
 #include "engine/modes/modes.hpp"
 #include "support/david_arm.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using test::kRad;
 
 struct ClosedSetup {
   const char* name;

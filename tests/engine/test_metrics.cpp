@@ -10,11 +10,12 @@
 #include "engine/metrics/energy_error.hpp"
 #include "engine/metrics/mechanical_power.hpp"
 #include "engine/metrics/palm_consistency.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 
 TEST(EnergyErrorBand, SampledSineOverWholePeriods) {
   // E = E_d + A sin(2 pi t) sampled 100 times per period over t in [0, 4) after settling at t = 1: over whole periods

@@ -43,7 +43,7 @@ json david_model(const std::string& name, const std::string& from = "", const st
   return model;
 }
 
-fs::path write_model(const std::string& name, const json& model) {
+fs::path scratch_model_file(const std::string& name, const json& model) {
   const fs::path path = scratch() / (name + ".json");
   std::ofstream(path) << model.dump(2);
   return path;
@@ -51,7 +51,7 @@ fs::path write_model(const std::string& name, const json& model) {
 
 // The only error of checking `model`.
 InputError only_error(const std::string& name, const json& model) {
-  const ModelCheck check = check_model_file(write_model(name, model));
+  const ModelCheck check = check_model_file(scratch_model_file(name, model));
   if (check.errors.size() != 1) {
     std::string all;
     for (const InputError& e : check.errors) all += std::string(e.what()) + "; ";
@@ -110,7 +110,7 @@ TEST(ModelFileHardening, TheOtherNumericUrdfAttributesAreReadStrictlyToo) {
 
 TEST(ModelFileHardening, AnAxisWhoseNormOverflowsIsNormalisedAndAZeroAxisRefused) {
   const std::string elbow_axis = "<axis xyz=\"0 -1 0\"/>\n    <limit lower=\"-0.541052068118\"";
-  const Robot robot = load_robot(write_model(
+  const Robot robot = load_robot(scratch_model_file(
       "huge_axis", david_model("huge_axis", elbow_axis, "<axis xyz=\"0 -1e300 0\"/>\n    <limit lower=\"-0.541052068118\"")));
   // Exact: stableNormalized divides by the largest entry first, so (0, -1e300, 0) becomes (0, -1, 0) with no rounding.
   EXPECT_EQ(robot.rigid.bodies[3].axis_J, Eigen::Vector3d(0.0, -1.0, 0.0));
@@ -141,7 +141,7 @@ TEST(ModelFileHardening, ALockedJointOutsideItsLimitsIsRefusedWithTheLimits) {
   inside["friction"] = {{"motor", 1}, {"link", 0.1}};
   inside["tcp"] = {{"link", "upper_arm_link"}};
   inside["presets"] = {{{"name", "p"}, {"sigma_deg", 5}, {"q_eq_deg", {-26, 9, 7.5}}}};
-  EXPECT_TRUE(check_model_file(write_model("locked_inside", inside)).errors.empty());
+  EXPECT_TRUE(check_model_file(scratch_model_file("locked_inside", inside)).errors.empty());
 }
 
 TEST(ModelFileHardening, SpringMagnitudesBeyondThePhysicalRangesAreRefusedNamingTheField) {
@@ -170,7 +170,7 @@ TEST(ModelFileHardening, SpringMagnitudesBeyondThePhysicalRangesAreRefusedNaming
   }
   json ends = david_model("ends");
   ends["elastic"]["default"] = {{"type", "linear"}, {"k", {1e-3, 1e8, 1e8, 1e-3}}};  // the range's ends are allowed
-  EXPECT_TRUE(check_model_file(write_model("ends", ends)).errors.empty());
+  EXPECT_TRUE(check_model_file(scratch_model_file("ends", ends)).errors.empty());
 }
 
 // Tables and polynomials are bounded by their own numbers, so each number is held to a range: deflections within a
@@ -207,14 +207,14 @@ TEST(ModelFileHardening, TableAndPolynomialMagnitudesBeyondThePhysicalRangesAreR
   // The ranges' ends are allowed: a turn, 1e8 N m and a secant of 1e8 N m/rad.
   json ends = david_model("curve_ends");
   ends["elastic"]["default"] = table({{-2.0 * std::numbers::pi, -1e8}, {0, 0}, {1, 1e8}});
-  EXPECT_TRUE(check_model_file(write_model("curve_ends", ends)).errors.empty());
+  EXPECT_TRUE(check_model_file(scratch_model_file("curve_ends", ends)).errors.empty());
 }
 
 TEST(ModelFileHardening, APresetWithoutSigmaTakesTheFilesAndOneWithoutNameIsNamed) {
   json model = david_model("preset");
   model["sigma_deg"] = 3;
   model["presets"][0].erase("sigma_deg");
-  const Robot robot = load_robot(write_model("preset", model));
+  const Robot robot = load_robot(scratch_model_file("preset", model));
   EXPECT_EQ(robot.presets[0].sigma_rad, robot.sigma_default_rad);
   EXPECT_EQ(robot.presets[1].sigma_rad, Eigen::VectorXd::Constant(4, std::numbers::pi / 180.0 * 5.0));
   model["presets"][0].erase("name");

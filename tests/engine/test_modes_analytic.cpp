@@ -10,11 +10,12 @@
 #include "engine/modes/analytic_systems.hpp"
 #include "engine/modes/generator.hpp"
 #include "engine/modes/linear_modes.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 
 GeneratorSetup setup_for(ConservativeSystem& system, int mode, double max_energy, int max_points) {
   const Eigen::VectorXd q_eq = Eigen::VectorXd::Zero(system.dof());

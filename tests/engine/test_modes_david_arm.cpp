@@ -11,11 +11,12 @@
 #include "engine/modes/locked_motor_arm.hpp"
 #include "engine/modes/modes.hpp"
 #include "support/fixtures.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using test::kRad;
 
 ModesRequest preset_request(const Robot& robot, const std::string& name) {
   const Preset& preset = robot.preset(name);

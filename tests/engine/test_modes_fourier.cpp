@@ -5,11 +5,12 @@
 #include <numbers>
 
 #include "engine/modes/fourier_reference.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 
 // q(t) = 0.3 + 0.2 cos(w t) - 0.05 cos(3 w t) + 0.01 cos(4 w t) per joint (scaled), even in t like a brake orbit.
 Eigen::Vector2d known_series(double t, double w, int order) {

@@ -11,11 +11,12 @@
 
 #include "engine/modes/modes.hpp"
 #include "support/fixtures.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 constexpr double kG = 9.81;
 
 ModesRequest at_theta(const Robot& robot, double max_energy, int max_points) {

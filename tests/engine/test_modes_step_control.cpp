@@ -8,13 +8,14 @@
 
 #include "engine/modes/modes.hpp"
 #include "support/david_arm.hpp"
+#include "support/test_constants.hpp"
 
 namespace nnm {
 namespace {
 
 using test::david_arm;
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using test::kRad;
 
 struct DavidSetup {
   const char* name;

@@ -11,6 +11,7 @@
 #include "server/app/model_registry.hpp"
 #include "tests/server/support/api_helpers.hpp"
 #include "tests/server/support/server_process.hpp"
+#include "tests/server/support/shell_command.hpp"
 
 namespace nnm::test {
 namespace {
@@ -18,11 +19,6 @@ namespace {
 using boost::beast::http::verb;
 
 std::filesystem::path david_dir() { return std::filesystem::path(NNM_SOURCE_DIR) / "meshes" / "david_arm"; }
-
-nlohmann::json read_json(const std::filesystem::path& path) {
-  std::ifstream file(path);
-  return nlohmann::json::parse(file);
-}
 
 class Api : public ::testing::Test {
  protected:

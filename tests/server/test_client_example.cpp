@@ -2,38 +2,22 @@
 // modes job to its end and print what the stored result says.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <string>
 
 #include "tests/server/support/api_helpers.hpp"
 #include "tests/server/support/server_process.hpp"
+#include "tests/server/support/shell_command.hpp"
 
 namespace nnm::test {
 namespace {
 
-struct CommandOutput {
-  int exit_code = -1;
-  std::string text;  // stdout and stderr
-};
-
-CommandOutput run(const std::string& command) {
-  CommandOutput out;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return out;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) out.text += buffer.data();
-  const int status = ::pclose(pipe);
-  out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
-
 TEST(ClientExample, FollowsAModesJobOverTheWebSocketAndFetchesItsResult) {
-  if (run("python3 --version").exit_code != 0) GTEST_SKIP() << "python3 is not installed (deps/apt.txt lists it)";
+  if (run_shell("python3 --version 2>&1").exit_code != 0)
+    GTEST_SKIP() << "python3 is not installed (deps/apt.txt lists it)";
   ServerProcess server(scratch_dir("client_example"));
   const std::string url = "http://127.0.0.1:" + std::to_string(server.port());
-  const CommandOutput out = run("python3 " NNM_SOURCE_DIR "/docs/client_example.py --url " + url +
-                                " --generators 1 --max-points 6");
+  const CommandOutput out = run_shell("python3 " NNM_SOURCE_DIR "/docs/client_example.py --url " + url +
+                                      " --generators 1 --max-points 6 2>&1");
   ASSERT_EQ(out.exit_code, 0) << out.text;
   HttpClient http(server.port());
   const nlohmann::json jobs = http.get("/api/jobs").json()["jobs"];

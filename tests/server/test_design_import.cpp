@@ -11,43 +11,29 @@
 
 #include "tests/server/support/api_helpers.hpp"
 #include "tests/server/support/server_process.hpp"
+#include "tests/server/support/shell_command.hpp"
 
 namespace nnm::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json small_spec() {
+nlohmann::json import_spec() {
   return nlohmann::json::parse(R"({"sigma_deg": [5, 5, 5, [4, 6]], "q_eq_deg": [-26, 9, 7.5, 79],
       "target": {"energy": 0.02, "frequency_hz": 6, "generators": [3]}, "samples": 2, "refine": 0})");
-}
-
-// Runs a shell command; its exit status and stdout.
-std::pair<int, std::string> run(const std::string& command) {
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, ""};
-  std::string out;
-  char buffer[256];
-  while (fgets(buffer, sizeof buffer, pipe)) out += buffer;
-  return {pclose(pipe), out};
-}
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
 }
 
 TEST(DesignImport, AResultComputedElsewhereOpensAsADoneJob) {
   const fs::path dir = scratch_dir("design_import");
   const fs::path data = dir / "data";
-  std::ofstream(dir / "spec.json") << small_spec().dump();
+  std::ofstream(dir / "spec.json") << import_spec().dump();
   const std::string nnm = NNM_BINARY;
   const std::string model = std::string(NNM_SOURCE_DIR) + "/meshes/david_arm/david_arm.json";
-  ASSERT_EQ(run(nnm + " design --model " + model + " --spec " + (dir / "spec.json").string() + " --out " +
-                (dir / "result.json").string() + " 2> /dev/null").first, 0);
+  ASSERT_EQ(run_shell(nnm + " design --model " + model + " --spec " + (dir / "spec.json").string() + " --out " +
+                (dir / "result.json").string() + " 2> /dev/null").exit_code, 0);
   const std::string import = nnm + " import --data " + data.string() + " --model david_arm --spec " +
                              (dir / "spec.json").string() + " --result ";
-  const auto [status, printed] = run(import + (dir / "result.json").string() + " 2>&1");
+  const auto [status, printed] = run_shell(import + (dir / "result.json").string() + " 2>&1");
   ASSERT_EQ(status, 0) << printed;
   const std::int64_t job = std::stoll(printed);
 
@@ -55,7 +41,7 @@ TEST(DesignImport, AResultComputedElsewhereOpensAsADoneJob) {
   nlohmann::json other = read_json(dir / "result.json");
   other["joints"] = {"a", "b", "c", "d"};
   std::ofstream(dir / "other.json") << other.dump();
-  const auto [refused, message] = run(import + (dir / "other.json").string() + " 2>&1");
+  const auto [refused, message] = run_shell(import + (dir / "other.json").string() + " 2>&1");
   EXPECT_NE(refused, 0);
   EXPECT_NE(message.find("--result"), std::string::npos) << message;
   // A result that does not answer --spec, or whose candidates are not a design's, is refused naming the field, as
@@ -63,8 +49,8 @@ TEST(DesignImport, AResultComputedElsewhereOpensAsADoneJob) {
   const nlohmann::json result = read_json(dir / "result.json");
   ASSERT_FALSE(result["candidates"].empty()) << "the checks of a candidate need one";
   const auto refusal = [&](const std::string& command) {
-    const auto [code, text] = run(command + " 2>&1");
-    EXPECT_EQ(WEXITSTATUS(code), 2) << text;
+    const auto [code, text] = run_shell(command + " 2>&1");
+    EXPECT_EQ(code, 2) << text;
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
     return text;
   };
@@ -74,7 +60,7 @@ TEST(DesignImport, AResultComputedElsewhereOpensAsADoneJob) {
     std::ofstream(dir / "changed.json") << changed.dump();
     return refusal(import + (dir / "changed.json").string());
   };
-  nlohmann::json other_spec = small_spec();
+  nlohmann::json other_spec = import_spec();
   other_spec["samples"] = 3;
   std::ofstream(dir / "other_spec.json") << other_spec.dump();
   const std::string other_import = nnm + " import --data " + data.string() + " --model david_arm --spec " +
@@ -95,7 +81,7 @@ TEST(DesignImport, AResultComputedElsewhereOpensAsADoneJob) {
   EXPECT_EQ(status_json["state"], "done") << status_json.dump();
   EXPECT_EQ(status_json["kind"], "design");
   EXPECT_EQ(http.get("/api/results/" + std::to_string(job)).json(), read_json(dir / "result.json"));
-  nlohmann::json body = small_spec();
+  nlohmann::json body = import_spec();
   body["model"] = "david_arm";
   const HttpAnswer cached = http.post("/api/designs", body);
   EXPECT_EQ(cached.status, 200) << cached.body;

@@ -14,6 +14,7 @@
 #include "engine/common/errors.hpp"
 #include "server/api/design_json.hpp"
 #include "tests/support/david_arm.hpp"
+#include "tests/support/test_constants.hpp"
 
 namespace nnm::api {
 namespace {
@@ -21,7 +22,7 @@ namespace {
 using test::david_arm;
 using json = nlohmann::json;
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using test::kRad;
 
 json base_spec() {
   return json::parse(R"({"sigma_deg": [[0, 10], 5, [2, 8], 6], "q_eq_deg": [[-35, -20], 9, [-15, 15], 79],

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/server/support/shell_command.hpp"
 
 namespace nnm::test {
 namespace {
@@ -28,11 +29,6 @@ nlohmann::json small_spec() {
   return nlohmann::json::parse(R"({"sigma_deg": [5, 5, [2, 8], [4, 6]], "q_eq_deg": [-26, 9, 7.5, 79],
       "target": {"energy": 0.02, "frequency_hz": 6, "palm_direction": [0, 0, 1]},
       "samples": 16, "continued": 6, "refine": 2, "polish_evaluations": 4, "seed": 7, "threads": 1})");
-}
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
 }
 
 std::string read_text(const fs::path& path) {

@@ -19,16 +19,12 @@
 #include "server/app/model_warnings_output.hpp"
 #include "tests/server/support/clients.hpp"
 #include "tests/server/support/server_process.hpp"
+#include "tests/server/support/shell_command.hpp"
 
 namespace nnm::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-nlohmann::json read_json(const fs::path& path) {
-  std::ifstream file(path);
-  return nlohmann::json::parse(file);
-}
 
 fs::path source(const std::string& relative) { return fs::path(NNM_SOURCE_DIR) / relative; }
 

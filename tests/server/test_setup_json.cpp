@@ -7,6 +7,7 @@
 #include "engine/common/errors.hpp"
 #include "server/api/setup_json.hpp"
 #include "tests/support/david_arm.hpp"
+#include "tests/support/test_constants.hpp"
 
 namespace nnm::api {
 namespace {
@@ -14,7 +15,7 @@ namespace {
 using test::david_arm;
 using json = nlohmann::json;
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using test::kRad;
 
 // Degrees and back are one division and one multiplication by rounded constants: each value within 4 ulp (the three
 // roundings of x * (180 / pi) * (pi / 180), and the constants' own), far below any angle the arm can tell apart.
