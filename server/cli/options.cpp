@@ -28,19 +28,19 @@ double Options::number(const std::string& name) const {
   return x;
 }
 
-std::vector<double> Options::numbers(const std::string& name) const {
+std::vector<double> Options::numbers(const std::string& name, char separator) const {
   const std::string& text = value(name);
   std::vector<double> out;
   for (std::size_t begin = 0;;) {
-    const std::size_t comma = std::min(text.find(',', begin), text.size());
+    const std::size_t end = std::min(text.find(separator, begin), text.size());
     Options single;
-    single.values_[name] = text.substr(begin, comma - begin);
+    single.values_[name] = text.substr(begin, end - begin);
     if (single.values_[name].empty())
       throw InputError("--" + name, "item " + std::to_string(out.size() + 1) + " of '" + text +
-                                        "' is empty (a comma-separated list of numbers)");
+                                        "' is empty (numbers separated by '" + separator + "')");
     out.push_back(single.number(name));
-    if (comma == text.size()) return out;
-    begin = comma + 1;
+    if (end == text.size()) return out;
+    begin = end + 1;
   }
 }
 

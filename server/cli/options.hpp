@@ -34,8 +34,8 @@ class Options {
   std::optional<std::string> optional_value(const std::string& name) const;
   // The value as a finite number; InputError("--name") otherwise.
   double number(const std::string& name) const;
-  // A comma-separated list of finite numbers, none empty; InputError("--name") otherwise.
-  std::vector<double> numbers(const std::string& name) const;
+  // A list of finite numbers separated by `separator`, none empty; InputError("--name") otherwise.
+  std::vector<double> numbers(const std::string& name, char separator = ',') const;
   std::map<std::string, std::string> values_;
 };
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <iostream>
-#include <sstream>
 
 #include "engine/common/errors.hpp"
 #include "engine/sim/plate_sweep.hpp"
@@ -34,16 +33,17 @@ const CommandSpec kSweepPlate{
       "to just below the palm's start"},
      {"out", "FILE", "result JSON", false, Writes::file}}};
 
-// "lo:hi:n" of --option -> n heights from lo to hi.
-std::vector<double> heights(const std::string& option, const std::string& text) {
-  std::istringstream in(text);
-  double lo = 0.0, hi = 0.0;
-  int n = 0;
-  char colon1 = 0, colon2 = 0;
-  if (!(in >> lo >> colon1 >> hi >> colon2 >> n) || colon1 != ':' || colon2 != ':' || !in.eof())
-    throw InputError(option, "must be LO:HI:N, e.g. -0.52:-0.48:9, not '" + text + "'");
-  if (!std::isfinite(lo) || !std::isfinite(hi) || hi < lo) throw InputError(option, "needs finite LO <= HI");
-  if (n < 1 || n > kMaxHeights) throw InputError(option, "N must be within 1 .. " + std::to_string(kMaxHeights));
+// "lo:hi:n" of --name -> n heights from lo to hi; each part a number as Options::number reads one.
+std::vector<double> heights(const Options& options, const std::string& name) {
+  const std::string option = "--" + name;
+  const std::vector<double> parts = options.numbers(name, ':');
+  if (parts.size() != 3)
+    throw InputError(option, "must be LO:HI:N, e.g. -0.52:-0.48:9, not '" + options.value(name) + "'");
+  const double lo = parts[0], hi = parts[1];
+  if (hi < lo) throw InputError(option, "needs LO <= HI");
+  if (!(parts[2] >= 1 && parts[2] <= kMaxHeights && parts[2] == std::floor(parts[2])))
+    throw InputError(option, "N must be a whole number within 1 .. " + std::to_string(kMaxHeights));
+  const int n = static_cast<int>(parts[2]);
   if (n == 1 && hi != lo) throw InputError(option, "one height (N = 1) needs LO = HI, e.g. -0.5:-0.5:1");
   std::vector<double> out;
   for (int k = 0; k < n; ++k) out.push_back(n == 1 ? lo : lo + (hi - lo) * k / (n - 1));
@@ -77,10 +77,10 @@ int run_sweep_plate_command(const std::vector<std::string>& args) {
   PlateSweepRequest request;
   const int given = options->has("heights") + options->has("above-lowest") + options->has("across-swing");
   if (given != 1) throw InputError("--heights", "give one of --heights (base frame), --above-lowest or --across-swing");
-  if (options->has("heights")) request.plate_heights_m = heights("--heights", options->value("heights"));
+  if (options->has("heights")) request.plate_heights_m = heights(*options, "heights");
   if (options->has("above-lowest")) {
     request.origin = PlateHeightOrigin::lowest_palm_point;
-    request.plate_heights_m = heights("--above-lowest", options->value("above-lowest"));
+    request.plate_heights_m = heights(*options, "above-lowest");
   }
   if (options->has("across-swing")) {
     request.origin = PlateHeightOrigin::across_swing;

@@ -69,6 +69,17 @@ TEST(CliMessages, SweepPlateRefusesOneHeightBetweenTwoEnds) {
   expect_refusal_naming(sweep + "-0.52:-0.44:1", "--heights");
 }
 
+TEST(CliMessages, SweepPlateHeightsAreThreeStrictNumbers) {
+  const std::string sweep = "sweep-plate --model " + kModel + " --scenario " + NNM_SOURCE_DIR +
+                            "/meshes/david_arm/scenarios/impacts.json --heights ";
+  expect_refusal_naming(sweep + "\"-0.52: -0.44:3\"", "--heights");  // istringstream once skipped the space
+  expect_refusal_naming(sweep + "-0.52:-0.44:0x3", "--heights");
+  expect_refusal_naming(sweep + "-0.52:-0.44:2.5", "--heights");
+  expect_refusal_naming(sweep + "-0.52:-0.44", "--heights");
+  expect_refusal_naming(sweep + "-0.52:-0.44:3:4", "--heights");
+  expect_refusal_naming(sweep + "-0.52::3", "--heights");
+}
+
 // A refusal of an output path comes from the option parser: no progress line (modes prints one per point), nothing run.
 void expect_output_refused(const std::string& arguments, const std::string& option, const std::string& reason) {
   expect_refusal_naming(arguments, option);
