@@ -33,6 +33,11 @@ function(nnm_engine_layer folder)
   add_library(nnm_${folder} STATIC ${sources})
   target_include_directories(nnm_${folder} PUBLIC ${include_root})
   target_link_libraries(nnm_${folder} PUBLIC Eigen3::Eigen ${LAYER_LINKS})
+  # The optimised engine file by file: in unity batches gcc inlined differently in the hot loops (ESP tracking's RTF
+  # 4 % lower). The sanitizer and fuzz builds, whose speed nobody measures, batch it.
+  if(NOT (NNM_SANITIZE OR NNM_SANITIZE_THREAD OR NNM_FUZZ))
+    set_target_properties(nnm_${folder} PROPERTIES UNITY_BUILD OFF)
+  endif()
 endfunction()
 
 nnm_engine_layer(common)
