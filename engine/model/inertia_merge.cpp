@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/common/errors.hpp"
+#include "engine/common/given_text.hpp"
 
 namespace nnm {
 namespace {
@@ -36,7 +37,7 @@ BodyInertia combine_inertia(const BodyInertia& a, const BodyInertia& b) {
 void attach_payload(Model& model, const std::string& link_name, double mass_kg, const Eigen::Vector3d& p_LoPcm_L,
                     const Eigen::Matrix3d& I_Pcm_L) {
   const int frame = model.frame_index(link_name);
-  if (frame < 0) throw InputError("payload.link", "no link named '" + link_name + "'");
+  if (frame < 0) throw InputError("payload.link", "no link named " + quoted_given(link_name));
   const BodyInertia payload_L{mass_kg, p_LoPcm_L, I_Pcm_L};
   validate_inertia(payload_L, "payload");
   const int body = model.frames[frame].body;

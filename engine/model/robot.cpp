@@ -5,18 +5,16 @@
 
 #include "engine/common/number_text.hpp"
 #include "engine/common/angles.hpp"
+#include "engine/common/given_text.hpp"
 
 namespace nnm {
-namespace {
-}  // namespace
-
 const Preset& Robot::preset(const std::string& preset_name) const {
   std::string known;
   for (const Preset& p : presets) {
     if (p.name == preset_name) return p;
     known += (known.empty() ? "" : ", ") + ("'" + p.name + "'");
   }
-  throw InputError("preset", "no preset '" + preset_name + "' (known: " + (known.empty() ? "none" : known) + ")");
+  throw InputError("preset", "no preset " + quoted_given(preset_name) + " (known: " + (known.empty() ? "none" : known) + ")");
 }
 
 Robot load_robot(const std::filesystem::path& model_path) {

@@ -16,6 +16,7 @@
 #include "server/api/setup_json.hpp"
 #include "engine/common/angles.hpp"
 #include "server/api/vector_json.hpp"
+#include "engine/common/given_text.hpp"
 
 namespace nnm::api {
 namespace {
@@ -211,7 +212,7 @@ ControllerParams read_params(const std::string& type, const json& c, const std::
                              ControllerSpec& spec) {
   if constexpr (I == std::variant_size_v<ControllerParams>) {
     const auto all = std::make_index_sequence<std::variant_size_v<ControllerParams>>();
-    throw InputError(join(path, "type"), "unknown controller \"" + type + "\" (known: " + known_controller_types(all) + ")");
+    throw InputError(join(path, "type"), "unknown controller " + quoted_given(type) + " (known: " + known_controller_types(all) + ")");
   } else {
     using Params = std::variant_alternative_t<I, ControllerParams>;
     if (type == Params::kType) return read_params(std::type_identity<Params>(), c, path, n, spec);

@@ -8,6 +8,7 @@
 #include "server/assets/glb_export.hpp"
 #include "server/app/jobs_listing.hpp"
 #include "server/app/openapi_document.hpp"
+#include "engine/common/given_text.hpp"
 
 namespace nnm::app {
 namespace {
@@ -52,7 +53,7 @@ Response models(const ApiContext& context) {
 
 const ModelEntry& model(const ApiContext& context, const std::string& id) {
   const ModelEntry* entry = context.models->find(id);
-  if (!entry) throw not_found("model '" + id + "'");
+  if (!entry) throw not_found("model " + quoted_given(id));
   return *entry;
 }
 

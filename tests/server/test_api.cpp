@@ -282,6 +282,15 @@ TEST_F(Api, BadRequestBodiesName400And422Fields) {
   body = quick_simulation();
   body["preset"] = "candidate 9";
   expect_error(http.post("/api/simulations", body), 422, "out_of_range", "preset");
+  // A long name comes back as its first 64 bytes and its length, cut between UTF-8 characters ("é" is 2 bytes).
+  std::string long_name = "x";
+  for (int i = 0; i < 3000; ++i) long_name += "\xC3\xA9";
+  body["preset"] = long_name;
+  const std::string long_message =
+      expect_error(http.post("/api/simulations", body), 422, "out_of_range", "preset")["error"]["message"];
+  EXPECT_NE(long_message.find("...' (6001 bytes)"), std::string::npos) << long_message;
+  EXPECT_NE(long_message.find(long_name.substr(0, 63) + "...'"), std::string::npos) << long_message;
+  EXPECT_LT(long_message.size(), 200u) << long_message;
   body = quick_simulation();
   body.erase("preset");
   body["sigma_deg"] = 12.0;  // FSJ range 0 .. 10 deg
