@@ -6,11 +6,11 @@
 #include <mutex>
 #include <thread>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/design/design_evaluation.hpp"
 #include "engine/design/design_polish.hpp"
 #include "engine/design/design_space.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {

@@ -3,18 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <numbers>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/dynamics/kinematics.hpp"
 #include "engine/modes/equilibrium.hpp"
 #include "engine/modes/linear_modes.hpp"
 #include "engine/modes/locked_motor_arm.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
-
 
 std::vector<int> considered_generators(const DesignTarget& target, int dof) {
   if (!target.generators.empty()) return target.generators;

@@ -3,11 +3,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/common/number_text.hpp"
 #include "engine/elastic/elastic.hpp"
 #include "engine/elastic/polynomial.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
-#include <numbers>
 #include <sstream>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/number_text.hpp"
 #include "engine/model/elastic_json.hpp"
 #include "engine/model/json_fields.hpp"
@@ -14,7 +14,6 @@
 #include "engine/model/robot.hpp"
 #include "engine/model/text_file.hpp"
 #include "engine/model/urdf_loader.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
@@ -23,7 +22,6 @@ using nlohmann::json;
 constexpr const char* kTopLevelKeys[] = {"name",     "urdf",     "package_paths", "joints",        "locked",
                                          "gravity",  "elastic",  "sigma_deg",     "motor_inertia", "motor_torque_limit",
                                          "friction", "motor_pd", "tcp",           "presets"};
-
 
 json read_json_file(const std::filesystem::path& path) {
   return jf::parse_document(read_text_file(path, "model", kMaxModelFileBytes), "model", "'" + path.string() + "'");

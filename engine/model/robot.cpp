@@ -1,11 +1,10 @@
 #include "engine/model/robot.hpp"
 
 #include <cmath>
-#include <numbers>
 
-#include "engine/common/number_text.hpp"
 #include "engine/common/angles.hpp"
 #include "engine/common/given_text.hpp"
+#include "engine/common/number_text.hpp"
 
 namespace nnm {
 const Preset& Robot::preset(const std::string& preset_name) const {

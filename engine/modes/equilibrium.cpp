@@ -5,17 +5,15 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/dynamics/rnea.hpp"
 #include "engine/modes/locked_motor_arm.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm {
 namespace {
-
 
 std::string degrees(double rad) {
   std::ostringstream out;

@@ -9,10 +9,10 @@
 #include <sstream>
 #include <utility>
 
-#include "engine/modes/branch_switch.hpp"
-#include "engine/modes/brake_orbit_shooter.hpp"
-#include "engine/modes/floquet.hpp"
 #include "engine/common/angles.hpp"
+#include "engine/modes/brake_orbit_shooter.hpp"
+#include "engine/modes/branch_switch.hpp"
+#include "engine/modes/floquet.hpp"
 
 namespace nnm {
 

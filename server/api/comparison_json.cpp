@@ -16,7 +16,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-
 const char* row_title(const std::string& controller) {
   if (controller == "energy_pumping") return "Energy Pumping";
   if (controller == "esp_tracking") return "ESP tracking";

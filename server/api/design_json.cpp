@@ -1,22 +1,20 @@
 #include "server/api/design_json.hpp"
 
 #include <iomanip>
-#include <numbers>
 #include <sstream>
 #include <string>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
 #include "server/api/setup_json.hpp"
 #include "server/api/simulation_json.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm::api {
 namespace {
 
 namespace jf = json_fields;
 using json = nlohmann::json;
-
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 std::string at(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }

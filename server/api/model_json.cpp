@@ -1,13 +1,12 @@
 #include "server/api/model_json.hpp"
+
+#include <cmath>
+
 #include "engine/common/angles.hpp"
 #include "server/api/vector_json.hpp"
 
-#include <cmath>
-#include <numbers>
-
 namespace nnm::api {
 namespace {
-
 
 const char* shape_name(Visual::Shape shape) {
   switch (shape) {

@@ -19,7 +19,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-
 // Columns of a matrix as a list of vectors (one per sample).
 json columns_json(const Eigen::MatrixXd& m) {
   json out = json::array();

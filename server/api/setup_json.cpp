@@ -1,18 +1,16 @@
 #include "server/api/setup_json.hpp"
 
-#include <numbers>
 #include <string>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/model/json_fields.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm::api {
 namespace {
 
 namespace jf = json_fields;
 using json = nlohmann::json;
-
 
 const char* unit_suffix(AngleUnit unit) {
   switch (unit) {

@@ -3,20 +3,19 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
-#include <numbers>
 #include <optional>
 #include <sstream>
 #include <type_traits>
 #include <utility>
 #include <variant>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
+#include "engine/common/given_text.hpp"
 #include "engine/model/json_fields.hpp"
 #include "server/api/model_json.hpp"
 #include "server/api/setup_json.hpp"
-#include "engine/common/angles.hpp"
 #include "server/api/vector_json.hpp"
-#include "engine/common/given_text.hpp"
 
 namespace nnm::api {
 namespace {

@@ -3,12 +3,12 @@
 #include <charconv>
 
 #include "engine/common/errors.hpp"
+#include "engine/common/given_text.hpp"
 #include "engine/model/json_unique_keys.hpp"
 #include "server/api/linear_modes_json.hpp"
-#include "server/assets/glb_export.hpp"
 #include "server/app/jobs_listing.hpp"
 #include "server/app/openapi_document.hpp"
-#include "engine/common/given_text.hpp"
+#include "server/assets/glb_export.hpp"
 
 namespace nnm::app {
 namespace {

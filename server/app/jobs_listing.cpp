@@ -5,15 +5,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 #include <optional>
 #include <string_view>
 #include <utility>
 
+#include "engine/common/angles.hpp"
 #include "server/http/safe_path.hpp"
 #include "server/jobs/job_messages.hpp"
 #include "server/jobs/job_state.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm::app {
 namespace {

@@ -2,14 +2,13 @@
 
 #include <cmath>
 #include <iostream>
-#include <numbers>
 
+#include "engine/common/angles.hpp"
 #include "engine/common/errors.hpp"
 #include "engine/inspect/robot_summary.hpp"
 #include "server/api/inspect_json.hpp"
 #include "server/cli/options.hpp"
 #include "server/cli/warnings_output.hpp"
-#include "engine/common/angles.hpp"
 
 namespace nnm::cli {
 namespace {

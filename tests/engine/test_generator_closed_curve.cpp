@@ -5,8 +5,6 @@
 // near E = 0 (7 to 15 s of CPU each). It now stops there, within 30 points, on the orbit where q+ meets q-.
 #include <gtest/gtest.h>
 
-#include <numbers>
-
 #include "engine/modes/modes.hpp"
 #include "support/david_arm.hpp"
 #include "support/test_constants.hpp"

@@ -4,7 +4,6 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <numbers>
 
 #include "engine/metrics/distance_to_mode.hpp"
 #include "engine/metrics/energy_error.hpp"

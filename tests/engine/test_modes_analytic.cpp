@@ -5,7 +5,6 @@
 
 #include <boost/math/special_functions/ellint_1.hpp>
 #include <cmath>
-#include <numbers>
 
 #include "engine/modes/analytic_systems.hpp"
 #include "engine/modes/generator.hpp"

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-#include <numbers>
 
 #include "engine/modes/equilibrium.hpp"
 #include "engine/modes/linear_modes.hpp"

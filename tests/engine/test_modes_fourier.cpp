@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "engine/modes/fourier_reference.hpp"
 #include "support/test_constants.hpp"

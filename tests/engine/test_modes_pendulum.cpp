@@ -7,7 +7,6 @@
 #include <boost/math/special_functions/ellint_1.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
-#include <numbers>
 
 #include "engine/modes/modes.hpp"
 #include "support/fixtures.hpp"

@@ -4,8 +4,6 @@
 // 39 to 49 points on the presets; at sigma 0 75 and 81 for generators 3 and 4, the first step control 52, 46, 38, 32.
 #include <gtest/gtest.h>
 
-#include <numbers>
-
 #include "engine/modes/modes.hpp"
 #include "support/david_arm.hpp"
 #include "support/test_constants.hpp"

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
+
 #include "tests/server/support/shell_command.hpp"
 
 namespace nnm::test {

@@ -2,8 +2,6 @@
 // setup, per-joint sigma with q_eq and with theta; a preset reads as its values; the canonical (radian) form.
 #include <gtest/gtest.h>
 
-#include <numbers>
-
 #include "engine/common/errors.hpp"
 #include "server/api/setup_json.hpp"
 #include "tests/support/david_arm.hpp"
