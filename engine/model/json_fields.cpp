@@ -17,10 +17,6 @@ nlohmann::json parse_document(std::string_view text, const std::string& field, c
     throw InputError(field, source + " is not valid JSON: " + e.what());
   }
 }
-namespace {
-std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-}  // namespace
-
 void require_keys_within(const nlohmann::json& object, const std::string& path, std::initializer_list<const char*> allowed) {
   if (!object.is_object()) throw InputError(path, "must be a JSON object");
   for (const auto& item : object.items()) {
@@ -71,7 +67,7 @@ Eigen::VectorXd number_array(const nlohmann::json& value, const std::string& pat
   if (size >= 0 && static_cast<int>(value.size()) != size)
     throw InputError(path, "must have " + std::to_string(size) + " entries, has " + std::to_string(value.size()));
   Eigen::VectorXd out(value.size());
-  for (std::size_t i = 0; i < value.size(); ++i) out[i] = number(value[i], path + "[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < value.size(); ++i) out[i] = number(value[i], indexed(path, i));
   return out;
 }
 
@@ -80,6 +76,8 @@ Eigen::VectorXd scalar_or_array(const nlohmann::json& value, const std::string& 
   if (value.is_array()) return number_array(value, path, n);
   throw InputError(path, "must be a number or an array of " + std::to_string(n) + " numbers");
 }
+
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 

@@ -19,6 +19,8 @@ void require_keys_within(const nlohmann::json& object, const std::string& path, 
 // The member `key`, or InputError(path.key, "missing").
 const nlohmann::json& member(const nlohmann::json& object, const std::string& path, const std::string& key);
 
+// The path of an object's member: path.key, or key at the top level (path empty).
+std::string join(const std::string& path, const std::string& key);
 // The path of an array's i-th entry: path[i].
 std::string indexed(const std::string& path, std::size_t i);
 

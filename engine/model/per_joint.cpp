@@ -35,7 +35,7 @@ const nlohmann::json& per_joint_entry(const nlohmann::json& value, const std::st
     if (value.size() != joints.size())
       throw InputError(path, "must have " + std::to_string(joints.size()) + " entries (one per joint), has " +
                                  std::to_string(value.size()));
-    entry_path = path + "[" + std::to_string(index) + "]";
+    entry_path = json_fields::indexed(path, static_cast<std::size_t>(index));
     return value[index];
   }
   if (value.is_object()) {

@@ -16,8 +16,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-std::string at(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 // A number (fixed) or a range [lo, hi], in degrees, as radians.
 DesignInterval interval_deg(const json& value, const std::string& path) {
@@ -26,7 +24,8 @@ DesignInterval interval_deg(const json& value, const std::string& path) {
     return {x, x};
   }
   if (!value.is_array() || value.size() != 2) throw InputError(path, "must be a number or a range [lo, hi]");
-  return {kRadPerDeg * jf::number(value[0], at(path, 0)), kRadPerDeg * jf::number(value[1], at(path, 1))};
+  return {kRadPerDeg * jf::number(value[0], jf::indexed(path, 0)),
+          kRadPerDeg * jf::number(value[1], jf::indexed(path, 1))};
 }
 
 // One number or range per joint.
@@ -34,7 +33,7 @@ std::vector<DesignInterval> per_joint_deg(const json& value, const std::string& 
   if (!value.is_array() || static_cast<int>(value.size()) != n)
     throw InputError(path, "must be an array of " + std::to_string(n) + " numbers or ranges [lo, hi], one per joint");
   std::vector<DesignInterval> out;
-  for (std::size_t i = 0; i < value.size(); ++i) out.push_back(interval_deg(value[i], at(path, i)));
+  for (std::size_t i = 0; i < value.size(); ++i) out.push_back(interval_deg(value[i], jf::indexed(path, i)));
   return out;
 }
 
@@ -68,8 +67,9 @@ std::vector<int> generators(const json& value, const std::string& path) {
   if (!value.is_array() || value.empty()) throw InputError(path, "must be \"all\" or a non-empty array of mode numbers");
   std::vector<int> out;
   for (std::size_t i = 0; i < value.size(); ++i) {
-    const int k = mode_number(value[i], at(path, i));
-    if (std::find(out.begin(), out.end(), k) != out.end()) throw InputError(at(path, i), "mode " + std::to_string(k) + " is listed twice");
+    const int k = mode_number(value[i], jf::indexed(path, i));
+    if (std::find(out.begin(), out.end(), k) != out.end())
+      throw InputError(jf::indexed(path, i), "mode " + std::to_string(k) + " is listed twice");
     out.push_back(k);
   }
   std::sort(out.begin(), out.end());
@@ -81,7 +81,7 @@ DesignWeights weights(const json& value, const std::string& path) {
   DesignWeights w;
   for (auto [key, field] : {std::pair{"frequency", &w.frequency}, {"direction", &w.direction}, {"stroke", &w.stroke},
                             {"straightness", &w.straightness}, {"stable", &w.stable}})
-    if (value.contains(key)) *field = jf::number(value[key], join(path, key));
+    if (value.contains(key)) *field = jf::number(value[key], jf::join(path, key));
   return w;
 }
 
@@ -120,7 +120,7 @@ std::vector<int> grid(const json& body) {
   for (const char* key : {"samples", "refine", "continued", "polish_evaluations"})
     if (body.contains(key)) throw InputError(key, "is not an option of a grid sweep (which evaluates every grid point)");
   std::vector<int> out;
-  for (std::size_t i = 0; i < value.size(); ++i) out.push_back(jf::integer(value[i], at("grid", i)));
+  for (std::size_t i = 0; i < value.size(); ++i) out.push_back(jf::integer(value[i], jf::indexed("grid", i)));
   return out;
 }
 

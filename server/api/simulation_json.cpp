@@ -23,14 +23,13 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 // An optional member read by `read`, or the fallback.
 template <class Read, class T>
 T optional_member(const json& object, const std::string& path, const char* key, Read read, T fallback) {
   const auto found = object.find(key);
   if (found == object.end()) return fallback;
-  return read(*found, join(path, key));
+  return read(*found, jf::join(path, key));
 }
 
 double number_or(const json& object, const std::string& path, const char* key, double fallback) {
@@ -53,7 +52,7 @@ json value_or_null(const std::optional<double>& x) { return x ? json(*x) : json(
 
 double non_negative_or(const json& object, const std::string& path, const char* key, double fallback) {
   const double x = number_or(object, path, key, fallback);
-  if (x < 0.0) throw InputError(join(path, key), "must not be negative");
+  if (x < 0.0) throw InputError(jf::join(path, key), "must not be negative");
   return x;
 }
 
@@ -70,8 +69,8 @@ bool bool_or(const json& object, const std::string& path, const char* key, bool 
 std::vector<double> joint_gains_or_empty(const json& object, const std::string& path, const char* key, int n) {
   const auto found = object.find(key);
   if (found == object.end()) return {};
-  const Eigen::VectorXd gains = jf::scalar_or_array(*found, join(path, key), n);
-  if ((gains.array() < 0.0).any()) throw InputError(join(path, key), "must not be negative");
+  const Eigen::VectorXd gains = jf::scalar_or_array(*found, jf::join(path, key), n);
+  if ((gains.array() < 0.0).any()) throw InputError(jf::join(path, key), "must not be negative");
   return std::vector<double>(gains.data(), gains.data() + n);
 }
 
@@ -87,17 +86,17 @@ namespace {
 
 ModeTarget mode_target(const json& value, const std::string& path) {
   jf::require_keys_within(value, path, {"generator", "energy"});
-  return {mode_number(jf::member(value, path, "generator"), join(path, "generator")),
-          jf::positive_number(jf::member(value, path, "energy"), join(path, "energy"))};
+  return {mode_number(jf::member(value, path, "generator"), jf::join(path, "generator")),
+          jf::positive_number(jf::member(value, path, "energy"), jf::join(path, "energy"))};
 }
 
 MotorHoldKind motor_hold_or(const json& object, const std::string& path, MotorHoldKind fallback) {
   const auto found = object.find("motor_hold");
   if (found == object.end()) return fallback;
-  const std::string text = jf::text(*found, join(path, "motor_hold"));
+  const std::string text = jf::text(*found, jf::join(path, "motor_hold"));
   if (text == "locked") return MotorHoldKind::locked;
   if (text == "pd") return MotorHoldKind::pd;
-  throw InputError(join(path, "motor_hold"), "must be \"locked\" or \"pd\", not \"" + text + "\"");
+  throw InputError(jf::join(path, "motor_hold"), "must be \"locked\" or \"pd\", not \"" + text + "\"");
 }
 
 }  // namespace
@@ -129,7 +128,7 @@ StrikeLearningParams strike_learning_params(const json& value, const std::string
   if (!value.is_object()) throw InputError(path, "must be a JSON object {\"target\": [x, y, z], \"gain\": g}");
   jf::require_keys_within(value, path, {"target", "gain"});
   StrikeLearningParams params;
-  params.target_W = jf::number_array(jf::member(value, path, "target"), join(path, "target"), 3);
+  params.target_W = jf::number_array(jf::member(value, path, "target"), jf::join(path, "target"), 3);
   params.gain = non_negative_or(value, path, "gain", params.gain);
   return params;
 }
@@ -153,7 +152,7 @@ PdHoldParams read_params(std::type_identity<PdHoldParams>, const json& c, const 
                          ControllerSpec& spec) {
   jf::require_keys_within(c, path, {"type", "theta_d_deg", "kp", "kd", "target"});
   if (c.contains("theta_d_deg")) {
-    const Eigen::VectorXd theta_d = kRadPerDeg * jf::number_array(c["theta_d_deg"], join(path, "theta_d_deg"), n);
+    const Eigen::VectorXd theta_d = kRadPerDeg * jf::number_array(c["theta_d_deg"], jf::join(path, "theta_d_deg"), n);
     spec.hold_theta_d_rad.assign(theta_d.data(), theta_d.data() + n);
   }
   return {};
@@ -165,7 +164,7 @@ EnergyPumpingParams read_params(std::type_identity<EnergyPumpingParams>, const j
   EnergyPumpingParams params;
   params.eps = optional_positive(c, path, "eps");
   params.velocity_scale_rad2_s = optional_positive(c, path, "v_s");
-  if (c.contains("strike")) params.strike = strike_learning_params(c["strike"], join(path, "strike"));
+  if (c.contains("strike")) params.strike = strike_learning_params(c["strike"], jf::join(path, "strike"));
   return params;
 }
 
@@ -211,7 +210,8 @@ ControllerParams read_params(const std::string& type, const json& c, const std::
                              ControllerSpec& spec) {
   if constexpr (I == std::variant_size_v<ControllerParams>) {
     const auto all = std::make_index_sequence<std::variant_size_v<ControllerParams>>();
-    throw InputError(join(path, "type"), "unknown controller " + quoted_given(type) + " (known: " + known_controller_types(all) + ")");
+    throw InputError(jf::join(path, "type"),
+                     "unknown controller " + quoted_given(type) + " (known: " + known_controller_types(all) + ")");
   } else {
     using Params = std::variant_alternative_t<I, ControllerParams>;
     if (type == Params::kType) return read_params(std::type_identity<Params>(), c, path, n, spec);
@@ -222,11 +222,11 @@ ControllerParams read_params(const std::string& type, const json& c, const std::
 ControllerSpec controller_spec(const json& c, const Robot& robot) {
   const std::string path = "controller";
   if (!c.is_object()) throw InputError(path, "must be a JSON object with a \"type\"");
-  const std::string type = jf::text(jf::member(c, path, "type"), join(path, "type"));
+  const std::string type = jf::text(jf::member(c, path, "type"), jf::join(path, "type"));
   const int n = robot.dof();
   ControllerSpec spec;
   spec.params = read_params(type, c, path, n, spec);
-  if (c.contains("target")) spec.target = mode_target(c["target"], join(path, "target"));
+  if (c.contains("target")) spec.target = mode_target(c["target"], jf::join(path, "target"));
   // The motor PD of the hold and of controllers 3, 5 and 7 (ESP and the link-damping laws without a hold ignore it).
   spec.motor_kp_Nm_rad = joint_gains_or_empty(c, path, "kp", n);
   spec.motor_kd_Nms_rad = joint_gains_or_empty(c, path, "kd", n);
@@ -350,8 +350,8 @@ Eigen::VectorXd torque_limits(const json& value, const Robot& robot) {
   } else {
     for (const auto& [joint, limit] : value.items()) {
       const int index = robot.rigid.body_index_of_joint(joint);
-      if (index < 0) throw InputError(join(path, joint), "is not an elastic joint of the model");
-      limits(index) = jf::number(limit, join(path, joint));
+      if (index < 0) throw InputError(jf::join(path, joint), "is not an elastic joint of the model");
+      limits(index) = jf::number(limit, jf::join(path, joint));
     }
   }
   if (!(limits.array() > 0.0).all()) throw InputError(path, "must be positive");

@@ -3,17 +3,18 @@
 #include <limits>
 #include <stdexcept>
 
+#include "server/api/vector_json.hpp"
+
 namespace nnm::cluster {
 namespace {
 
+using api::vector_json;
 using json = nlohmann::json;
 
 // A NaN is written as null; read back as NaN.
 double number(const json& value) {
   return value.is_null() ? std::numeric_limits<double>::quiet_NaN() : value.get<double>();
 }
-
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 Eigen::VectorXd vector_from(const json& value) {
   Eigen::VectorXd v(value.size());

@@ -4,39 +4,21 @@
 // computed; a number list with an empty item, a hexadecimal or a padded number.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <cstdio>
 #include <string>
+
+#include "tests/server/support/shell_command.hpp"
 
 namespace nnm::test {
 namespace {
 
 const std::string kModel = std::string(NNM_SOURCE_DIR) + "/meshes/david_arm/david_arm.json";
 
-struct Refusal {
-  int exit_status = -1;
-  std::string stderr_text;
-};
-
-// Runs `nnm <arguments>` with stdout discarded.
-Refusal run_nnm(const std::string& arguments) {
-  const std::string command = std::string(NNM_BINARY) + " " + arguments + " 2>&1 >/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {};
-  Refusal out;
-  char buffer[256];
-  while (fgets(buffer, sizeof buffer, pipe)) out.stderr_text += buffer;
-  out.exit_status = WEXITSTATUS(pclose(pipe));
-  return out;
-}
-
 void expect_refusal_naming(const std::string& arguments, const std::string& option) {
-  const Refusal r = run_nnm(arguments);
-  EXPECT_EQ(r.exit_status, 2) << arguments << ": " << r.stderr_text;
-  EXPECT_EQ(std::count(r.stderr_text.begin(), r.stderr_text.end(), '\n'), 1) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("error: " + option + ":"), std::string::npos) << arguments << ": " << r.stderr_text;
+  const CommandOutput r = run_nnm(arguments);
+  EXPECT_EQ(r.exit_code, 2) << arguments << ": " << r.text;
+  EXPECT_EQ(std::count(r.text.begin(), r.text.end(), '\n'), 1) << r.text;
+  EXPECT_NE(r.text.find("error: " + option + ":"), std::string::npos) << arguments << ": " << r.text;
 }
 
 const std::string kCompare = "compare --model " + kModel + " --preset \"candidate 2\" --generator 1";
@@ -60,7 +42,7 @@ TEST(CliMessages, CompareNamesEnergyForAnEnergyBeyondTheGeneratorsReach) {
 
 TEST(CliMessages, InspectRefusesVelocitiesWhoseHOverflowsNamingQd) {
   expect_refusal_naming("inspect --model " + kModel + " --qd 1e160,0,0,0", "--qd");
-  EXPECT_EQ(run_nnm("inspect --model " + kModel + " --qd 1,0,0,0").exit_status, 0);
+  EXPECT_EQ(run_nnm("inspect --model " + kModel + " --qd 1,0,0,0").exit_code, 0);
 }
 
 TEST(CliMessages, SweepPlateRefusesOneHeightBetweenTwoEnds) {
@@ -83,9 +65,9 @@ TEST(CliMessages, SweepPlateHeightsAreThreeStrictNumbers) {
 // A refusal of an output path comes from the option parser: no progress line (modes prints one per point), nothing run.
 void expect_output_refused(const std::string& arguments, const std::string& option, const std::string& reason) {
   expect_refusal_naming(arguments, option);
-  const Refusal r = run_nnm(arguments);
-  EXPECT_NE(r.stderr_text.find(reason), std::string::npos) << r.stderr_text;
-  EXPECT_EQ(r.stderr_text.find("points"), std::string::npos) << "computed before the refusal: " << r.stderr_text;
+  const CommandOutput r = run_nnm(arguments);
+  EXPECT_NE(r.text.find(reason), std::string::npos) << r.text;
+  EXPECT_EQ(r.text.find("points"), std::string::npos) << "computed before the refusal: " << r.text;
 }
 
 TEST(CliMessages, AnOutputPathThatCannotBeWrittenIsRefusedBeforeTheComputation) {
@@ -106,9 +88,9 @@ TEST(CliMessages, NumberListsRefuseAnEmptyItemAHexadecimalAndPadding) {
   expect_refusal_naming(modes + "0x10,20,30,40", "--q-eq-deg");  // strtod reads 16
   expect_refusal_naming(modes + "\" 10,20,30,40\"", "--q-eq-deg");
   expect_refusal_naming("modes --model " + kModel + " --max-energy 0x1", "--max-energy");
-  const Refusal accepted =
+  const CommandOutput accepted =
       run_nnm("modes --model " + kModel + " --preset \"candidate 1\" --generators 1 --max-energy +1e-2");
-  EXPECT_EQ(accepted.exit_status, 0) << accepted.stderr_text;  // a leading + and an exponent are numbers
+  EXPECT_EQ(accepted.exit_code, 0) << accepted.text;  // a leading + and an exponent are numbers
 }
 
 }  // namespace

@@ -1,10 +1,8 @@
 // Issue 13 at the server and CLI: `nnm validate` lists every problem at once, and a model's warnings (missing meshes
 // with their placeholder boxes, soft motor gains, defaults) reach GET /api/models/{id}.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <sstream>
 #include <fstream>
 #include <functional>
@@ -28,22 +26,6 @@ namespace fs = std::filesystem;
 
 fs::path source(const std::string& relative) { return fs::path(NNM_SOURCE_DIR) / relative; }
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun run_nnm(const std::string& args) {
-  CliRun run;
-  FILE* pipe = ::popen((std::string(NNM_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  if (!pipe) return run;
-  char buffer[4096];
-  for (std::size_t got; (got = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.output.append(buffer, got);
-  const int status = ::pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
 fs::path write_david_variant(const fs::path& dir, const std::function<void(nlohmann::json&)>& edit) {
   nlohmann::json model = read_json(source("meshes/david_arm/david_arm.json"));
   model["urdf"] = source("meshes/david_arm/david_arm.urdf").string();
@@ -60,13 +42,13 @@ TEST(ValidateCommand, ListsEveryProblemNamingThePresetNotACliOption) {
     m["friction"]["link"] = {0.1, 0.1, -0.1, 0.1};
     m["presets"][0]["q_eq_deg"][3] = 150;  // the elbow's upper limit is 141 deg
   });
-  const CliRun run = run_nnm("validate --model " + path.string());
-  EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_NE(run.output.find("error: elastic.default.R: "), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("error: friction.link[2]: must not be negative"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("error: presets[0].q_eq_deg[3]: "), std::string::npos) << run.output;
-  EXPECT_EQ(run.output.find("--q-eq-deg"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find(": 3 error(s)"), std::string::npos) << run.output;
+  const CommandOutput run = run_nnm("validate --model " + path.string());
+  EXPECT_EQ(run.exit_code, 2) << run.text;
+  EXPECT_NE(run.text.find("error: elastic.default.R: "), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find("error: friction.link[2]: must not be negative"), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find("error: presets[0].q_eq_deg[3]: "), std::string::npos) << run.text;
+  EXPECT_EQ(run.text.find("--q-eq-deg"), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find(": 3 error(s)"), std::string::npos) << run.text;
 }
 
 TEST(ValidateCommand, AGoodFileExitsZeroAndListsItsWarnings) {
@@ -76,11 +58,11 @@ TEST(ValidateCommand, AGoodFileExitsZeroAndListsItsWarnings) {
     m.erase("gravity");
     m["presets"][1]["q_eq_deg"][3] = 137;
   });
-  const CliRun run = run_nnm("validate --model " + path.string());
-  EXPECT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("warning: gravity: not given"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("warning: presets[1].q_eq_deg: joint 'elbow' rests at 137 deg"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find(": 0 error(s), 2 warning(s)"), std::string::npos) << run.output;
+  const CommandOutput run = run_nnm("validate --model " + path.string());
+  EXPECT_EQ(run.exit_code, 0) << run.text;
+  EXPECT_NE(run.text.find("warning: gravity: not given"), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find("warning: presets[1].q_eq_deg: joint 'elbow' rests at 137 deg"), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find(": 0 error(s), 2 warning(s)"), std::string::npos) << run.text;
 }
 
 TEST(ValidateCommand, APresetTheSpringsCannotHoldIsNamedByThePreset) {
@@ -89,25 +71,25 @@ TEST(ValidateCommand, APresetTheSpringsCannotHoldIsNamedByThePreset) {
   const fs::path path = write_david_variant(dir, [](nlohmann::json& m) {
     m["elastic"]["default"] = {{"type", "polynomial"}, {"coefficients", {0, 100}}, {"range", {-0.05, 0.05}}};
   });
-  const CliRun run = run_nnm("validate --model " + path.string());
-  EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_NE(run.output.find("error: presets[0].q_eq_deg: preset 'candidate 1': the spring of joint 'elbow' cannot hold"),
-            std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("error: presets[1].q_eq_deg: preset 'candidate 2': "), std::string::npos) << run.output;
+  const CommandOutput run = run_nnm("validate --model " + path.string());
+  EXPECT_EQ(run.exit_code, 2) << run.text;
+  EXPECT_NE(run.text.find("error: presets[0].q_eq_deg: preset 'candidate 1': the spring of joint 'elbow' cannot hold"),
+            std::string::npos) << run.text;
+  EXPECT_NE(run.text.find("error: presets[1].q_eq_deg: preset 'candidate 2': "), std::string::npos) << run.text;
 }
 
 TEST(ValidateCommand, ADeviceOrADirectoryAsModelOrScenarioExitsTwoNamingIt) {
   const fs::path dir = scratch_dir("validate_cli_device");
   // /dev/zero used to be read until memory ran out; a directory gave rc 1 and a basic_filebuf error.
   for (const std::string& model : {std::string("/dev/zero"), dir.string()}) {
-    const CliRun run = run_nnm("inspect --model " + model);
-    EXPECT_EQ(run.exit_code, 2) << run.output;
-    EXPECT_NE(run.output.find("model: '" + model + "' is not a regular file"), std::string::npos) << run.output;
+    const CommandOutput run = run_nnm("inspect --model " + model);
+    EXPECT_EQ(run.exit_code, 2) << run.text;
+    EXPECT_NE(run.text.find("model: '" + model + "' is not a regular file"), std::string::npos) << run.text;
   }
   const fs::path model = write_david_variant(dir, [](nlohmann::json&) {});
-  const CliRun run = run_nnm("simulate --model " + model.string() + " --scenario " + dir.string());
-  EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_NE(run.output.find("--scenario: '" + dir.string() + "' is not a regular file"), std::string::npos) << run.output;
+  const CommandOutput run = run_nnm("simulate --model " + model.string() + " --scenario " + dir.string());
+  EXPECT_EQ(run.exit_code, 2) << run.text;
+  EXPECT_NE(run.text.find("--scenario: '" + dir.string() + "' is not a regular file"), std::string::npos) << run.text;
 }
 
 TEST(ModelRegistryWarnings, MissingMeshesAreWarnedOncePerFileAndDrawnAsPlaceholders) {

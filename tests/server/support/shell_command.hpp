@@ -1,5 +1,5 @@
 #pragma once
-// A shell command run to its end, and a JSON file read whole: the CLI tests' helpers.
+// A shell command or nnm run to its end, and a JSON file read whole: the CLI tests' helpers.
 #include <sys/wait.h>
 
 #include <array>
@@ -21,10 +21,15 @@ inline CommandOutput run_shell(const std::string& command) {
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return out;
   std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) out.text += buffer.data();
+  for (std::size_t got; (got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;) out.text.append(buffer.data(), got);
   const int status = ::pclose(pipe);
   out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return out;
+}
+
+// `nnm <arguments>` (the build's binary), its stdout and stderr together.
+inline CommandOutput run_nnm(const std::string& arguments) {
+  return run_shell(std::string(NNM_BINARY) + " " + arguments + " 2>&1");
 }
 
 inline nlohmann::json read_json(const std::filesystem::path& path) {
