@@ -12,9 +12,10 @@ pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 # Test data beside the project (../shared/fixtures); tests skip, saying so, when it is absent.
 set(NNM_SHARED_FIXTURES "${PROJECT_SOURCE_DIR}/../shared/fixtures")
 
-# Helpers shared by tests and benchmarks (the KDL reference built from urdfdom).
+# Helpers shared by tests and benchmarks (the KDL reference built from urdfdom, DOP853's monodromy).
 add_library(nnm_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/kdl_from_urdf.cpp
-                                     ${CMAKE_CURRENT_SOURCE_DIR}/support/child_process.cpp)
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/support/child_process.cpp
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/support/reference_monodromy.cpp)
 target_link_libraries(nnm_test_support PUBLIC nnm_engine nnm_sundials PkgConfig::OROCOS_KDL)
 target_include_directories(nnm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -10,11 +10,12 @@ namespace {
 
 // A coarse shot's rtol against the fine one's (1e-9 at the default 1e-12: 2.4 times fewer steps at order 8).
 constexpr double kCoarseRtolFactor = 1e3;
-// The monodromy's tolerances against rtol: the Magnus steps' local error, and A's Chebyshev series an order below it
-// (its error is the same at every step). Measured on the iiwa's 49 points and candidate 1's 42: the multipliers within
-// 7e-11 and 3.3e-9 of DOP853's variational columns at 1e-12, closer than those columns at the shooter's former 1e-9
-// were (7.5e-8 and 1.4e-8); the stability threshold (1e-6) and the branch test's phases need ~1e-8.
-constexpr double kMonodromyTolFactor = 1e4, kSeriesTolFactor = 1e3;
+// The monodromy's tolerances against rtol: the Magnus steps' local error (the fourth-order exponent's, while the step
+// keeps the sixth-order one), and A's Chebyshev series (its error is the same at every step). Measured on candidate 1's
+// 42 points and the iiwa's 49 (test_modes_multipliers): the multipliers within 5.2e-10 and 6.6e-11 of DOP853's
+// variational columns at 1e-12 (at 1e4 instead of 1e5: 3.2e-11 and 7.2e-11, on 1.6 times the Magnus steps); the
+// stability threshold (1e-6) and the branch test's phases need ~1e-8.
+constexpr double kMonodromyTolFactor = 1e5, kSeriesTolFactor = 1e3;
 
 int flow_jacobian_columns(ShotSensitivities sensitivities, int n) {
   switch (sensitivities) {
