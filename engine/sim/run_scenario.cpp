@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "engine/common/errors.hpp"
+#include "engine/metrics/metric_window_warnings.hpp"
 #include "engine/metrics/simulation_metrics.hpp"
 #include "engine/ode/bdf_integrator.hpp"
 #include "engine/sim/frame_output.hpp"
@@ -259,6 +260,7 @@ void finish(const PreparedScenario& scenario, const SimulationRequest& request, 
                                       scenario.energy_target_J, scenario.orbit_vertices_rad,
                                       scenario.plant.plate.has_value(),
                                       saturation_intervals(result.events, loop.layout().n, result.end_time_s));
+  result.warnings = metric_window_warnings(request.metric_windows, result.end_time_s);
 }
 
 }  // namespace

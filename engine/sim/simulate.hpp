@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "engine/common/warnings.hpp"
 #include "engine/control/esp_gains.hpp"
 #include "engine/control/strike_learning.hpp"
 #include "engine/metrics/simulation_record.hpp"
@@ -278,6 +279,7 @@ struct SimulationResult {
   double integration_time_s = 0.0;                    // the integrator loop alone
   double realtime_factor = 0.0;                       // end_time_s / integration_time_s
   SolverStatistics solver;
+  std::vector<InputWarning> warnings;                 // metric windows past end_time_s (metric_window_warnings)
 };
 
 // Streaming and cancellation. Every member may be empty.

@@ -590,6 +590,7 @@ json simulation_result_to_json(const SimulationResult& result, const Robot& robo
                    {"jacobian_evaluations", result.solver.jacobian_evaluations},
                    {"root_events", result.solver.root_events}};
   out["warnings"] = simulation_warnings_json(robot);
+  for (const json& warning : warnings_json(result.warnings)) out["warnings"].push_back(warning);
   return out;
 }
 

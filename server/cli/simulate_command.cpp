@@ -43,6 +43,7 @@ int run_simulate_command(const std::vector<std::string>& args) {
   print_warnings("simulate", robot.simulation_defaults);
   const SimulationRequest request = api::simulation_request_from_json(read_scenario(options->value("scenario")), robot);
   const SimulationResult result = simulate(robot, request, {});
+  print_warnings("simulate", result.warnings);
   const nlohmann::json json = api::simulation_result_to_json(result, robot);
   if (options->has("out")) write_text_file("--out", options->value("out"), json.dump() + "\n");
   if (options->has("csv")) write_text_file("--csv", options->value("csv"), api::simulation_csv(json));

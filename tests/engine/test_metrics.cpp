@@ -8,6 +8,7 @@
 #include "engine/metrics/distance_to_mode.hpp"
 #include "engine/metrics/energy_error.hpp"
 #include "engine/metrics/mechanical_power.hpp"
+#include "engine/metrics/metric_window_warnings.hpp"
 #include "engine/metrics/palm_consistency.hpp"
 #include "support/test_constants.hpp"
 
@@ -116,6 +117,25 @@ TEST(MechanicalPower, MeanOfAbsoluteMotorPower) {
   }
   EXPECT_NEAR(mean_mechanical_power(t, u, thetad, 5.0, 10.0), 10.0 / kPi, 2e-5);
   EXPECT_TRUE(std::isnan(mean_mechanical_power(t, u, thetad, 20.0, 30.0)));
+}
+
+// The study's windows (steady state from 5 s, power over 5 .. 10 s) against runs that end before, inside and after them.
+TEST(MetricWindowWarnings, NameTheWindowsARunEndedBefore) {
+  const MetricWindows study;
+  const auto fields = [&](double end_time_s, const MetricWindows& windows) {
+    std::vector<std::string> names;
+    for (const InputWarning& w : metric_window_warnings(windows, end_time_s)) names.push_back(w.field);
+    return names;
+  };
+  using Fields = std::vector<std::string>;
+  EXPECT_EQ(fields(3.0, study), (Fields{"metrics.settle_time", "metrics.power_window"}));
+  EXPECT_EQ(fields(7.0, study), (Fields{"metrics.power_window"}));
+  EXPECT_EQ(fields(10.0, study), Fields{});
+  EXPECT_EQ(fields(3.0, MetricWindows{1.0, 1.0, 2.0}), Fields{});
+  const std::vector<InputWarning> cut = metric_window_warnings(study, 7.0);
+  EXPECT_NE(cut.front().message.find("mean over 5 .. 7 s"), std::string::npos) << cut.front().message;
+  const std::vector<InputWarning> early = metric_window_warnings(study, 3.0);
+  EXPECT_NE(early.back().message.find("the power is null"), std::string::npos) << early.back().message;
 }
 
 }  // namespace

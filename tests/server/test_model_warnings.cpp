@@ -185,5 +185,29 @@ TEST(SimulationResultWarnings, SimulationAndComparisonResultsListTheDefaultsTake
   EXPECT_EQ(api::comparison_result_to_json(ComparisonResult{}, robot)["warnings"], expected);
 }
 
+// A run shorter than its metric windows says why its steady-state metrics and its power are null: in the result's
+// warnings (which the page lists) and on nnm simulate's stderr, one line each.
+TEST(SimulationResultWarnings, AShortRunNamesTheMetricWindowsItEndedBefore) {
+  const fs::path dir = scratch_dir("short_run");
+  nlohmann::json scenario = read_json(source("meshes/david_arm/scenarios/energy_pumping.json"));
+  scenario["duration"] = 3.0;
+  std::ofstream(dir / "short.json") << scenario.dump();
+  const CommandOutput run = run_nnm("simulate --model " + source("meshes/david_arm/david_arm.json").string() +
+                                    " --scenario " + (dir / "short.json").string() + " --out " +
+                                    (dir / "short_result.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.text;
+  EXPECT_NE(run.text.find("nnm simulate: warning: metrics.settle_time: the steady state starts at 5 s, after the 3 s"),
+            std::string::npos)
+      << run.text;
+  EXPECT_NE(run.text.find("nnm simulate: warning: metrics.power_window: "), std::string::npos) << run.text;
+  const nlohmann::json result = read_json(dir / "short_result.json");
+  std::vector<std::string> fields;
+  for (const nlohmann::json& warning : result["warnings"]) fields.push_back(warning["field"]);
+  EXPECT_NE(std::find(fields.begin(), fields.end(), "metrics.settle_time"), fields.end()) << result["warnings"];
+  EXPECT_NE(std::find(fields.begin(), fields.end(), "metrics.power_window"), fields.end()) << result["warnings"];
+  EXPECT_TRUE(result["metrics"]["energy_error_ss"].is_null());
+  EXPECT_TRUE(result["metrics"]["mechanical_power"].is_null());
+}
+
 }  // namespace
 }  // namespace nnm::test

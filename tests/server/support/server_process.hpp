@@ -11,7 +11,8 @@
 
 namespace nnm::test {
 
-// A fresh directory under the build tree for one test process's data (removed first if it exists).
+// A fresh directory under the build tree for one test process's data (removed first if it exists, and when the
+// process ends with its tests passed).
 std::filesystem::path scratch_dir(const std::string& name);
 
 class ServerProcess {
