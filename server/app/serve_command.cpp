@@ -31,6 +31,7 @@ const cli::CommandSpec kSpec{
         {"max-points", "N", "largest max_points of a modes request (default 200)"},
         {"max-duration", "S", "longest simulation [s] (default 120)"},
         {"max-upload", "MIB", "largest POST /api/models body: URDF, model file and base64 mesh zip [MiB] (default 48; other requests: 1 MiB)"},
+        {"request-timeout", "S", "a request must arrive whole within this long of the connection or of the last answer, else it is answered 408 (an idle connection just closes) [s] (default 30)"},
         {"ws-ping-timeout", "S", "a WebSocket client silent this long (no pong either) is dropped [s] (default 20)"},
     }};
 
@@ -75,6 +76,8 @@ ServerConfig config_from(const cli::Options& options) {
   const int upload_MiB = count_option(options, "max-upload", static_cast<int>(config.uploads.max_body_bytes >> 20), 1, 1024);
   config.uploads.max_body_bytes = std::uint64_t(upload_MiB) << 20;
   config.ws.ping_timeout = std::chrono::seconds(count_option(options, "ws-ping-timeout", 20, 1, 3600));
+  config.http.request_timeout = std::chrono::seconds(
+      count_option(options, "request-timeout", static_cast<int>(config.http.request_timeout.count()), 1, 3600));
   return config;
 }
 

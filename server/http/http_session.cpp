@@ -20,7 +20,7 @@ constexpr std::uint64_t kDrainLimitBytes = 64ull << 20;
 }  // namespace
 
 HttpSession::HttpSession(boost::asio::ip::tcp::socket socket, std::shared_ptr<const HttpService> service)
-    : stream_(std::move(socket)), service_(std::move(service)) {}
+    : stream_(std::move(socket)), service_(std::move(service)), request_timer_(stream_.get_executor()) {}
 
 void HttpSession::run() {
   // The socket's executor is this connection's strand: start there.
@@ -33,8 +33,25 @@ void HttpSession::read_request() {
   // The body's limit depends on its route: the parser checks none until the header is read (on_header).
   body_limit_bytes_ = service_->limits.body_limit_bytes;
   parser_->body_limit(std::numeric_limits<std::uint64_t>::max());
-  stream_.expires_after(service_->limits.request_timeout);
+  stream_.expires_never();
+  reading_request_ = true;
+  timed_out_ = false;
+  request_timer_.expires_after(service_->limits.request_timeout);
+  request_timer_.async_wait(
+      beast::bind_front_handler(&HttpSession::on_request_timeout, shared_from_this(), ++request_serial_));
   beast::http::async_read_header(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_header, shared_from_this()));
+}
+
+void HttpSession::on_request_timeout(std::uint64_t serial, beast::error_code error) {
+  if (error || serial != request_serial_ || !reading_request_) return;  // cancelled, or an earlier request's
+  timed_out_ = true;
+  beast::error_code ignored;
+  stream_.socket().cancel(ignored);  // the pending read ends with operation_aborted: refuse_or_close
+}
+
+void HttpSession::stop_request_timer() {
+  reading_request_ = false;
+  request_timer_.cancel();
 }
 
 void HttpSession::on_header(beast::error_code error, std::size_t) {
@@ -53,6 +70,7 @@ void HttpSession::on_header(beast::error_code error, std::size_t) {
 
 void HttpSession::on_read(beast::error_code error, std::size_t) {
   if (error) return refuse_or_close(error);
+  stop_request_timer();
   if (beast::websocket::is_upgrade(parser_->get()) && parser_->get().target() == service_->websocket_path && service_->upgrade) {
     stream_.expires_never();
     return service_->upgrade(stream_.release_socket(), parser_->release());
@@ -81,6 +99,10 @@ void HttpSession::respond(bool keep_alive, Response response) {
 }
 
 void HttpSession::refuse_or_close(beast::error_code error) {
+  if (timed_out_) {
+    if (!parser_->got_some()) return close();
+    return refuse(request_timeout_refusal(service_->limits.request_timeout));
+  }
   const auto buffered = buffer_.data();
   const std::string_view bytes(static_cast<const char*>(buffered.data()), buffered.size());
   // The parser sets the method once it has parsed the request line.
@@ -92,6 +114,7 @@ void HttpSession::refuse_or_close(beast::error_code error) {
 }
 
 void HttpSession::refuse(const api::ApiError& refusal) {
+  stop_request_timer();
   Response response = error_response(refusal);
   response.keep_alive(false);
   refused_ = true;
@@ -128,6 +151,7 @@ void HttpSession::drain() {
 }
 
 void HttpSession::close() {
+  stop_request_timer();
   beast::error_code ignored;
   stream_.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_both, ignored);
   stream_.socket().close(ignored);

@@ -2,6 +2,7 @@
 // One HTTP/1.1 connection (keep-alive) on its own strand: read a request, route it, write the answer; hands a
 // WebSocket upgrade to the upgrade handler.
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http/parser.hpp>
@@ -44,6 +45,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
  private:
   void read_request();
+  // The request's deadline passed: a request begun is answered 408, an idle connection closed.
+  void on_request_timeout(std::uint64_t serial, boost::beast::error_code error);
+  void stop_request_timer();
   void on_header(boost::beast::error_code error, std::size_t bytes);
   void on_read(boost::beast::error_code error, std::size_t bytes);
   // Routes the request: at once, or on the blocking pool with the answer posted back to this connection's strand.
@@ -66,6 +70,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<Response> response_;  // alive until its write completes
   std::uint64_t body_limit_bytes_ = 0;  // the limit on the current request's body: the route's or HttpLimits'
   bool refused_ = false;               // the request was not read to its end: drain after the answer
+  // Our own deadline for reading a request, not the stream's: when that one fires Beast closes the socket, so no 408
+  // could be sent. serial tells the current request's timer from an earlier one whose expiry was already queued.
+  boost::asio::steady_timer request_timer_;
+  std::uint64_t request_serial_ = 0;
+  bool reading_request_ = false;
+  bool timed_out_ = false;
   std::array<char, 16384> discard_{};
   std::uint64_t discarded_bytes_ = 0;
 };

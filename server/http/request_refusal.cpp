@@ -74,6 +74,11 @@ std::optional<api::ApiError> refusal_of_read_error(const boost::beast::error_cod
   return api::ApiError{500, "internal", "HTTP parser: " + error.message(), ""};
 }
 
+api::ApiError request_timeout_refusal(std::chrono::seconds request_timeout) {
+  return {408, "request_timeout",
+          "the request did not arrive whole within " + std::to_string(request_timeout.count()) + " s", ""};
+}
+
 std::optional<api::ApiError> refusal_of_header(const boost::beast::http::fields& header, bool chunked,
                                                std::optional<std::uint64_t> content_length, std::uint64_t body_limit_bytes) {
   const std::size_t lengths = header.count(http::field::content_length);

@@ -17,6 +17,9 @@ namespace {
 
 using tcp = boost::asio::ip::tcp;
 
+// Short, so that the timeout tests are quick; the other cases send their bytes at once.
+constexpr std::chrono::seconds kRequestTimeout{2};
+
 // Sends the bytes on a new connection and reads the answer, then on until the server closes it (or 20 s pass).
 test::HttpAnswer exchange(unsigned short port, const std::string& bytes) {
   return test::HttpClient(port).raw(bytes, test::RawRead::until_close, std::chrono::seconds(20));
@@ -31,6 +34,7 @@ class HttpMalformed : public ::testing::Test {
     service->router.add(boost::beast::http::verb::post, "/api/echo",
                         [](const Request& request, const PathParams&) { return body_response(Status::ok, request.body(), "text/plain"); });
     service->router.set_fallback(static_files_handler(*web_));
+    service->limits.request_timeout = kRequestTimeout;
     io_ = new boost::asio::io_context;
     listener_ = new std::shared_ptr<Listener>(std::make_shared<Listener>(*io_, tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0), service));
     (*listener_)->run();
@@ -70,6 +74,22 @@ TEST_F(HttpMalformed, AWellFormedRequestIsServed) {
   const test::HttpAnswer answer = exchange(port(), kPost + "Content-Length: 5\r\nConnection: close\r\n\r\nhello");
   EXPECT_EQ(answer.status, 200);
   EXPECT_EQ(answer.body, "hello");
+}
+
+// A request begun but not whole when its time is up is answered 408 (before, the stream's timer closed the socket
+// without a word); a connection that sent nothing is closed.
+TEST_F(HttpMalformed, ARequestNotWholeInTimeIs408AndAnIdleConnectionClosesQuietly) {
+  expect_refused(kPost + "Content-Length: 10\r\n\r\nhel", 408, "request_timeout");
+  expect_refused(kPost + "Content-Le", 408, "request_timeout");
+  expect_refused("POST /api/ec", 408, "request_timeout");
+  const test::HttpAnswer answer = exchange(port(), kPost + "Content-Length: 10\r\n\r\nhel");
+  EXPECT_NE(answer.body.find("within 2 s"), std::string::npos) << answer.body;
+  try {
+    exchange(port(), "");
+    ADD_FAILURE() << "an idle connection was answered";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("end of stream"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(HttpMalformed, ContentLengthWithTransferEncodingIs400) {
