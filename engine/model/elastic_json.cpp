@@ -12,7 +12,6 @@ namespace {
 namespace jf = json_fields;
 using nlohmann::json;
 
-
 const json& array(const json& value, const std::string& path) {
   if (!value.is_array()) throw InputError(path, "must be an array");
   return value;

@@ -16,7 +16,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-
 // A number (fixed) or a range [lo, hi], in degrees, as radians.
 DesignInterval interval_deg(const json& value, const std::string& path) {
   if (value.is_number()) {

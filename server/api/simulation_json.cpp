@@ -23,7 +23,6 @@ namespace {
 namespace jf = json_fields;
 using json = nlohmann::json;
 
-
 // An optional member read by `read`, or the fallback.
 template <class Read, class T>
 T optional_member(const json& object, const std::string& path, const char* key, Read read, T fallback) {

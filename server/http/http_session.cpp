@@ -71,10 +71,8 @@ void HttpSession::on_header(beast::error_code error, std::size_t) {
 void HttpSession::on_read(beast::error_code error, std::size_t) {
   if (error) return refuse_or_close(error);
   stop_request_timer();
-  if (beast::websocket::is_upgrade(parser_->get()) && parser_->get().target() == service_->websocket_path && service_->upgrade) {
-    stream_.expires_never();
-    return service_->upgrade(stream_.release_socket(), parser_->release());
-  }
+  if (beast::websocket::is_upgrade(parser_->get()) && parser_->get().target() == service_->websocket_path && service_->upgrade)
+    return service_->upgrade(stream_.release_socket(), parser_->release());  // the stream's expiry is never here
   answer(parser_->release());
 }
 

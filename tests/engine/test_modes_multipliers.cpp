@@ -41,10 +41,9 @@ TEST_P(ModesMultipliers, AgreeWithDop853sColumnsAtEveryPoint) {
   request.max_energy_J = c.max_energy_J;
   request.max_points = c.max_points;
   const ModesResult result = compute_modes(robot, request);
-  // The locked-motor system the generators were traced on, with the motors where the equilibrium put them.
-  const auto arm = std::make_shared<const ElasticArm>(make_elastic_arm(robot, preset.sigma_rad));
-  const Equilibrium eq = equilibrium_from_link(*arm, preset.q_eq_rad);
-  LockedMotorArm system{arm, eq.theta_rad};
+  // The locked-motor system the generators were traced on, with the motors where the result's equilibrium put them.
+  const Equilibrium& eq = result.equilibrium;
+  LockedMotorArm system{std::make_shared<const ElasticArm>(make_elastic_arm(robot, preset.sigma_rad)), eq.theta_rad};
   BrakeOrbitShooter shooter(system, eq.q_rad, ContinuationOptions().rtol);
   double worst = 0.0;
   int points = 0;

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 #include <string>
-#include <system_error>
-#include <vector>
+
+#include "support/scratch_dirs.hpp"
 
 namespace nnm::test {
 
@@ -18,22 +18,13 @@ inline std::filesystem::path shared_fixture(const std::string& relative) {
   return std::filesystem::exists(path) ? path : std::filesystem::path();
 }
 
-// The scratch directories this process created, removed when it exits: test runs leave nothing behind in /tmp.
-struct ProcessScratchDirs {
-  std::vector<std::filesystem::path> created;
-  ~ProcessScratchDirs() {
-    std::error_code already_gone;
-    for (const std::filesystem::path& dir : created) std::filesystem::remove_all(dir, already_gone);
-  }
-};
-
 // A scratch directory of this test process: ctest runs the tests of one file in parallel processes, which must not
 // write each other's files.
 inline std::filesystem::path process_scratch_dir(const std::string& name) {
-  static ProcessScratchDirs dirs;
+  static ScratchDirs dirs;  // removed when the process exits
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("nnm_test_" + name + "_" + std::to_string(::getpid()));
-  if (std::filesystem::create_directories(dir)) dirs.created.push_back(dir);
+  if (std::filesystem::create_directories(dir)) dirs.add(dir);
   return dir;
 }
 

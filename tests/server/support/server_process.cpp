@@ -9,34 +9,20 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
-#include <system_error>
-#include <vector>
+
+#include "tests/support/scratch_dirs.hpp"
 
 namespace nnm::test {
 
-namespace {
-
-// This process's scratch directories, removed when it exits with its tests passed; a failure keeps them (stores,
-// server logs) to look at. Destroyed before GoogleTest's UnitTest, which is created before the first test.
-struct ScratchDirs {
-  std::vector<std::filesystem::path> created;
-  ~ScratchDirs() {
-    if (!::testing::UnitTest::GetInstance()->Passed()) return;
-    std::error_code already_gone;
-    for (const std::filesystem::path& dir : created) std::filesystem::remove_all(dir, already_gone);
-  }
-};
-
-}  // namespace
-
 std::filesystem::path scratch_dir(const std::string& name) {
-  static ScratchDirs dirs;
+  // Kept when a test failed, to look at. Destroyed before GoogleTest's UnitTest, created before the first test.
+  static ScratchDirs dirs([] { return !::testing::UnitTest::GetInstance()->Passed(); });
   // Per process: ctest runs the tests of one suite in parallel processes, each with its own server and store.
   const std::filesystem::path dir =
       std::filesystem::path(NNM_BUILD_DIR) / "server-test-data" / (name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  dirs.created.push_back(dir);
+  dirs.add(dir);
   return dir;
 }
 
