@@ -239,6 +239,35 @@ std::vector<SaturationInterval> saturation_intervals(const std::vector<Simulatio
   return intervals;
 }
 
+// What the roots at a step's end leave the run to do: go on, restart the integrator there, or end.
+enum class AfterRoots { go_on, restart, end };
+
+// Reacts to the roots found at (t, x) (handle_roots) and learns from the hits among them; an end sets the result's
+// stop reason (a hard stop also writes its last frame).
+AfterRoots react_to_roots(StrikeLearning* learning, ClosedLoop& loop, const std::vector<int>& found, double t,
+                          const Eigen::VectorXd& x, ContactLog& contacts, FrameOutput& output,
+                          SimulationResult& result) {
+  const std::size_t marks_before = result.palm_marks.size();
+  bool stop = false;
+  const bool roots_changed = handle_roots(loop, found, t, x, contacts, result, stop);
+  bool learned = false;
+  try {
+    learned = learn_from_hits(learning, result.palm_marks, marks_before);
+  } catch (const InputError& e) {
+    // The moved equilibrium not found: the learned offset has left the arm's static range.
+    result.stop_reason = SimulationStopReason::integrator_failure;
+    result.stop_message = std::string(e.what()) + at_time(t);
+    return AfterRoots::end;
+  }
+  if (stop) {
+    result.stop_reason = SimulationStopReason::deflection_bound;
+    result.stop_message = result.events.back().message;
+    output.emit(loop.frame(t, x), result.frames);
+    return AfterRoots::end;
+  }
+  return learned || roots_changed ? AfterRoots::restart : AfterRoots::go_on;
+}
+
 BdfOptions integrator_options(const IntegratorSettings& settings) {
   BdfOptions options;
   options.rtol = settings.relative_tolerance;
@@ -297,9 +326,8 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
   if (loop.contact_active()) contacts.begin(loop, 0.0, scenario.x0, result.contacts);
   double next_progress = 0.0;
   long steps_before_reset = 0;
-  bool stop = false;
   integrator.set_stop_time(duration);
-  while (!stop) {
+  while (true) {
     BdfIntegrator::Stop reached = BdfIntegrator::Stop::reached;
     try {
       reached = integrator.step();
@@ -318,28 +346,14 @@ SimulationResult run_scenario(PreparedScenario& scenario, const SimulationReques
     const double t = integrator.time();
     if (reached == BdfIntegrator::Stop::root) {
       const Eigen::VectorXd x = integrator.state();
-      const std::size_t marks_before = result.palm_marks.size();
-      const bool roots_changed = handle_roots(loop, integrator.roots_found(), t, x, contacts, result, stop);
-      bool learned = false;
-      try {
-        learned = learn_from_hits(scenario.strike_learning.get(), result.palm_marks, marks_before);
-      } catch (const InputError& e) {
-        // The moved equilibrium not found: the learned offset has left the arm's static range.
-        result.stop_reason = SimulationStopReason::integrator_failure;
-        result.stop_message = std::string(e.what()) + at_time(t);
-        break;
-      }
-      if (learned || roots_changed) {
+      const AfterRoots after = react_to_roots(scenario.strike_learning.get(), loop, integrator.roots_found(), t, x,
+                                              contacts, output, result);
+      if (after == AfterRoots::end) break;
+      if (after == AfterRoots::restart) {
         steps_before_reset += integrator.steps();
         integrator.reset(t, x);
         integrator.set_stop_time(duration);
         output.restart(t, x);
-      }
-      if (stop) {
-        result.stop_reason = SimulationStopReason::deflection_bound;
-        result.stop_message = result.events.back().message;
-        output.emit(loop.frame(t, x), result.frames);
-        break;
       }
     }
     if (t >= duration) break;
